@@ -1,0 +1,333 @@
+"""Ship deck motion: composite sine models, the paper's presets, and a deck sensor.
+
+Source: F. Yu, W. Cong, X. Chen, Y. Lin, J. Wang, "Harnessing LSTM for Nonlinear
+Ship Deck Motion Prediction in UAV Autonomous Landing amidst High Sea States"
+(the Knox-class fit after Huang, the sea-state-5 representative set and Table 1).
+
+Channels, units and sign conventions (stated once, used everywhere)
+-------------------------------------------------------------------
+Deck channels are always ordered **[heave, pitch, roll]** = [h, θ, φ], in
+[m, rad, rad]. World z is up. The ship frame has x forward, y to port and z up,
+with its origin at the ship's centre of rotation.
+
+* heave ``h``: upward displacement of the centre of rotation, m.
+* pitch ``θ``: right-handed rotation about the ship's y (port) axis, rad —
+  positive pitch puts the **bow down**.
+* roll ``φ``: right-handed rotation about the ship's x (forward) axis, rad —
+  positive roll puts the **starboard side down** (port side up).
+
+The deck attitude is ``R = Ry(θ) · Rx(φ)``. A pad at lever arm ``(x, y)`` in the
+deck plane therefore sits at height ``z_pad = h − x·sin θ + y·cos θ·sin φ``
+(``≈ h − x·θ + y·φ`` for small angles). With the default lever arm ``(0, 0)``
+the paper's heave is the heave of the landing spot itself.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = [
+    "CHANNELS",
+    "SEA_STATE_5_TABLE1",
+    "SENSOR_NOISE_LEVELS",
+    "CompositeSineDeck",
+    "DeckSensor",
+    "deck_model",
+    "preset_names",
+    "significant_amplitude",
+    "sensor_noise_std",
+]
+
+CHANNELS: tuple[str, str, str] = ("heave", "pitch", "roll")
+"""Channel order of every deck array: heave (m), pitch (rad), roll (rad)."""
+
+_DEG = np.pi / 180.0
+
+SEA_STATE_5_TABLE1: dict[str, dict[str, tuple[float, float]]] = {
+    # significant single amplitude (m or rad) and period (s), paper Table 1
+    "heave": {"amplitude": (1.0, 1.9), "period_s": (5.0, 8.0)},
+    "pitch": {"amplitude": (1.3 * _DEG, 2.5 * _DEG), "period_s": (5.0, 8.0)},
+    "roll": {"amplitude": (6.3 * _DEG, 12.0 * _DEG), "period_s": (8.0, 13.0)},
+}
+"""Table 1 of the paper (sea state 5), in SI units.
+
+Significant single amplitude of a sum of sines is read as ``2σ`` with
+``σ² = Σ aᵢ²/2``; the paper's representative set satisfies every range under
+exactly this reading."""
+
+SENSOR_NOISE_LEVELS: dict[str, tuple[float, float, float]] = {
+    "none": (0.0, 0.0, 0.0),
+    # MRU-class motion reference unit: heave 5 cm, pitch and roll 0.02° RMS
+    "mru": (0.05, 0.02 * _DEG, 0.02 * _DEG),
+}
+"""Named per-channel Gaussian noise levels (standard deviations, [m, rad, rad])."""
+
+
+def significant_amplitude(amplitudes: ArrayLike) -> float:
+    """Significant single amplitude ``2σ`` of a sum of sines, ``σ² = Σ aᵢ²/2``."""
+    a = np.asarray(amplitudes, dtype=float)
+    return float(2.0 * np.sqrt(np.sum(a**2) / 2.0))
+
+
+def _check_finite_times(t: ArrayLike) -> NDArray[np.float64]:
+    arr = np.asarray(t, dtype=float)
+    if not np.all(np.isfinite(arr)):
+        raise ValueError("t: times must be finite real numbers (got NaN or infinity)")
+    return arr
+
+
+def _as_components(name: str, comps: Any) -> NDArray[np.float64]:
+    """Validate one channel's components into an array of shape (K, 3)."""
+    arr = np.asarray(comps, dtype=float)
+    if arr.ndim == 2 and arr.shape[1] == 2:  # (amplitude, omega) with zero phase
+        arr = np.concatenate([arr, np.zeros((arr.shape[0], 1))], axis=1)
+    if arr.ndim != 2 or arr.shape[1] != 3:
+        raise ValueError(
+            f"{name}: components must be a list of (amplitude, angular frequency, phase) "
+            f"triples, got shape {arr.shape}"
+        )
+    if arr.shape[0] == 0:
+        raise ValueError(f"{name}: component list must not be empty (allowed: 1 or more)")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name}: amplitudes, frequencies and phases must be finite")
+    if np.any(arr[:, 0] < 0):
+        raise ValueError(f"{name}: amplitude must be >= 0, got {arr[:, 0].min()}")
+    if np.any(arr[:, 1] <= 0):
+        raise ValueError(f"{name}: angular frequency must be > 0 rad/s, got {arr[:, 1].min()}")
+    arr.setflags(write=False)
+    return arr
+
+
+@dataclass(frozen=True)
+class CompositeSineDeck:
+    """Deck motion as a sum of sines per channel: ``x(t) = Σ aᵢ sin(ωᵢ t + ψᵢ)``.
+
+    Each channel holds an array of shape ``(K, 3)`` of (amplitude, angular
+    frequency rad/s, phase rad); amplitudes in m (heave) or rad (pitch, roll).
+    """
+
+    heave: NDArray[np.float64]
+    pitch: NDArray[np.float64]
+    roll: NDArray[np.float64]
+    name: str = "custom"
+    _stacked: tuple[NDArray[np.float64], ...] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        chans = []
+        for ch in CHANNELS:
+            arr = _as_components(ch, getattr(self, ch))
+            object.__setattr__(self, ch, arr)
+            chans.append(arr)
+        object.__setattr__(self, "_stacked", tuple(chans))
+
+    # --- evaluation --------------------------------------------------------
+    def _eval(self, t: ArrayLike, derivative: int) -> NDArray[np.float64]:
+        tt = _check_finite_times(t)
+        out = np.empty(tt.shape + (3,), dtype=float)
+        for c, comp in enumerate(self._stacked):
+            a, w, p = comp[:, 0], comp[:, 1], comp[:, 2]
+            arg = tt[..., None] * w + p
+            if derivative == 0:
+                out[..., c] = np.sin(arg) @ a
+            elif derivative == 1:
+                out[..., c] = np.cos(arg) @ (a * w)
+            else:
+                out[..., c] = -(np.sin(arg) @ (a * w * w))
+        return out
+
+    def motion(self, t: ArrayLike) -> NDArray[np.float64]:
+        """[heave m, pitch rad, roll rad] at time(s) ``t``; shape ``t.shape + (3,)``."""
+        return self._eval(t, 0)
+
+    def rates(self, t: ArrayLike) -> NDArray[np.float64]:
+        """Analytic time derivatives [m/s, rad/s, rad/s]; shape ``t.shape + (3,)``."""
+        return self._eval(t, 1)
+
+    def accelerations(self, t: ArrayLike) -> NDArray[np.float64]:
+        """Analytic second derivatives [m/s², rad/s², rad/s²]."""
+        return self._eval(t, 2)
+
+    # --- the pad point -------------------------------------------------------
+    def pad_height(self, t: ArrayLike, lever_arm: Sequence[float] = (0.0, 0.0)) -> NDArray:
+        """Height (m) of the deck point at ``lever_arm = (x fwd, y port)`` (m)."""
+        x, y = _lever(lever_arm)
+        m = self.motion(t)
+        h, th, ph = m[..., 0], m[..., 1], m[..., 2]
+        return h - x * np.sin(th) + y * np.cos(th) * np.sin(ph)
+
+    def pad_vertical_velocity(
+        self, t: ArrayLike, lever_arm: Sequence[float] = (0.0, 0.0)
+    ) -> NDArray[np.float64]:
+        """Vertical velocity (m/s) of the deck point at ``lever_arm``."""
+        x, y = _lever(lever_arm)
+        m, r = self.motion(t), self.rates(t)
+        th, ph = m[..., 1], m[..., 2]
+        dh, dth, dph = r[..., 0], r[..., 1], r[..., 2]
+        return (
+            dh
+            - x * np.cos(th) * dth
+            + y * (-np.sin(th) * np.sin(ph) * dth + np.cos(th) * np.cos(ph) * dph)
+        )
+
+    @property
+    def n_components(self) -> tuple[int, int, int]:
+        return tuple(c.shape[0] for c in self._stacked)  # type: ignore[return-value]
+
+    def significant_amplitudes(self) -> NDArray[np.float64]:
+        """Significant single amplitude ``2σ`` of each channel, [m, rad, rad]."""
+        return np.array([significant_amplitude(c[:, 0]) for c in self._stacked])
+
+    def components(self) -> dict[str, list[tuple[float, float, float]]]:
+        """Plain-Python copy of the components (for JSON/logs)."""
+        return {ch: [tuple(map(float, r)) for r in c] for ch, c in zip(CHANNELS, self._stacked)}
+
+
+def _lever(lever_arm: Sequence[float]) -> tuple[float, float]:
+    arm = np.asarray(lever_arm, dtype=float).ravel()
+    if arm.shape != (2,) or not np.all(np.isfinite(arm)):
+        raise ValueError(f"lever_arm: expected two finite numbers (x fwd, y port) in m, got {lever_arm!r}")
+    return float(arm[0]), float(arm[1])
+
+
+# --- presets ---------------------------------------------------------------
+
+_KNOX = {
+    "heave": [(0.2172, 0.4), (0.4714, 0.5), (0.3592, 0.6), (0.2227, 0.7)],
+    "pitch": [(0.005, 0.46), (0.00946, 0.58), (0.00725, 0.7), (0.00845, 0.82)],
+    "roll": [(0.021, 0.46), (0.0431, 0.54), (0.029, 0.62), (0.022, 0.67)],
+}
+# The paper gives pitch and roll of this set in degrees.
+_SS5_PAPER = {
+    "heave": [(0.25, 0.785), (0.35, 0.9), (0.45, 1.1), (0.5, 1.256)],
+    "pitch": [(0.35 * _DEG, 0.8), (0.45 * _DEG, 0.85), (0.55 * _DEG, 0.95), (0.625 * _DEG, 1.156)],
+    "roll": [(2.6 * _DEG, 0.483), (1.8 * _DEG, 0.5), (2.5 * _DEG, 0.6), (3.0 * _DEG, 0.785)],
+}
+_PRESETS = ("knox", "sea_state_5_paper", "sea_state_5")
+
+
+def preset_names() -> tuple[str, ...]:
+    """Names accepted by :func:`deck_model`."""
+    return _PRESETS
+
+
+def _random_sea_state_5(rng: np.random.Generator, n_components: int) -> dict[str, Any]:
+    """Draw one Table-1 sea: periods uniform in range, amplitudes scaled to a
+    significant amplitude drawn uniformly inside the range, phases uniform."""
+    chans: dict[str, Any] = {}
+    for ch in CHANNELS:
+        lo_a, hi_a = SEA_STATE_5_TABLE1[ch]["amplitude"]
+        lo_t, hi_t = SEA_STATE_5_TABLE1[ch]["period_s"]
+        periods = rng.uniform(lo_t, hi_t, size=n_components)
+        raw = rng.uniform(0.3, 1.0, size=n_components)
+        target = rng.uniform(lo_a, hi_a)
+        amps = raw * (target / significant_amplitude(raw))
+        phases = rng.uniform(0.0, 2.0 * np.pi, size=n_components)
+        chans[ch] = np.stack([amps, 2.0 * np.pi / periods, phases], axis=1)
+    return chans
+
+
+def deck_model(
+    name: str,
+    rng: np.random.Generator | int | None = None,
+    **overrides: Any,
+) -> CompositeSineDeck:
+    """Build a deck model by preset name.
+
+    Presets: ``"knox"`` (Huang's Knox-class fit, radians), ``"sea_state_5_paper"``
+    (the paper's representative set, given in degrees and converted to radians)
+    and ``"sea_state_5"`` (a random Table-1 sea drawn with ``rng``; an int seeds
+    a new generator, ``None`` draws fresh entropy).
+
+    Overrides: ``heave``/``pitch``/``roll`` replace a channel's components
+    (list of (amplitude, angular frequency, phase)); ``n_components`` (int ≥ 1,
+    default 4, ``sea_state_5`` only) sets the sines per channel.
+    """
+    allowed = {"heave", "pitch", "roll", "n_components"}
+    unknown = set(overrides) - allowed
+    if unknown:
+        raise ValueError(f"overrides: unknown keys {sorted(unknown)}; allowed: {sorted(allowed)}")
+    has_n = "n_components" in overrides
+    n_components = overrides.pop("n_components", 4)
+    if name == "sea_state_5":
+        if not isinstance(n_components, (int, np.integer)) or n_components < 1:
+            raise ValueError(f"n_components: must be an integer >= 1, got {n_components!r}")
+        gen = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
+        chans = _random_sea_state_5(gen, int(n_components))
+    elif name == "knox":
+        chans = dict(_KNOX)
+    elif name == "sea_state_5_paper":
+        chans = dict(_SS5_PAPER)
+    else:
+        raise ValueError(f"name: unknown deck model {name!r}; allowed: {', '.join(_PRESETS)}")
+    if name != "sea_state_5" and has_n:
+        raise ValueError("n_components: only the 'sea_state_5' preset accepts it")
+    chans.update(overrides)
+    return CompositeSineDeck(name=name, **chans)
+
+
+# --- sensor ----------------------------------------------------------------
+
+
+def sensor_noise_std(noise: str | Sequence[float] | None) -> NDArray[np.float64]:
+    """Resolve a noise spec (level name, 3 standard deviations, or None) to an array."""
+    if noise is None:
+        return np.zeros(3)
+    if isinstance(noise, str):
+        if noise not in SENSOR_NOISE_LEVELS:
+            raise ValueError(
+                f"sensor_noise: unknown level {noise!r}; allowed: {', '.join(SENSOR_NOISE_LEVELS)}"
+                " or three standard deviations [m, rad, rad]"
+            )
+        return np.array(SENSOR_NOISE_LEVELS[noise], dtype=float)
+    std = np.asarray(noise, dtype=float).ravel()
+    if std.shape != (3,) or not np.all(np.isfinite(std)) or np.any(std < 0):
+        raise ValueError(
+            f"sensor_noise: expected three finite standard deviations >= 0 [m, rad, rad], got {noise!r}"
+        )
+    return std
+
+
+class DeckSensor:
+    """A ship motion sensor: samples [heave, pitch, roll] with Gaussian noise.
+
+    ``noise`` is a level name from :data:`SENSOR_NOISE_LEVELS` (default
+    ``"none"``, as in the paper's data) or three standard deviations.
+    """
+
+    def __init__(
+        self,
+        model: CompositeSineDeck,
+        rate_hz: float = 2.0,
+        noise: str | Sequence[float] | None = "none",
+        rng: np.random.Generator | int | None = None,
+    ) -> None:
+        if not np.isfinite(rate_hz) or rate_hz <= 0:
+            raise ValueError(f"rate_hz: must be a finite number > 0, got {rate_hz!r}")
+        self.model = model
+        self.rate_hz = float(rate_hz)
+        self.noise_std = sensor_noise_std(noise)
+        self.rng = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
+
+    @property
+    def dt(self) -> float:
+        """Sample interval (s)."""
+        return 1.0 / self.rate_hz
+
+    def measure(self, t: ArrayLike) -> NDArray[np.float64]:
+        """Noisy [heave, pitch, roll] at time(s) ``t``; shape ``t.shape + (3,)``."""
+        true = self.model.motion(t)
+        if not np.any(self.noise_std):
+            return true
+        return true + self.rng.normal(size=true.shape) * self.noise_std
+
+    def sample(self, n: int, t0: float = 0.0) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """``n`` samples ``dt`` apart from ``t0``: returns ``(times (n,), values (n, 3))``."""
+        if int(n) != n or n < 1:
+            raise ValueError(f"n: must be an integer >= 1, got {n!r}")
+        times = float(t0) + np.arange(int(n)) * self.dt
+        return times, self.measure(times)

@@ -1,0 +1,177 @@
+"""Deck rest periods: when the deck is quiet enough to land on.
+
+The deck is *at rest* when |roll| ≤ ``max_roll_rad``, |pitch| ≤ ``max_pitch_rad``
+and the pad point's vertical speed is ≤ ``max_pad_vertical_speed_mps``. A rest
+period is a run of at-rest time. A touchdown at ``t`` lies *inside a rest
+period* when the deck is at rest at ``t`` and stays at rest until
+``t + securing_time_s``.
+
+Defaults (DESIGN.md): roll 3°, pitch 2°, pad vertical speed 1.0 m/s, securing
+time 2 s. For reference, NATO STANAG 4154 gives 2.5° / 1.5° / 1.0 m/s (RMS) as
+ship-motion limits for helicopter operations.
+
+Sampled series follow one rule: a rest period runs from its first at-rest sample
+to its last at-rest sample. A period still open at the end of a series ends at
+the last sample, so a touchdown whose securing time runs past the series end is
+*not* confirmed (``landing_in_rest_period`` returns False).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ship_landing_env.deck import CompositeSineDeck
+
+__all__ = [
+    "RestCriteria",
+    "at_rest",
+    "landing_in_rest_period",
+    "model_at_rest",
+    "model_rest_periods",
+    "rest_fraction",
+    "rest_periods",
+    "rest_window_ok",
+]
+
+
+@dataclass(frozen=True)
+class RestCriteria:
+    """Limits that define a deck at rest (SI units)."""
+
+    max_roll_rad: float = math.radians(3.0)
+    max_pitch_rad: float = math.radians(2.0)
+    max_pad_vertical_speed_mps: float = 1.0
+    securing_time_s: float = 2.0
+
+    def __post_init__(self) -> None:
+        for name, hi in (
+            ("max_roll_rad", math.pi / 2),
+            ("max_pitch_rad", math.pi / 2),
+            ("max_pad_vertical_speed_mps", math.inf),
+        ):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and 0 < v <= hi and not math.isnan(v)):
+                raise ValueError(f"{name}: must be in (0, {hi}], got {v!r}")
+        s = self.securing_time_s
+        if not (isinstance(s, (int, float)) and math.isfinite(s) and s >= 0):
+            raise ValueError(f"securing_time_s: must be a finite number >= 0 s, got {s!r}")
+
+    @classmethod
+    def from_degrees(
+        cls,
+        max_roll_deg: float = 3.0,
+        max_pitch_deg: float = 2.0,
+        max_pad_vertical_speed_mps: float = 1.0,
+        securing_time_s: float = 2.0,
+    ) -> RestCriteria:
+        """Build criteria with the angle limits given in degrees."""
+        return cls(
+            math.radians(max_roll_deg),
+            math.radians(max_pitch_deg),
+            max_pad_vertical_speed_mps,
+            securing_time_s,
+        )
+
+
+def at_rest(
+    motion: ArrayLike, pad_vertical_velocity: ArrayLike, criteria: RestCriteria | None = None
+) -> NDArray[np.bool_]:
+    """Mark at-rest samples. ``motion`` is ``(..., 3)`` [heave, pitch, roll];
+    ``pad_vertical_velocity`` is ``(...)`` in m/s."""
+    c = criteria or RestCriteria()
+    m = np.asarray(motion, dtype=float)
+    vz = np.asarray(pad_vertical_velocity, dtype=float)
+    if m.shape[-1:] != (3,):
+        raise ValueError(f"motion: last axis must hold 3 channels, got shape {m.shape}")
+    return (
+        (np.abs(m[..., 2]) <= c.max_roll_rad)
+        & (np.abs(m[..., 1]) <= c.max_pitch_rad)
+        & (np.abs(vz) <= c.max_pad_vertical_speed_mps)
+    )
+
+
+def rest_periods(times: ArrayLike, mask: ArrayLike) -> list[tuple[float, float]]:
+    """Runs of at-rest samples as ``(start, end)`` times (first and last at-rest sample)."""
+    t = np.asarray(times, dtype=float)
+    m = np.asarray(mask, dtype=bool)
+    if t.ndim != 1 or t.shape != m.shape:
+        raise ValueError(f"times/mask: must be 1-D of equal length, got {t.shape} and {m.shape}")
+    if t.size == 0:
+        return []
+    edges = np.diff(np.concatenate([[0], m.astype(np.int8), [0]]))
+    starts = np.flatnonzero(edges == 1)
+    ends = np.flatnonzero(edges == -1) - 1
+    return [(float(t[s]), float(t[e])) for s, e in zip(starts, ends)]
+
+
+def rest_fraction(mask: ArrayLike) -> float:
+    """Fraction of samples at rest."""
+    m = np.asarray(mask, dtype=bool)
+    if m.size == 0:
+        raise ValueError("mask: must hold at least one sample")
+    return float(m.mean())
+
+
+def landing_in_rest_period(
+    t: float, periods: Sequence[tuple[float, float]], securing_time_s: float = 2.0
+) -> bool:
+    """True when ``[t, t + securing_time_s]`` lies inside one rest period (edges inclusive)."""
+    if not math.isfinite(t):
+        raise ValueError(f"t: touchdown time must be finite, got {t!r}")
+    if not (math.isfinite(securing_time_s) and securing_time_s >= 0):
+        raise ValueError(f"securing_time_s: must be a finite number >= 0 s, got {securing_time_s!r}")
+    eps = 1e-9
+    return any(s - eps <= t and t + securing_time_s <= e + eps for s, e in periods)
+
+
+# --- helpers on a deck model (continuous time, sampled finely) -------------
+
+
+def model_at_rest(
+    model: CompositeSineDeck,
+    t: ArrayLike,
+    criteria: RestCriteria | None = None,
+    lever_arm: Sequence[float] = (0.0, 0.0),
+) -> NDArray[np.bool_]:
+    """At-rest mask of a deck model at time(s) ``t``."""
+    return at_rest(model.motion(t), model.pad_vertical_velocity(t, lever_arm), criteria)
+
+
+def rest_window_ok(
+    model: CompositeSineDeck,
+    t: float,
+    criteria: RestCriteria | None = None,
+    lever_arm: Sequence[float] = (0.0, 0.0),
+    resolution_s: float = 0.02,
+) -> bool:
+    """True when the deck is at rest from ``t`` through ``t + securing_time_s``
+    (checked every ``resolution_s``, both ends included)."""
+    c = criteria or RestCriteria()
+    if not math.isfinite(t):
+        raise ValueError(f"t: touchdown time must be finite, got {t!r}")
+    n = max(2, int(math.ceil(c.securing_time_s / resolution_s)) + 1)
+    ts = np.linspace(t, t + c.securing_time_s, n)
+    return bool(np.all(model_at_rest(model, ts, c, lever_arm)))
+
+
+def model_rest_periods(
+    model: CompositeSineDeck,
+    duration_s: float,
+    criteria: RestCriteria | None = None,
+    lever_arm: Sequence[float] = (0.0, 0.0),
+    dt: float = 0.05,
+    t0: float = 0.0,
+) -> tuple[NDArray[np.float64], NDArray[np.bool_], list[tuple[float, float]]]:
+    """Sample a model over ``[t0, t0 + duration_s]``: ``(times, mask, periods)``."""
+    if not (math.isfinite(duration_s) and duration_s > 0):
+        raise ValueError(f"duration_s: must be a finite number > 0, got {duration_s!r}")
+    if not (math.isfinite(dt) and dt > 0):
+        raise ValueError(f"dt: must be a finite number > 0, got {dt!r}")
+    times = t0 + np.arange(int(round(duration_s / dt)) + 1) * dt
+    mask = model_at_rest(model, times, criteria, lever_arm)
+    return times, mask, rest_periods(times, mask)

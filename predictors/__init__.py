@@ -1,17 +1,26 @@
 """Deck-motion forecasters. This package never imports the environment or torch
-at import time; torch is needed only to train the LSTM."""
+at import time; torch is needed only to train the LSTM (``predictors.lstm_train``)."""
 
 from __future__ import annotations
 
 from typing import Any
 
 from predictors.base import Forecaster, check_history
-from predictors.baselines import Persistence
+from predictors.baselines import AutoRegressive, LinearExtrapolation, Persistence
 from predictors.oracle import OracleForecaster
 
-__all__ = ["Forecaster", "OracleForecaster", "Persistence", "check_history", "forecaster_names", "load_forecaster"]
+__all__ = [
+    "AutoRegressive",
+    "Forecaster",
+    "LinearExtrapolation",
+    "OracleForecaster",
+    "Persistence",
+    "check_history",
+    "forecaster_names",
+    "load_forecaster",
+]
 
-_NAMES = ("persistence",)
+_NAMES = ("lstm", "ar", "persistence", "linear")
 
 
 def forecaster_names() -> tuple[str, ...]:
@@ -20,7 +29,21 @@ def forecaster_names() -> tuple[str, ...]:
 
 
 def load_forecaster(name: str, **kwargs: Any) -> Forecaster:
-    """Build a forecaster by name (see :func:`forecaster_names`)."""
+    """Build a forecaster by name (see :func:`forecaster_names`).
+
+    ``"lstm"`` loads the shipped multi-horizon weights (dt 0.5 s, window 40,
+    horizon 20) into the torch-free runtime; ``path=`` loads another export.
+    ``"ar"`` (order 8 by default), ``"persistence"`` and ``"linear"`` take
+    ``dt``, ``window``, ``horizon`` (and ``order``, ``ridge`` for AR).
+    """
+    if name == "lstm":
+        from predictors.lstm import load_lstm
+
+        return load_lstm(**kwargs)
+    if name == "ar":
+        return AutoRegressive(**kwargs)
     if name == "persistence":
         return Persistence(**kwargs)
+    if name == "linear":
+        return LinearExtrapolation(**kwargs)
     raise ValueError(f"name: unknown forecaster {name!r}; allowed: {', '.join(_NAMES)}")

@@ -28,7 +28,7 @@ class OracleForecaster:
             raise ValueError(f"dt: must be a finite number > 0 s, got {dt!r}")
         self.motion = motion
         self.dt, self.window, self.horizon = float(dt), int(window), int(horizon)
-        self._offsets = (np.arange(self.horizon) + 1.0) * self.dt
+        self._offsets = np.asarray((np.arange(self.horizon) + 1.0) * self.dt, dtype=np.float64)
 
     def forecast_at(self, t_last: float) -> NDArray[np.float64]:
         """True motion at ``t_last + (k+1)·dt`` for k = 0 … horizon-1; ``(horizon, 3)``."""

@@ -176,7 +176,8 @@ class CompositeSineDeck:
 
     @property
     def n_components(self) -> tuple[int, int, int]:
-        return tuple(c.shape[0] for c in self._stacked)  # type: ignore[return-value]
+        h, p, r = (int(c.shape[0]) for c in self._stacked)
+        return h, p, r
 
     def significant_amplitudes(self) -> NDArray[np.float64]:
         """Significant single amplitude ``2σ`` of each channel, [m, rad, rad]."""
@@ -184,13 +185,18 @@ class CompositeSineDeck:
 
     def components(self) -> dict[str, list[tuple[float, float, float]]]:
         """Plain-Python copy of the components (for JSON/logs)."""
-        return {ch: [tuple(map(float, r)) for r in c] for ch, c in zip(CHANNELS, self._stacked)}
+        return {
+            ch: [(float(a), float(w), float(p)) for a, w, p in c]
+            for ch, c in zip(CHANNELS, self._stacked)
+        }
 
 
 def _lever(lever_arm: Sequence[float]) -> tuple[float, float]:
     arm = np.asarray(lever_arm, dtype=float).ravel()
     if arm.shape != (2,) or not np.all(np.isfinite(arm)):
-        raise ValueError(f"lever_arm: expected two finite numbers (x fwd, y port) in m, got {lever_arm!r}")
+        raise ValueError(
+            f"lever_arm: expected two finite numbers (x fwd, y port) in m, got {lever_arm!r}"
+        )
     return float(arm[0]), float(arm[1])
 
 
@@ -287,7 +293,8 @@ def sensor_noise_std(noise: str | Sequence[float] | None) -> NDArray[np.float64]
     std = np.asarray(noise, dtype=float).ravel()
     if std.shape != (3,) or not np.all(np.isfinite(std)) or np.any(std < 0):
         raise ValueError(
-            f"sensor_noise: expected three finite standard deviations >= 0 [m, rad, rad], got {noise!r}"
+            "sensor_noise: expected three finite standard deviations >= 0 [m, rad, rad], "
+            f"got {noise!r}"
         )
     return std
 
@@ -329,5 +336,5 @@ class DeckSensor:
         """``n`` samples ``dt`` apart from ``t0``: returns ``(times (n,), values (n, 3))``."""
         if int(n) != n or n < 1:
             raise ValueError(f"n: must be an integer >= 1, got {n!r}")
-        times = float(t0) + np.arange(int(n)) * self.dt
+        times = np.asarray(float(t0) + np.arange(int(n)) * self.dt, dtype=np.float64)
         return times, self.measure(times)

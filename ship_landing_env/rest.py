@@ -30,6 +30,7 @@ from ship_landing_env.deck import CompositeSineDeck
 __all__ = [
     "RestCriteria",
     "at_rest",
+    "first_usable_rest",
     "landing_in_rest_period",
     "model_at_rest",
     "model_rest_periods",
@@ -124,7 +125,9 @@ def landing_in_rest_period(
     if not math.isfinite(t):
         raise ValueError(f"t: touchdown time must be finite, got {t!r}")
     if not (math.isfinite(securing_time_s) and securing_time_s >= 0):
-        raise ValueError(f"securing_time_s: must be a finite number >= 0 s, got {securing_time_s!r}")
+        raise ValueError(
+            f"securing_time_s: must be a finite number >= 0 s, got {securing_time_s!r}"
+        )
     eps = 1e-9
     return any(s - eps <= t and t + securing_time_s <= e + eps for s, e in periods)
 
@@ -172,6 +175,24 @@ def model_rest_periods(
         raise ValueError(f"duration_s: must be a finite number > 0, got {duration_s!r}")
     if not (math.isfinite(dt) and dt > 0):
         raise ValueError(f"dt: must be a finite number > 0, got {dt!r}")
-    times = t0 + np.arange(int(round(duration_s / dt)) + 1) * dt
+    times = np.asarray(t0 + np.arange(int(round(duration_s / dt)) + 1) * dt, dtype=np.float64)
     mask = model_at_rest(model, times, criteria, lever_arm)
     return times, mask, rest_periods(times, mask)
+
+
+def first_usable_rest(
+    model: CompositeSineDeck,
+    duration_s: float,
+    criteria: RestCriteria | None = None,
+    lever_arm: Sequence[float] = (0.0, 0.0),
+    dt: float = 0.05,
+    t0: float = 0.0,
+) -> float | None:
+    """Earliest touchdown time in ``[t0, t0 + duration_s]`` that lies inside a rest
+    period (at rest for the whole securing time), or None if the sea offers none."""
+    c = criteria or RestCriteria()
+    _, _, periods = model_rest_periods(model, duration_s + c.securing_time_s, c, lever_arm, dt, t0)
+    for start, end in periods:
+        if end - start >= c.securing_time_s and start <= t0 + duration_s:
+            return start
+    return None

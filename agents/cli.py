@@ -1,0 +1,69 @@
+"""The ``ship-landing`` command line."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+__all__ = ["main"]
+
+
+def _cmd_deck(args: argparse.Namespace) -> int:
+    from agents.deck_report import format_table, plot_models, summarize_model, summarize_random_seas
+    from ship_landing_env.deck import deck_model
+
+    rows = [summarize_model(deck_model(n)) for n in ("knox", "sea_state_5_paper")]
+    rows.append(summarize_random_seas(args.seas, seed=args.seed, progress=not args.quiet))
+    print(
+        "Deck models under the default rest criteria (|roll| ≤ 3°, |pitch| ≤ 2°, "
+        "|pad vertical speed| ≤ 1.0 m/s, securing time 2 s):\n"
+    )
+    print(format_table(rows))
+    if args.plot:
+        print(f"\nplot written: {plot_models(Path(args.plot))}")
+    return 0
+
+
+def _cmd_demo(args: argparse.Namespace) -> int:
+    """The main job. Today: the deck models and their rest periods."""
+    return _cmd_deck(args)
+
+
+def _build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="ship-landing", description=__doc__)
+    sub = p.add_subparsers(dest="command", required=True)
+    for name, fn, help_ in (
+        ("deck", _cmd_deck, "summarise the deck models and their rest periods"),
+        ("demo", _cmd_demo, "the Quickstart main job"),
+    ):
+        sp = sub.add_parser(name, help=help_)
+        sp.add_argument(
+            "--seas", type=int, default=200, help="random sea_state_5 seas to summarise"
+        )
+        sp.add_argument("--seed", type=int, default=0, help="seed of the random seas")
+        sp.add_argument(
+            "--plot",
+            default="docs/deck_models.png" if name == "demo" else None,
+            help="write a PNG of the preset decks here",
+        )
+        sp.add_argument("--quiet", action="store_true", help="no progress bars")
+        sp.set_defaults(func=fn)
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = _build_parser().parse_args(argv)
+    if getattr(args, "seas", 1) < 1:
+        print("ship-landing: error: --seas must be >= 1", file=sys.stderr)
+        return 2
+    try:
+        return int(args.func(args))
+    except (ValueError, FileNotFoundError) as exc:
+        print(f"ship-landing: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

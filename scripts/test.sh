@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Quickstart, command 2: set up .venv (once), lint, and run the whole test suite.
+set -euo pipefail
+. "$(dirname "$0")/_setup.sh"
+ruff check ship_landing_env predictors agents assets scripts tests
+set +e
+python -m pytest -n 2 "$@"
+rc=$?
+set -e
+if [ "$rc" -eq 5 ]; then
+  echo "error: pytest collected no tests" >&2
+  exit 1
+fi
+exit "$rc"

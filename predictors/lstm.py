@@ -1,0 +1,247 @@
+"""Torch-free inference of the composite LSTM forecaster (numpy only).
+
+The export is one ``.npz`` holding the torch-layout weights, the per-channel
+normalisation fitted on training data, and the model config as JSON. At load
+time the weights are *fused* for a fast forward:
+
+* input normalisation is folded into the input projection, output
+  de-normalisation into the heads;
+* gates are reordered to ``[i, f, o, g]`` and the sigmoid rows pre-scaled by
+  ½, so one ``tanh`` over all ``4H`` gate pre-activations gives every gate
+  (``σ(z) = ½ tanh(z/2) + ½``);
+* the input projection of every time step is one matmul before the loop; each
+  recurrent step is one ``(B, H) @ (H, 4H)`` matmul plus a few in-place ops.
+
+``chunk`` consecutive samples form one LSTM input vector (``3·chunk``
+features), so a 40-sample window is ``40 / chunk`` recurrent steps; every
+sample is still seen. The shipped landing model uses ``chunk = 4``
+(10 steps), which is what makes batch-1 forecasts fast in plain numpy.
+"""
+
+from __future__ import annotations
+
+import json
+import zipfile
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from predictors.base import check_history
+
+__all__ = [
+    "EXPORT_FORMAT_VERSION",
+    "LSTMForecaster",
+    "default_lstm_path",
+    "load_export",
+    "load_lstm",
+    "save_export",
+]
+
+EXPORT_FORMAT_VERSION = 1
+_KIND = "ship_landing_env.lstm_forecaster"
+CONFIG_KEYS = ("dt", "window", "horizon", "hidden", "layers", "chunk")
+
+
+def default_lstm_path() -> Path:
+    """The shipped landing forecaster export (``assets/forecaster/lstm_ss5.npz``)."""
+    # ``assets`` is a data package installed beside ``predictors``; locate it
+    # without importing the environment.
+    import assets
+
+    return assets.asset_path("forecaster", "lstm_ss5.npz")
+
+
+def _expected_shapes(cfg: dict[str, Any]) -> dict[str, tuple[int, ...]]:
+    h, n_in = cfg["hidden"], 3 * cfg["chunk"]
+    shapes: dict[str, tuple[int, ...]] = {"mean": (3,), "std": (3,)}
+    for layer in range(cfg["layers"]):
+        shapes[f"w_ih_l{layer}"] = (4 * h, n_in if layer == 0 else h)
+        shapes[f"w_hh_l{layer}"] = (4 * h, h)
+        shapes[f"b_ih_l{layer}"] = (4 * h,)
+        shapes[f"b_hh_l{layer}"] = (4 * h,)
+    shapes["head_multi_w"] = (3 * cfg["horizon"], h)
+    shapes["head_multi_b"] = (3 * cfg["horizon"],)
+    shapes["head_one_w"] = (3, h)
+    shapes["head_one_b"] = (3,)
+    return shapes
+
+
+def check_config(cfg: dict[str, Any]) -> dict[str, Any]:
+    """Validate a model config dict; raise ``ValueError`` naming the bad key."""
+    for key in CONFIG_KEYS:
+        if key not in cfg:
+            raise ValueError(f"config: missing key {key!r} (need {', '.join(CONFIG_KEYS)})")
+    out = dict(cfg)
+    if not (isinstance(cfg["dt"], (int, float)) and np.isfinite(cfg["dt"]) and cfg["dt"] > 0):
+        raise ValueError(f"config.dt: must be a finite number > 0 s, got {cfg['dt']!r}")
+    out["dt"] = float(cfg["dt"])
+    for key in ("window", "horizon", "hidden", "layers", "chunk"):
+        v = cfg[key]
+        if not isinstance(v, (int, np.integer)) or isinstance(v, bool) or v < 1:
+            raise ValueError(f"config.{key}: must be an integer >= 1, got {v!r}")
+        out[key] = int(v)
+    if out["window"] % out["chunk"]:
+        raise ValueError(f"config.chunk: must divide window={out['window']}, got {out['chunk']}")
+    return out
+
+
+def save_export(path: str | Path, arrays: dict[str, NDArray], config: dict[str, Any]) -> Path:
+    """Write a torch-free export (``.npz``): weights, normalisation and config."""
+    cfg = check_config(config)
+    shapes = _expected_shapes(cfg)
+    for key, shape in shapes.items():
+        if key not in arrays or tuple(np.shape(arrays[key])) != shape:
+            got = None if key not in arrays else np.shape(arrays[key])
+            raise ValueError(f"arrays.{key}: expected shape {shape}, got {got}")
+    meta = {"kind": _KIND, "format_version": EXPORT_FORMAT_VERSION, "config": cfg}
+    p = Path(path)
+    p.parent.mkdir(parents=True, exist_ok=True)
+    payload: dict[str, Any] = {k: np.asarray(arrays[k], dtype=np.float32) for k in shapes}
+    with open(p, "wb") as fh:
+        np.savez_compressed(fh, meta_json=np.array(json.dumps(meta)), **payload)
+    return p
+
+
+def load_export(path: str | Path) -> tuple[dict[str, NDArray[np.float64]], dict[str, Any]]:
+    """Read and validate an export; ``ValueError`` on a corrupt, truncated or mismatched file."""
+    p = Path(path)
+    if not p.is_file():
+        raise FileNotFoundError(f"path: no LSTM export at {p}")
+    try:
+        with np.load(p, allow_pickle=False) as data:
+            files = {k: data[k] for k in data.files}
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile, KeyError) as exc:
+        raise ValueError(
+            f"path: {p} is not a readable LSTM export (corrupt or truncated): {exc}"
+        ) from exc
+    if "meta_json" not in files:
+        raise ValueError(f"path: {p} has no meta_json entry; not an LSTM export")
+    try:
+        meta = json.loads(str(files.pop("meta_json")))
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"path: {p} has unreadable metadata: {exc}") from exc
+    if meta.get("kind") != _KIND:
+        raise ValueError(f"path: {p} holds kind {meta.get('kind')!r}, expected {_KIND!r}")
+    if meta.get("format_version") != EXPORT_FORMAT_VERSION:
+        raise ValueError(
+            f"path: {p} has format_version {meta.get('format_version')!r}; this code reads "
+            f"{EXPORT_FORMAT_VERSION}"
+        )
+    cfg = check_config(meta.get("config", {}))
+    for key, shape in _expected_shapes(cfg).items():
+        if key not in files or files[key].shape != shape:
+            got = None if key not in files else files[key].shape
+            raise ValueError(f"path: {p} entry {key!r} has shape {got}, config expects {shape}")
+    arrays = {k: v.astype(np.float64) for k, v in files.items()}
+    if not all(np.all(np.isfinite(v)) for v in arrays.values()) or np.any(arrays["std"] <= 0):
+        raise ValueError(f"path: {p} holds non-finite weights or a non-positive std")
+    return arrays, cfg
+
+
+def _fuse_gates(w: NDArray[np.float64], hidden: int) -> NDArray[np.float64]:
+    """torch gate order [i, f, g, o] → [i, f, o, g], sigmoid rows scaled by ½."""
+    i, f, g, o = (w[k * hidden : (k + 1) * hidden] for k in range(4))
+    return np.concatenate([0.5 * i, 0.5 * f, 0.5 * o, g], axis=0)
+
+
+class LSTMForecaster:
+    """The composite LSTM forecaster, run in numpy (imports no torch).
+
+    ``predict`` returns the direct multi-horizon head (all ``horizon`` rows in
+    one pass); :meth:`predict_one_step` returns the one-step head.
+    """
+
+    def __init__(
+        self, arrays: dict[str, NDArray], config: dict[str, Any], dtype: Any = np.float32
+    ) -> None:
+        cfg = check_config(config)
+        self.dtype = np.dtype(dtype)
+        self.config = cfg
+        self.dt, self.window, self.horizon = cfg["dt"], cfg["window"], cfg["horizon"]
+        self.hidden, self.layers, self.chunk = cfg["hidden"], cfg["layers"], cfg["chunk"]
+        self.steps = self.window // self.chunk
+        a = {k: np.asarray(v, dtype=np.float64) for k, v in arrays.items()}
+        mean, std = a["mean"], a["std"]
+        h = self.hidden
+        self._w_in: list[NDArray[np.float64]] = []
+        self._b: list[NDArray[np.float64]] = []
+        self._w_rec: list[NDArray[np.float64]] = []
+        for layer in range(self.layers):
+            w_ih = a[f"w_ih_l{layer}"]
+            b = a[f"b_ih_l{layer}"] + a[f"b_hh_l{layer}"]
+            if layer == 0:  # fold x_n = (x − m) / s into the projection
+                m_rep, s_rep = np.tile(mean, self.chunk), np.tile(std, self.chunk)
+                b = b - w_ih @ (m_rep / s_rep)
+                w_ih = w_ih / s_rep[None, :]
+            self._w_in.append(np.ascontiguousarray(_fuse_gates(w_ih, h).T))
+            self._b.append(_fuse_gates(b[:, None], h)[:, 0])
+            self._w_rec.append(np.ascontiguousarray(_fuse_gates(a[f"w_hh_l{layer}"], h).T))
+        s_out, m_out = np.tile(std, self.horizon), np.tile(mean, self.horizon)
+        self._head_w = np.ascontiguousarray((a["head_multi_w"] * s_out[:, None]).T)
+        self._head_b = a["head_multi_b"] * s_out + m_out
+        self._one_w = np.ascontiguousarray((a["head_one_w"] * std[:, None]).T)
+        self._one_b = a["head_one_b"] * std + mean
+        for name in ("_w_in", "_b", "_w_rec"):
+            setattr(self, name, [v.astype(self.dtype) for v in getattr(self, name)])
+        for name in ("_head_w", "_head_b", "_one_w", "_one_b"):
+            setattr(self, name, getattr(self, name).astype(self.dtype))
+
+    @classmethod
+    def from_file(cls, path: str | Path) -> LSTMForecaster:
+        arrays, cfg = load_export(path)
+        return cls(arrays, cfg)
+
+    def _last_hidden(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Run the stack over ``(B, window, 3)`` raw samples; return the last ``(B, H)``."""
+        b, hd = x.shape[0], self.hidden
+        seq = x.reshape(b, self.steps, 3 * self.chunk).astype(self.dtype)
+        hid = np.zeros((b, hd), dtype=self.dtype)
+        for layer in range(self.layers):
+            proj = seq @ self._w_in[layer]
+            proj += self._b[layer]
+            w_rec = self._w_rec[layer]
+            c = np.zeros((b, hd), dtype=self.dtype)
+            z = np.empty((b, 4 * hd), dtype=self.dtype)
+            tc = np.empty((b, hd), dtype=self.dtype)
+            outs = (
+                np.empty((b, self.steps, hd), dtype=self.dtype) if layer + 1 < self.layers else None
+            )
+            for t in range(self.steps):
+                if t == 0:
+                    z[:] = proj[:, 0]
+                else:
+                    np.matmul(hid, w_rec, out=z)
+                    z += proj[:, t]
+                np.tanh(z, out=z)
+                sig = z[:, : 3 * hd]
+                sig *= 0.5
+                sig += 0.5
+                c *= sig[:, hd : 2 * hd]
+                c += sig[:, :hd] * z[:, 3 * hd :]
+                np.tanh(c, out=tc)
+                hid = sig[:, 2 * hd : 3 * hd] * tc
+                if outs is not None:
+                    outs[:, t] = hid
+            if outs is not None:
+                seq = outs
+        return hid
+
+    def predict(self, history: ArrayLike) -> NDArray[np.float64]:
+        """``(window, 3)`` → ``(horizon, 3)``; ``(B, window, 3)`` → ``(B, horizon, 3)``."""
+        x, batched = check_history(history, self.window)
+        out = self._last_hidden(x) @ self._head_w + self._head_b
+        out = out.astype(np.float64).reshape(x.shape[0], self.horizon, 3)
+        return out if batched else out[0]
+
+    def predict_one_step(self, history: ArrayLike) -> NDArray[np.float64]:
+        """One-step head: the sample ``dt`` after the last row; ``(3,)`` or ``(B, 3)``."""
+        x, batched = check_history(history, self.window)
+        out = (self._last_hidden(x) @ self._one_w + self._one_b).astype(np.float64)
+        return out if batched else out[0]
+
+
+def load_lstm(path: str | Path | None = None) -> LSTMForecaster:
+    """Load an export (default: the shipped landing forecaster) into the numpy runtime."""
+    return LSTMForecaster.from_file(default_lstm_path() if path is None else path)

@@ -1,0 +1,313 @@
+"""Training the composite LSTM (torch). Import this module only to train:
+``predictors`` and the numpy runtime (:mod:`predictors.lstm`) import no torch.
+
+One network predicts all three channels [heave, pitch, roll] (the paper's
+composite LSTM). It has two heads on the last hidden state: a one-step head
+(the paper's protocol) and a direct multi-horizon head that emits all
+``horizon`` rows in one pass (no feeding back of its own outputs).
+
+Data are whole series ``(S, T, 3)``, one per sea realisation: ``inputs`` are
+what the sensor saw, ``targets`` the motion to learn (for example the
+noise-free truth). Training windows are drawn at random offsets inside the
+training series; validation uses other series (split by realisation), so no
+window straddles the split. Optionally fresh sensor noise is added to the
+inputs of every batch (``input_noise_std``).
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+from numpy.typing import NDArray
+from torch import nn
+from tqdm.auto import tqdm
+
+from predictors.lstm import LSTMForecaster, check_config, save_export
+
+__all__ = [
+    "CHECKPOINT_FORMAT_VERSION",
+    "LSTMNet",
+    "TrainConfig",
+    "export_numpy",
+    "fit_normalisation",
+    "load_checkpoint",
+    "save_checkpoint",
+    "train_lstm",
+]
+
+CHECKPOINT_FORMAT_VERSION = 1
+_KIND = "ship_landing_env.lstm_checkpoint"
+
+
+@dataclass
+class TrainConfig:
+    """Model and optimisation settings (model keys match :data:`predictors.lstm.CONFIG_KEYS`)."""
+
+    dt: float = 0.5
+    window: int = 40
+    horizon: int = 20
+    hidden: int = 64
+    layers: int = 1
+    chunk: int = 4
+    lr: float = 3e-3
+    batch_size: int = 256
+    steps_per_epoch: int = 200
+    max_epochs: int = 100
+    patience: int = 10
+    one_step_weight: float = 0.1
+    input_noise_std: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    max_minutes: float = 14.0
+    seed: int = 0
+    threads: int = 2
+    progress: bool = True
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    def model_config(self) -> dict[str, Any]:
+        keys = ("dt", "window", "horizon", "hidden", "layers", "chunk")
+        return check_config({k: getattr(self, k) for k in keys})
+
+
+class LSTMNet(nn.Module):
+    """Composite LSTM on normalised inputs ``(B, window, 3)`` → heads in normalised units."""
+
+    def __init__(self, window: int, horizon: int, hidden: int, layers: int, chunk: int) -> None:
+        super().__init__()
+        if window % chunk:
+            raise ValueError(f"chunk: must divide window={window}, got {chunk}")
+        self.window, self.horizon, self.chunk = window, horizon, chunk
+        self.lstm = nn.LSTM(3 * chunk, hidden, num_layers=layers, batch_first=True)
+        self.head_multi = nn.Linear(hidden, 3 * horizon)
+        self.head_one = nn.Linear(hidden, 3)
+
+    def forward(self, x: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """Return ``(multi (B, horizon, 3), one_step (B, 3))``."""
+        b = x.shape[0]
+        seq = x.reshape(b, self.window // self.chunk, 3 * self.chunk)
+        out, _ = self.lstm(seq)
+        last = out[:, -1]
+        return self.head_multi(last).reshape(b, self.horizon, 3), self.head_one(last)
+
+
+def fit_normalisation(inputs: NDArray) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Per-channel mean and std over training inputs ``(..., 3)``."""
+    x = np.asarray(inputs, dtype=np.float64).reshape(-1, 3)
+    mean, std = x.mean(axis=0), x.std(axis=0)
+    if not np.all(np.isfinite(std)) or np.any(std <= 0):
+        raise ValueError(f"inputs: every channel needs a positive finite std, got {std}")
+    return mean, std
+
+
+def _check_series(name: str, x: NDArray, need: int) -> NDArray[np.float32]:
+    a = np.asarray(x, dtype=np.float32)
+    if a.ndim != 3 or a.shape[-1] != 3 or a.shape[1] < need:
+        raise ValueError(f"{name}: expected (series, T >= {need}, 3), got {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name}: values must be finite")
+    return a
+
+
+def _windows(
+    inputs: NDArray, targets: NDArray, window: int, horizon: int, stride: int
+) -> tuple[NDArray, NDArray]:
+    """All windows (every ``stride`` samples) of a set of series."""
+    starts = np.arange(0, inputs.shape[1] - window - horizon + 1, stride)
+    xi = starts[:, None] + np.arange(window)
+    yi = starts[:, None] + window + np.arange(horizon)
+    x = inputs[:, xi].reshape(-1, window, 3)
+    y = targets[:, yi].reshape(-1, horizon, 3)
+    return x, y
+
+
+def _loss(
+    net: LSTMNet, x: torch.Tensor, y: torch.Tensor, w1: float
+) -> tuple[torch.Tensor, torch.Tensor]:
+    multi, one = net(x)
+    mse_multi = torch.mean((multi - y) ** 2)
+    mse_one = torch.mean((one - y[:, 0]) ** 2)
+    return mse_multi + w1 * mse_one, mse_multi
+
+
+def train_lstm(
+    train_inputs: NDArray,
+    train_targets: NDArray,
+    val_inputs: NDArray,
+    val_targets: NDArray,
+    cfg: TrainConfig,
+) -> tuple[LSTMNet, dict[str, Any]]:
+    """Train with Adam (learning rate halved on plateaus) and early stopping on validation MSE.
+
+    Returns the best network (by validation) and a record with the
+    normalisation, per-epoch losses, epochs run and wall time.
+    """
+    model_cfg = cfg.model_config()
+    need = cfg.window + cfg.horizon
+    xtr, ytr = (
+        _check_series("train_inputs", train_inputs, need),
+        _check_series("train_targets", train_targets, need),
+    )
+    xva, yva = (
+        _check_series("val_inputs", val_inputs, need),
+        _check_series("val_targets", val_targets, need),
+    )
+    if xtr.shape != ytr.shape or xva.shape != yva.shape:
+        raise ValueError("inputs/targets: must have the same shapes")
+    torch.manual_seed(cfg.seed)
+    torch.set_num_threads(cfg.threads)
+    rng = np.random.default_rng(cfg.seed)
+    mean, std = fit_normalisation(xtr)
+    noise = np.asarray(cfg.input_noise_std, dtype=np.float32)
+    norm = lambda a: ((a - mean) / std).astype(np.float32)  # noqa: E731
+    vx, vy = _windows(xva, yva, cfg.window, cfg.horizon, stride=max(1, cfg.chunk))
+    vx_t, vy_t = torch.from_numpy(norm(vx)), torch.from_numpy(norm(vy))
+    net = LSTMNet(cfg.window, cfg.horizon, cfg.hidden, cfg.layers, cfg.chunk)
+    opt = torch.optim.Adam(net.parameters(), lr=cfg.lr)
+    sched = torch.optim.lr_scheduler.ReduceLROnPlateau(opt, factor=0.5, patience=3)
+    best, best_state, bad, record = math.inf, copy.deepcopy(net.state_dict()), 0, []
+    t0 = time.monotonic()
+    n_series, n_start = xtr.shape[0], xtr.shape[1] - need + 1
+    bar = tqdm(range(cfg.max_epochs), desc="train lstm", disable=not cfg.progress)
+    for epoch in bar:
+        net.train()
+        tr_loss = 0.0
+        for _ in range(cfg.steps_per_epoch):
+            si = rng.integers(0, n_series, cfg.batch_size)
+            st = rng.integers(0, n_start, cfg.batch_size)[:, None]
+            xb = xtr[si[:, None], st + np.arange(cfg.window)]
+            yb = ytr[si[:, None], st + cfg.window + np.arange(cfg.horizon)]
+            if np.any(noise):
+                xb = xb + rng.normal(size=xb.shape).astype(np.float32) * noise
+            loss, _ = _loss(
+                net, torch.from_numpy(norm(xb)), torch.from_numpy(norm(yb)), cfg.one_step_weight
+            )
+            opt.zero_grad()
+            loss.backward()
+            nn.utils.clip_grad_norm_(net.parameters(), 1.0)
+            opt.step()
+            tr_loss += float(loss.detach()) / cfg.steps_per_epoch
+        val = _evaluate(net, vx_t, vy_t)
+        sched.step(val)
+        record.append({"epoch": epoch, "train_loss": tr_loss, "val_mse": val})
+        bar.set_postfix(train=f"{tr_loss:.4f}", val=f"{val:.4f}")
+        if val < best - 1e-6:
+            best, best_state, bad = val, copy.deepcopy(net.state_dict()), 0
+        else:
+            bad += 1
+        minutes = (time.monotonic() - t0) / 60.0
+        if bad >= cfg.patience or minutes >= cfg.max_minutes:
+            break
+    net.load_state_dict(best_state)
+    net.eval()
+    info = {
+        "mean": mean,
+        "std": std,
+        "best_val_mse": best,
+        "epochs": len(record),
+        "history": record,
+        "train_seconds": time.monotonic() - t0,
+        "config": model_cfg,
+        "train_config": {k: v for k, v in asdict(cfg).items() if k != "extra"},
+    }
+    return net, info
+
+
+@torch.no_grad()
+def _evaluate(net: LSTMNet, x: torch.Tensor, y: torch.Tensor, batch: int = 4096) -> float:
+    net.eval()
+    total = 0.0
+    for i in range(0, x.shape[0], batch):
+        multi, _ = net(x[i : i + batch])
+        total += float(torch.sum((multi - y[i : i + batch]) ** 2))
+    return total / float(y.numel())
+
+
+def _arrays(net: LSTMNet, mean: NDArray, std: NDArray) -> dict[str, NDArray]:
+    sd = {k: v.detach().cpu().numpy() for k, v in net.state_dict().items()}
+    out: dict[str, NDArray] = {"mean": np.asarray(mean), "std": np.asarray(std)}
+    names = {"w_ih": "weight_ih", "w_hh": "weight_hh", "b_ih": "bias_ih", "b_hh": "bias_hh"}
+    for layer in range(net.lstm.num_layers):
+        for ours, theirs in names.items():
+            out[f"{ours}_l{layer}"] = sd[f"lstm.{theirs}_l{layer}"]
+    out["head_multi_w"], out["head_multi_b"] = sd["head_multi.weight"], sd["head_multi.bias"]
+    out["head_one_w"], out["head_one_b"] = sd["head_one.weight"], sd["head_one.bias"]
+    return out
+
+
+def export_numpy(
+    net: LSTMNet, mean: NDArray, std: NDArray, config: dict[str, Any], path: str | Path
+) -> Path:
+    """Write the torch-free export read by :class:`predictors.lstm.LSTMForecaster`."""
+    return save_export(path, _arrays(net, mean, std), config)
+
+
+def to_numpy_forecaster(
+    net: LSTMNet, mean: NDArray, std: NDArray, config: dict[str, Any], dtype: Any = np.float32
+) -> LSTMForecaster:
+    """The numpy runtime of a trained net, without a file round trip."""
+    return LSTMForecaster(_arrays(net, mean, std), config, dtype=dtype)
+
+
+def save_checkpoint(
+    path: str | Path,
+    net: LSTMNet,
+    mean: NDArray,
+    std: NDArray,
+    config: dict[str, Any],
+    metrics: dict[str, float] | None = None,
+) -> Path:
+    """One file: weights, normalisation, model config and format version."""
+    p = Path(path)
+    p.parent.mkdir(parents=True, exist_ok=True)
+    torch.save(
+        {
+            "kind": _KIND,
+            "format_version": CHECKPOINT_FORMAT_VERSION,
+            "config": check_config(config),
+            "state_dict": net.state_dict(),
+            "mean": torch.as_tensor(np.asarray(mean, dtype=np.float64)),
+            "std": torch.as_tensor(np.asarray(std, dtype=np.float64)),
+            "metrics": dict(metrics or {}),
+        },
+        p,
+    )
+    return p
+
+
+def load_checkpoint(path: str | Path) -> tuple[LSTMNet, NDArray, NDArray, dict[str, Any]]:
+    """Load with ``weights_only=True``; ``ValueError`` on corrupt, truncated or mismatched files.
+
+    Returns ``(net, mean, std, config)``.
+    """
+    p = Path(path)
+    if not p.is_file():
+        raise FileNotFoundError(f"path: no checkpoint at {p}")
+    try:
+        ck = torch.load(p, map_location="cpu", weights_only=True)
+    except Exception as exc:  # torch raises several types for damaged files
+        raise ValueError(
+            f"path: {p} is not a readable checkpoint (corrupt or truncated): {exc}"
+        ) from exc
+    if not isinstance(ck, dict) or ck.get("kind") != _KIND:
+        raise ValueError(f"path: {p} is not an LSTM forecaster checkpoint")
+    if ck.get("format_version") != CHECKPOINT_FORMAT_VERSION:
+        raise ValueError(
+            f"path: {p} has format_version {ck.get('format_version')!r}; this code reads "
+            f"{CHECKPOINT_FORMAT_VERSION}"
+        )
+    try:
+        cfg = check_config(ck["config"])
+        net = LSTMNet(cfg["window"], cfg["horizon"], cfg["hidden"], cfg["layers"], cfg["chunk"])
+        net.load_state_dict(ck["state_dict"], strict=True)
+        mean, std = ck["mean"].numpy(), ck["std"].numpy()
+    except (KeyError, RuntimeError, AttributeError, TypeError) as exc:
+        raise ValueError(f"path: {p} does not match its config: {exc}") from exc
+    if mean.shape != (3,) or std.shape != (3,):
+        raise ValueError(f"path: {p} normalisation must be 3 means and 3 stds")
+    net.eval()
+    return net, mean, std, cfg

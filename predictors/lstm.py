@@ -4,8 +4,11 @@ The export is one ``.npz`` holding the torch-layout weights, the per-channel
 normalisation fitted on training data, and the model config as JSON. At load
 time the weights are *fused* for a fast forward:
 
-* input normalisation is folded into the input projection, output
-  de-normalisation into the heads;
+* inputs are normalised per channel with the training statistics (and, when
+  ``scale_window`` is set, divided by each window's own RMS per channel, the
+  output multiplied back, which makes the network amplitude-invariant);
+* with ``skip`` a linear map from the whole window to the forecast is added to
+  the LSTM head (an "autoregressive highway" as in LSTNet);
 * gates are reordered to ``[i, f, o, g]`` and the sigmoid rows pre-scaled by
   ½, so one ``tanh`` over all ``4H`` gate pre-activations gives every gate
   (``σ(z) = ½ tanh(z/2) + ½``);
@@ -42,6 +45,8 @@ __all__ = [
 EXPORT_FORMAT_VERSION = 1
 _KIND = "ship_landing_env.lstm_forecaster"
 CONFIG_KEYS = ("dt", "window", "horizon", "hidden", "layers", "chunk")
+OPTIONAL_KEYS = {"scale_window": False, "skip": False}
+_SCALE_EPS = 1e-4  # added to the per-window mean square (normalised units)
 
 
 def default_lstm_path() -> Path:
@@ -65,6 +70,8 @@ def _expected_shapes(cfg: dict[str, Any]) -> dict[str, tuple[int, ...]]:
     shapes["head_multi_b"] = (3 * cfg["horizon"],)
     shapes["head_one_w"] = (3, h)
     shapes["head_one_b"] = (3,)
+    if cfg.get("skip"):
+        shapes["head_skip_w"] = (3 * cfg["horizon"], 3 * cfg["window"])
     return shapes
 
 
@@ -73,7 +80,11 @@ def check_config(cfg: dict[str, Any]) -> dict[str, Any]:
     for key in CONFIG_KEYS:
         if key not in cfg:
             raise ValueError(f"config: missing key {key!r} (need {', '.join(CONFIG_KEYS)})")
-    out = dict(cfg)
+    out = {**OPTIONAL_KEYS, **cfg}
+    for key in OPTIONAL_KEYS:
+        if not isinstance(out[key], (bool, np.bool_)):
+            raise ValueError(f"config.{key}: must be true or false, got {out[key]!r}")
+        out[key] = bool(out[key])
     if not (isinstance(cfg["dt"], (int, float)) and np.isfinite(cfg["dt"]) and cfg["dt"] > 0):
         raise ValueError(f"config.dt: must be a finite number > 0 s, got {cfg['dt']!r}")
     out["dt"] = float(cfg["dt"])
@@ -161,42 +172,50 @@ class LSTMForecaster:
         self.config = cfg
         self.dt, self.window, self.horizon = cfg["dt"], cfg["window"], cfg["horizon"]
         self.hidden, self.layers, self.chunk = cfg["hidden"], cfg["layers"], cfg["chunk"]
+        self.scale_window, self.skip = cfg["scale_window"], cfg["skip"]
         self.steps = self.window // self.chunk
         a = {k: np.asarray(v, dtype=np.float64) for k, v in arrays.items()}
-        mean, std = a["mean"], a["std"]
+        dt_ = self.dtype
+        self._mean, self._inv_std = a["mean"].astype(dt_), (1.0 / a["std"]).astype(dt_)
+        self._std_h = np.tile(a["std"], self.horizon).astype(dt_)
+        self._mean_h = np.tile(a["mean"], self.horizon).astype(dt_)
         h = self.hidden
-        self._w_in: list[NDArray[np.float64]] = []
-        self._b: list[NDArray[np.float64]] = []
-        self._w_rec: list[NDArray[np.float64]] = []
-        for layer in range(self.layers):
-            w_ih = a[f"w_ih_l{layer}"]
-            b = a[f"b_ih_l{layer}"] + a[f"b_hh_l{layer}"]
-            if layer == 0:  # fold x_n = (x − m) / s into the projection
-                m_rep, s_rep = np.tile(mean, self.chunk), np.tile(std, self.chunk)
-                b = b - w_ih @ (m_rep / s_rep)
-                w_ih = w_ih / s_rep[None, :]
-            self._w_in.append(np.ascontiguousarray(_fuse_gates(w_ih, h).T))
-            self._b.append(_fuse_gates(b[:, None], h)[:, 0])
-            self._w_rec.append(np.ascontiguousarray(_fuse_gates(a[f"w_hh_l{layer}"], h).T))
-        s_out, m_out = np.tile(std, self.horizon), np.tile(mean, self.horizon)
-        self._head_w = np.ascontiguousarray((a["head_multi_w"] * s_out[:, None]).T)
-        self._head_b = a["head_multi_b"] * s_out + m_out
-        self._one_w = np.ascontiguousarray((a["head_one_w"] * std[:, None]).T)
-        self._one_b = a["head_one_b"] * std + mean
-        for name in ("_w_in", "_b", "_w_rec"):
-            setattr(self, name, [v.astype(self.dtype) for v in getattr(self, name)])
-        for name in ("_head_w", "_head_b", "_one_w", "_one_b"):
-            setattr(self, name, getattr(self, name).astype(self.dtype))
+        self._w_in = [
+            np.ascontiguousarray(_fuse_gates(a[f"w_ih_l{k}"], h).T).astype(dt_)
+            for k in range(self.layers)
+        ]
+        self._b = [
+            _fuse_gates((a[f"b_ih_l{k}"] + a[f"b_hh_l{k}"])[:, None], h)[:, 0].astype(dt_)
+            for k in range(self.layers)
+        ]
+        self._w_rec = [
+            np.ascontiguousarray(_fuse_gates(a[f"w_hh_l{k}"], h).T).astype(dt_)
+            for k in range(self.layers)
+        ]
+        self._head_w = np.ascontiguousarray(a["head_multi_w"].T).astype(dt_)
+        self._head_b = a["head_multi_b"].astype(dt_)
+        self._skip_w = np.ascontiguousarray(a["head_skip_w"].T).astype(dt_) if self.skip else None
+        self._one_w = np.ascontiguousarray(a["head_one_w"].T).astype(dt_)
+        self._one_b = a["head_one_b"].astype(dt_)
 
     @classmethod
-    def from_file(cls, path: str | Path) -> LSTMForecaster:
+    def from_file(cls, path: str | Path, dtype: Any = np.float32) -> LSTMForecaster:
         arrays, cfg = load_export(path)
-        return cls(arrays, cfg)
+        return cls(arrays, cfg, dtype=dtype)
 
-    def _last_hidden(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Run the stack over ``(B, window, 3)`` raw samples; return the last ``(B, H)``."""
-        b, hd = x.shape[0], self.hidden
-        seq = x.reshape(b, self.steps, 3 * self.chunk).astype(self.dtype)
+    def _normalise(self, x: NDArray[np.float64]) -> tuple[NDArray, NDArray | None]:
+        """Normalised (and, with ``scale_window``, per-window rescaled) inputs and the scales."""
+        xn = (x.astype(self.dtype) - self._mean) * self._inv_std
+        if not self.scale_window:
+            return xn, None
+        r = np.sqrt(np.mean(xn * xn, axis=1, keepdims=True) + _SCALE_EPS)
+        xn /= r
+        return xn, r
+
+    def _last_hidden(self, xn: NDArray) -> NDArray:
+        """Run the stack over normalised ``(B, window, 3)``; return the last ``(B, H)``."""
+        b, hd = xn.shape[0], self.hidden
+        seq = xn.reshape(b, self.steps, 3 * self.chunk)
         hid = np.zeros((b, hd), dtype=self.dtype)
         for layer in range(self.layers):
             proj = seq @ self._w_in[layer]
@@ -205,9 +224,8 @@ class LSTMForecaster:
             c = np.zeros((b, hd), dtype=self.dtype)
             z = np.empty((b, 4 * hd), dtype=self.dtype)
             tc = np.empty((b, hd), dtype=self.dtype)
-            outs = (
-                np.empty((b, self.steps, hd), dtype=self.dtype) if layer + 1 < self.layers else None
-            )
+            last = layer + 1 == self.layers
+            outs = None if last else np.empty((b, self.steps, hd), dtype=self.dtype)
             for t in range(self.steps):
                 if t == 0:
                     z[:] = proj[:, 0]
@@ -231,15 +249,28 @@ class LSTMForecaster:
     def predict(self, history: ArrayLike) -> NDArray[np.float64]:
         """``(window, 3)`` → ``(horizon, 3)``; ``(B, window, 3)`` → ``(B, horizon, 3)``."""
         x, batched = check_history(history, self.window)
-        out = self._last_hidden(x) @ self._head_w + self._head_b
-        out = out.astype(np.float64).reshape(x.shape[0], self.horizon, 3)
-        return out if batched else out[0]
+        b = x.shape[0]
+        xn, r = self._normalise(x)
+        out = self._last_hidden(xn) @ self._head_w
+        out += self._head_b
+        if self._skip_w is not None:
+            out += xn.reshape(b, -1) @ self._skip_w
+        out = out.reshape(b, self.horizon, 3)
+        if r is not None:
+            out *= r
+        out = out.reshape(b, -1) * self._std_h + self._mean_h
+        res = out.astype(np.float64).reshape(b, self.horizon, 3)
+        return res if batched else res[0]
 
     def predict_one_step(self, history: ArrayLike) -> NDArray[np.float64]:
         """One-step head: the sample ``dt`` after the last row; ``(3,)`` or ``(B, 3)``."""
         x, batched = check_history(history, self.window)
-        out = (self._last_hidden(x) @ self._one_w + self._one_b).astype(np.float64)
-        return out if batched else out[0]
+        xn, r = self._normalise(x)
+        out = self._last_hidden(xn) @ self._one_w + self._one_b
+        if r is not None:
+            out *= r[:, 0]
+        res = (out / self._inv_std + self._mean).astype(np.float64)
+        return res if batched else res[0]
 
 
 def load_lstm(path: str | Path | None = None) -> LSTMForecaster:

@@ -29,7 +29,7 @@ from numpy.typing import NDArray
 from torch import nn
 from tqdm.auto import tqdm
 
-from predictors.lstm import LSTMForecaster, check_config, save_export
+from predictors.lstm import _SCALE_EPS, LSTMForecaster, check_config, save_export
 
 __all__ = [
     "CHECKPOINT_FORMAT_VERSION",
@@ -56,6 +56,8 @@ class TrainConfig:
     hidden: int = 64
     layers: int = 1
     chunk: int = 4
+    scale_window: bool = False
+    skip: bool = False
     lr: float = 3e-3
     batch_size: int = 256
     steps_per_epoch: int = 200
@@ -70,29 +72,58 @@ class TrainConfig:
     extra: dict[str, Any] = field(default_factory=dict)
 
     def model_config(self) -> dict[str, Any]:
-        keys = ("dt", "window", "horizon", "hidden", "layers", "chunk")
+        keys = ("dt", "window", "horizon", "hidden", "layers", "chunk", "scale_window", "skip")
         return check_config({k: getattr(self, k) for k in keys})
 
 
 class LSTMNet(nn.Module):
     """Composite LSTM on normalised inputs ``(B, window, 3)`` → heads in normalised units."""
 
-    def __init__(self, window: int, horizon: int, hidden: int, layers: int, chunk: int) -> None:
+    def __init__(
+        self,
+        window: int,
+        horizon: int,
+        hidden: int,
+        layers: int,
+        chunk: int,
+        scale_window: bool = False,
+        skip: bool = False,
+    ) -> None:
         super().__init__()
         if window % chunk:
             raise ValueError(f"chunk: must divide window={window}, got {chunk}")
         self.window, self.horizon, self.chunk = window, horizon, chunk
+        self.scale_window = scale_window
         self.lstm = nn.LSTM(3 * chunk, hidden, num_layers=layers, batch_first=True)
         self.head_multi = nn.Linear(hidden, 3 * horizon)
         self.head_one = nn.Linear(hidden, 3)
+        self.head_skip = nn.Linear(3 * window, 3 * horizon, bias=False) if skip else None
+        if self.head_skip is not None:
+            nn.init.zeros_(self.head_skip.weight)
+
+    @classmethod
+    def from_config(cls, cfg: dict[str, Any]) -> LSTMNet:
+        c = check_config(cfg)
+        keys = ("window", "horizon", "hidden", "layers", "chunk", "scale_window", "skip")
+        return cls(*(c[k] for k in keys))
 
     def forward(self, x: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """Return ``(multi (B, horizon, 3), one_step (B, 3))``."""
         b = x.shape[0]
+        r = None
+        if self.scale_window:
+            r = torch.sqrt(torch.mean(x * x, dim=1, keepdim=True) + _SCALE_EPS)
+            x = x / r
         seq = x.reshape(b, self.window // self.chunk, 3 * self.chunk)
         out, _ = self.lstm(seq)
         last = out[:, -1]
-        return self.head_multi(last).reshape(b, self.horizon, 3), self.head_one(last)
+        multi = self.head_multi(last)
+        if self.head_skip is not None:
+            multi = multi + self.head_skip(x.reshape(b, -1))
+        multi, one = multi.reshape(b, self.horizon, 3), self.head_one(last)
+        if r is not None:
+            multi, one = multi * r, one * r[:, 0]
+        return multi, one
 
 
 def fit_normalisation(inputs: NDArray) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -166,7 +197,7 @@ def train_lstm(
     norm = lambda a: ((a - mean) / std).astype(np.float32)  # noqa: E731
     vx, vy = _windows(xva, yva, cfg.window, cfg.horizon, stride=max(1, cfg.chunk))
     vx_t, vy_t = torch.from_numpy(norm(vx)), torch.from_numpy(norm(vy))
-    net = LSTMNet(cfg.window, cfg.horizon, cfg.hidden, cfg.layers, cfg.chunk)
+    net = LSTMNet.from_config(model_cfg)
     opt = torch.optim.Adam(net.parameters(), lr=cfg.lr)
     sched = torch.optim.lr_scheduler.ReduceLROnPlateau(opt, factor=0.5, patience=3)
     best, best_state, bad, record = math.inf, copy.deepcopy(net.state_dict()), 0, []
@@ -236,6 +267,8 @@ def _arrays(net: LSTMNet, mean: NDArray, std: NDArray) -> dict[str, NDArray]:
             out[f"{ours}_l{layer}"] = sd[f"lstm.{theirs}_l{layer}"]
     out["head_multi_w"], out["head_multi_b"] = sd["head_multi.weight"], sd["head_multi.bias"]
     out["head_one_w"], out["head_one_b"] = sd["head_one.weight"], sd["head_one.bias"]
+    if net.head_skip is not None:
+        out["head_skip_w"] = sd["head_skip.weight"]
     return out
 
 
@@ -302,7 +335,7 @@ def load_checkpoint(path: str | Path) -> tuple[LSTMNet, NDArray, NDArray, dict[s
         )
     try:
         cfg = check_config(ck["config"])
-        net = LSTMNet(cfg["window"], cfg["horizon"], cfg["hidden"], cfg["layers"], cfg["chunk"])
+        net = LSTMNet.from_config(cfg)
         net.load_state_dict(ck["state_dict"], strict=True)
         mean, std = ck["mean"].numpy(), ck["std"].numpy()
     except (KeyError, RuntimeError, AttributeError, TypeError) as exc:

@@ -63,6 +63,10 @@ class Args:
     """stacked LSTM layers"""
     chunk: int = 4
     """samples per LSTM input step (40 / 4 = 10 recurrent steps)"""
+    scale_window: bool = True
+    """divide each window by its own RMS per channel (amplitude-invariant network)"""
+    skip: bool = True
+    """add a linear window-to-forecast map beside the LSTM head"""
     noise: bool = True
     """MRU-class sensor noise on the inputs"""
     lr: float = 3e-3
@@ -115,6 +119,8 @@ def main(args: Args) -> dict[str, Any]:
         hidden=args.hidden,
         layers=args.layers,
         chunk=args.chunk,
+        scale_window=args.scale_window,
+        skip=args.skip,
         lr=args.lr,
         batch_size=args.batch_size,
         steps_per_epoch=args.steps_per_epoch,

@@ -26,15 +26,22 @@ SCALE = np.array([1.0, 0.02, 0.08])
 
 
 def make_net(
-    window: int = 40, horizon: int = 20, hidden: int = 16, layers: int = 1, chunk: int = 4
-):
+    window: int = 40,
+    horizon: int = 20,
+    hidden: int = 16,
+    layers: int = 1,
+    chunk: int = 4,
+    scale_window: bool = False,
+    skip: bool = False,
+) -> tuple[LSTMNet, dict]:
     torch.manual_seed(1)
-    net = LSTMNet(window, horizon, hidden, layers, chunk)
+    net = LSTMNet(window, horizon, hidden, layers, chunk, scale_window, skip)
     with torch.no_grad():  # make the weights large enough that every gate matters
         for p in net.parameters():
             p.mul_(3.0)
     net.eval()
     cfg = dict(dt=0.5, window=window, horizon=horizon, hidden=hidden, layers=layers, chunk=chunk)
+    cfg |= {"scale_window": scale_window, "skip": skip}
     return net, cfg
 
 
@@ -50,10 +57,16 @@ def histories(b: int, window: int = 40) -> np.ndarray:
     return rng.normal(size=(b, window, 3)) * SCALE
 
 
-@pytest.mark.parametrize(("layers", "chunk"), [(1, 4), (2, 1), (1, 8)])
+@pytest.mark.parametrize(
+    ("layers", "chunk", "scale", "skip"),
+    [(1, 4, False, False), (2, 1, False, False), (1, 8, True, False), (1, 4, True, True)],
+)
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
-def test_numpy_matches_torch(layers: int, chunk: int, dtype: type) -> None:
-    net, cfg = make_net(layers=layers, chunk=chunk)
+def test_numpy_matches_torch(layers: int, chunk: int, scale: bool, skip: bool, dtype: type) -> None:
+    net, cfg = make_net(layers=layers, chunk=chunk, scale_window=scale, skip=skip)
+    if skip:
+        with torch.no_grad():
+            net.head_skip.weight.normal_(0.0, 0.1)
     x = histories(7)
     ref_multi, ref_one = torch_forward(net, x)
     f = to_numpy_forecaster(net, MEAN, STD, cfg, dtype=dtype)
@@ -115,7 +128,7 @@ def load_lstm_with_config(tmp_path: Path, arrays: dict, cfg: dict) -> None:
 
 
 def test_checkpoint_round_trip_and_errors(tmp_path: Path) -> None:
-    net, cfg = make_net(layers=2, chunk=2)
+    net, cfg = make_net(layers=2, chunk=2, scale_window=True, skip=True)
     path = save_checkpoint(tmp_path / "m.pt", net, MEAN, STD, cfg, {"val": 0.1})
     net2, mean, std, cfg2 = load_checkpoint(path)
     assert cfg2 == cfg

@@ -1,0 +1,1 @@
+"""Vehicle and ship descriptions: URDF geometry plus a YAML of physical parameters."""

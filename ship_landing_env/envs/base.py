@@ -1,0 +1,320 @@
+"""Shared machinery of the ShipLanding environments (world, deck, sensor, forecast,
+episode end, reward bookkeeping, rendering). The public classes and their
+documentation are in :mod:`ship_landing_env.envs.landing` and
+:mod:`ship_landing_env.envs.timing`."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from numpy.typing import NDArray
+
+from ship_landing_env.deck import CompositeSineDeck, DeckSensor, deck_model
+from ship_landing_env.envs import config as cfg
+from ship_landing_env.envs.judge import judge_touchdown, touchdown_record
+from ship_landing_env.obs import BASE_SIZE, FORECAST_SCALE, ObservationLayout
+from ship_landing_env.sim.controller import InnerController
+from ship_landing_env.sim.ship import DeckKinematics, deck_pose
+from ship_landing_env.sim.vehicle import body_drag, load_vehicle_params
+from ship_landing_env.sim.world import PHYSICS_HZ, ContactEvent, UavState, World, display_available
+
+__all__ = ["ShipLandingBase"]
+
+ARENA_HALF_WIDTH_M = 40.0
+ARENA_CEILING_M = 40.0
+ARENA_FLOOR_M = -3.0
+MAX_TILT_RAD = math.radians(60.0)
+_COS_MAX_TILT = math.cos(MAX_TILT_RAD)
+# ship obstacle boxes in the pad frame: (x_lo, x_hi, y_half, z_top) — hull and hangar
+_SHIP_BOXES = ((-10.0, 120.0, 7.0, 0.0), (12.0, 24.0, 6.0, 6.0))
+_ORACLE_SHAPE = (0.5, 40, 20)
+
+
+class ShipLandingBase(gym.Env[NDArray[np.float32], Any]):
+    """Base class; see ``Landing-v0`` / ``Timing-v0`` for the documentation."""
+
+    metadata: dict[str, Any] = {"render_modes": ["human", "rgb_array"], "render_fps": 30}
+    reward_terms: tuple[str, ...] = ("terminal",)
+    _timing = False
+
+    def __init__(
+        self,
+        *,
+        sea: str | CompositeSineDeck = "sea_state_5",
+        forecaster: Any = cfg.DEFAULT_FORECASTER,
+        sensor_noise: str | Sequence[float] | None = "mru",
+        rest_criteria: Any = None,
+        landing_criteria: cfg.LandingCriteria | None = None,
+        lever_arm: Sequence[float] = (0.0, 0.0),
+        control_hz: int = 30,
+        episode_seconds: float = 300.0,
+        success_bonus: float = 100.0,
+        failure_penalty: float = 50.0,
+        render_mode: str | None = None,
+    ) -> None:
+        self._kwargs = {k: v for k, v in locals().items() if k not in ("self", "__class__")}
+        self.sea = cfg.check_sea(sea)
+        self.noise_std = cfg.check_sensor_noise(sensor_noise)
+        self.rest = cfg.check_rest_criteria(rest_criteria)
+        self.limits = landing_criteria or cfg.LandingCriteria()
+        self.lever_arm = cfg.check_lever_arm(lever_arm)
+        self.control_hz = cfg.check_control_hz(control_hz)
+        self.episode_seconds = cfg.check_range("episode_seconds", episode_seconds, 0.0, 86_400.0)
+        self.success_bonus = cfg.check_range("success_bonus", success_bonus, 0.0, 1e6, False)
+        self.failure_penalty = cfg.check_range("failure_penalty", failure_penalty, 0.0, 1e6, False)
+        self.render_mode = cfg.check_choice(
+            "render_mode", render_mode, [None, "human", "rgb_array"]
+        )
+        self.metadata = {**self.metadata, "render_fps": self.control_hz}
+        self._setup_forecaster(forecaster)
+        self.layout = ObservationLayout(self.forecast_horizon, timing=self._timing)
+        self.observation_space = gym.spaces.Box(-np.inf, np.inf, (self.layout.size,), np.float32)
+        self.substeps = PHYSICS_HZ // self.control_hz
+        self.control_dt = 1.0 / self.control_hz
+        self.max_steps = int(round(self.episode_seconds * self.control_hz))
+        self.params = load_vehicle_params()
+        self.controller = InnerController(self.params)
+        self.world = World(self.params, gui=render_mode == "human" and display_available())
+        self._obs = np.zeros(self.layout.size, dtype=np.float32)
+        self._scale = np.asarray(FORECAST_SCALE, dtype=np.float64)
+        self._noise6 = np.tile(self.noise_std, 2)
+        self._ready = False
+
+    def _setup_forecaster(self, forecaster: Any) -> None:
+        self.forecaster = cfg.resolve_forecaster(forecaster)
+        if self.forecaster is None:
+            dt, window, horizon = _ORACLE_SHAPE[0], 1, 0
+        elif self.forecaster == "oracle":
+            dt, window, horizon = _ORACLE_SHAPE
+        else:
+            dt, window, horizon = (
+                self.forecaster.dt,
+                self.forecaster.window,
+                self.forecaster.horizon,
+            )
+        self.forecast_dt, self.forecast_window, self.forecast_horizon = (
+            float(dt),
+            int(window),
+            int(horizon),
+        )
+
+    # --- pickling: rebuild from the constructor arguments --------------------
+    def __getstate__(self) -> dict[str, Any]:
+        return {"kwargs": self._kwargs}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__init__(**state["kwargs"])  # type: ignore[misc]
+
+    # --- reset -----------------------------------------------------------------
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[NDArray[np.float32], dict[str, Any]]:
+        super().reset(seed=seed)
+        rng = self.np_random
+        model = deck_model("sea_state_5", rng=rng) if self.sea == "sea_state_5" else self.sea
+        if isinstance(model, str):
+            model = deck_model(model)
+        self.model = model
+        self.kin = DeckKinematics(model)
+        self.t0 = float(rng.uniform(0.0, 1000.0))  # random phase of the sea
+        self.t = 0.0
+        self.steps = 0
+        self.sensor = DeckSensor(model, 1.0 / self.forecast_dt, self.noise_std, rng)
+        self._prefill_history()
+        self._deck_state = self.kin.state(self.t0)
+        self.deck = deck_pose(self._deck_state, self.lever_arm)
+        self.world.set_deck(self.deck)
+        offset, yaw = self._start_offset(rng)
+        pos = tuple(self.deck.position[i] + offset[i] for i in range(3))
+        self.world.reset_uav(pos, yaw)  # type: ignore[arg-type]
+        self._reset_task()
+        self._observe(self.world.uav_state())
+        self._ready = True
+        return self._obs.copy(), {"t": 0.0}
+
+    def _prefill_history(self) -> None:
+        """The ship's sensor has been running: fill the history before t0."""
+        n = self.forecast_window
+        times = self.t0 - self.forecast_dt * np.arange(n - 1, -1, -1)
+        self.history = self.sensor.measure(times)
+        self.last_sample_t = self.t0
+        self._forecast_from_history()
+
+    def _forecast_from_history(self) -> None:
+        if self.forecaster is None:
+            return
+        if self.forecaster == "oracle":
+            from predictors import OracleForecaster
+
+            oracle = OracleForecaster(self.model.motion, *_ORACLE_SHAPE)
+            fc = oracle.forecast_at(self.last_sample_t)
+        else:
+            fc = self.forecaster.predict(self.history)
+        self._obs[self.layout.forecast] = (np.asarray(fc) / self._scale).ravel()
+
+    def _update_sensor(self) -> None:
+        """Take the sensor samples due by now (forecaster rate) and re-forecast."""
+        ts = self.t0 + self.t
+        new = False
+        while ts >= self.last_sample_t + self.forecast_dt - 1e-9:
+            self.last_sample_t += self.forecast_dt
+            self.history[:-1] = self.history[1:]
+            self.history[-1] = self.sensor.measure(self.last_sample_t)
+            new = True
+        if new:
+            self._forecast_from_history()
+
+    # --- step ------------------------------------------------------------------
+    def step(self, action: Any) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
+        if not self._ready:
+            raise RuntimeError("step: call reset() first")
+        vel_cmd, yaw_rate = self._command(action)
+        event = self._advance(vel_cmd, yaw_rate)
+        state = self.world.uav_state()
+        self.steps += 1
+        self._update_sensor()
+        self._observe(state)
+        outcome, touchdown = self._episode_end(state, event)
+        terminated = outcome is not None and outcome != "timeout"
+        truncated = outcome == "timeout"
+        terms = self._shaped_terms()
+        terms["terminal"] = self._terminal_reward(outcome)
+        reward = float(sum(terms.values()))
+        info: dict[str, Any] = {"t": self.t, **{f"reward_{k}": v for k, v in terms.items()}}
+        if outcome is not None:
+            self._ready = False
+            info.update(is_success=outcome == "success", outcome=outcome, touchdown=touchdown)
+        if self.render_mode == "human":
+            self.render()
+        return self._obs.copy(), reward, terminated, truncated, info
+
+    def _advance(self, vel_cmd: tuple[float, float, float], yaw_rate: float) -> ContactEvent | None:
+        """Controller + physics substeps for one control period."""
+        ts = self.t0 + self.t
+        d = self.deck
+        acc_z = self.kin.pad_vertical_acceleration(ts, self.lever_arm)
+        rotor, tilt_cmd = self.controller.command(
+            vel_cmd, yaw_rate, self._vel, d.velocity, acc_z, self._att, self._rates, self.world.tilt
+        )
+        drag = body_drag(self._vel_body, self.params)
+        poses = None
+        if self._near_ship():
+            dt = 1.0 / PHYSICS_HZ
+            poses = [
+                deck_pose(self.kin.state(ts + k * dt), self.lever_arm) for k in range(self.substeps)
+            ]
+        event = self.world.step(rotor, tilt_cmd, drag, self.substeps, poses)
+        done = self.substeps if event is None else event.substep + 1
+        self.t += done / PHYSICS_HZ
+        self._deck_state = self.kin.state(self.t0 + self.t)
+        self.deck = deck_pose(self._deck_state, self.lever_arm)
+        if event is None:
+            self.world.set_deck(self.deck)
+        return event
+
+    def _near_ship(self) -> bool:
+        """Whether contact with the ship is possible within this control period."""
+        r, d = self.deck.rotation, self._rel
+        lx = r[0] * d[0] + r[3] * d[1] + r[6] * d[2]
+        ly = r[1] * d[0] + r[4] * d[1] + r[7] * d[2]
+        lz = r[2] * d[0] + r[5] * d[1] + r[8] * d[2]
+        speed = math.sqrt(sum(v * v for v in self._vel_rel)) + 3.0  # + deck speed bound
+        margin = 2.5 + 2.0 * speed * self.control_dt
+        for x_lo, x_hi, y_half, z_top in _SHIP_BOXES:
+            if (
+                x_lo - margin < lx < x_hi + margin
+                and abs(ly) < y_half + margin
+                and lz < z_top + margin
+            ):
+                return True
+        return False
+
+    # --- observation ---------------------------------------------------------------
+    def _observe(self, s: UavState) -> None:
+        r, d = s.rotation, self.deck
+        self._rel = tuple(s.position[i] - d.position[i] for i in range(3))
+        self._vel = s.velocity
+        self._vel_rel = tuple(s.velocity[i] - d.velocity[i] for i in range(3))
+        roll = math.atan2(r[7], r[8])
+        pitch = -math.asin(max(-1.0, min(1.0, r[6])))
+        yaw = math.atan2(r[3], r[0])
+        self._att = (roll, pitch, yaw)
+        w, v = s.angular_velocity, s.velocity
+        self._rates = tuple(r[j] * w[0] + r[3 + j] * w[1] + r[6 + j] * w[2] for j in range(3))
+        self._vel_body = tuple(r[j] * v[0] + r[3 + j] * v[1] + r[6 + j] * v[2] for j in range(3))
+        self._cos_tilt = r[8]
+        # rates get the same standard deviations per second
+        deck = self.np_random.standard_normal(6) * self._noise6 + self._deck_state
+        age = self.t0 + self.t - self.last_sample_t
+        self._obs[:BASE_SIZE] = (*self._rel, *self._vel_rel, *self._att, *self._rates, *deck, age)
+        self._observe_task()
+
+    # --- episode end and reward -------------------------------------------------------
+    def _episode_end(
+        self, s: UavState, event: ContactEvent | None
+    ) -> tuple[str | None, dict | None]:
+        if event is not None:
+            rec = touchdown_record(
+                s, event.velocity_before, self.deck, self.model, self.t0 + self.t, self.t,
+                self.lever_arm, self.rest,
+            )  # fmt: skip
+            return judge_touchdown(rec, event.gear_only, self.limits), rec
+        if self._cos_tilt < _COS_MAX_TILT:
+            return "crash", None
+        x, y, z = self._rel
+        if max(abs(x), abs(y)) > ARENA_HALF_WIDTH_M or not ARENA_FLOOR_M < z < ARENA_CEILING_M:
+            return "out_of_bounds", None
+        if self.steps >= self.max_steps:
+            return "timeout", None
+        return None, None
+
+    def _terminal_reward(self, outcome: str | None) -> float:
+        if outcome is None:
+            return 0.0
+        return self.success_bonus if outcome == "success" else -self.failure_penalty
+
+    # --- task hooks (subclasses) -------------------------------------------------------
+    def _start_offset(self, rng: np.random.Generator) -> tuple[tuple[float, float, float], float]:
+        raise NotImplementedError
+
+    def _reset_task(self) -> None:
+        """Reset task state (before the first observation)."""
+
+    def _observe_task(self) -> None:
+        """Write task entries after the forecast block."""
+
+    def _command(self, action: Any) -> tuple[tuple[float, float, float], float]:
+        raise NotImplementedError
+
+    def _shaped_terms(self) -> dict[str, float]:
+        return {}
+
+    # --- rendering -------------------------------------------------------------------
+    def render(self) -> NDArray[np.uint8] | None:
+        if self.render_mode is None:
+            gym.logger.warn("render: no render_mode was given to the constructor")
+            return None
+        self.world.update_pods()
+        if self.render_mode == "human":
+            return None
+        return self._chase_camera_image()
+
+    def _chase_camera_image(self, width: int = 480, height: int = 360) -> NDArray[np.uint8]:
+        c = self.world.client
+        uav, pad = self.world.uav_state().position, self.deck.position
+        target = [0.5 * (uav[i] + pad[i]) for i in range(3)]
+        sep = math.dist(uav, pad)
+        view = c.computeViewMatrixFromYawPitchRoll(
+            target, max(9.0, 1.6 * sep), -140.0, -18.0, 0.0, 2
+        )
+        proj = c.computeProjectionMatrixFOV(50.0, width / height, 0.1, 300.0)
+        _, _, rgba, _, _ = c.getCameraImage(width, height, view, proj, renderer=c.ER_TINY_RENDERER)
+        return np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4)[:, :, :3].copy()
+
+    def close(self) -> None:
+        if hasattr(self, "world"):
+            self.world.close()

@@ -1,0 +1,85 @@
+"""Judging a touchdown: the numbers at first gear contact and the outcome.
+
+The simulator is the judge, so it may use the true deck model (including its
+future, for the securing time of the rest period).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from ship_landing_env.deck import CompositeSineDeck
+from ship_landing_env.envs.config import LandingCriteria
+from ship_landing_env.rest import RestCriteria, rest_window_ok
+from ship_landing_env.sim.ship import DeckPose
+from ship_landing_env.sim.world import UavState
+
+__all__ = ["OUTCOMES", "judge_touchdown", "touchdown_record"]
+
+OUTCOMES: tuple[str, ...] = (
+    "success",
+    "outside_rest_period",
+    "hard_landing",
+    "off_pad",
+    "tipped",
+    "crash",
+    "out_of_bounds",
+    "timeout",
+)
+
+
+def touchdown_record(
+    uav: UavState,
+    velocity_before: tuple[float, float, float],
+    deck: DeckPose,
+    model: CompositeSineDeck,
+    ship_time_s: float,
+    episode_time_s: float,
+    lever_arm: tuple[float, float],
+    rest: RestCriteria,
+) -> dict[str, Any]:
+    """Touchdown numbers (plain Python floats/bools, SI except the ``_deg`` keys)."""
+    r = deck.rotation
+    n = (r[2], r[5], r[8])  # deck normal, world
+    d = tuple(uav.position[i] - deck.position[i] for i in range(3))
+    # UAV position in the deck frame: Rᵀ·d
+    lx = r[0] * d[0] + r[3] * d[1] + r[6] * d[2]
+    ly = r[1] * d[0] + r[4] * d[1] + r[7] * d[2]
+    w = deck.angular_velocity
+    deck_point_vel = (
+        deck.velocity[0] + w[1] * d[2] - w[2] * d[1],
+        deck.velocity[1] + w[2] * d[0] - w[0] * d[2],
+        deck.velocity[2] + w[0] * d[1] - w[1] * d[0],
+    )
+    sink = -sum((velocity_before[i] - deck_point_vel[i]) * n[i] for i in range(3))
+    u = uav.rotation
+    cos_tilt = u[2] * n[0] + u[5] * n[1] + u[8] * n[2]
+    motion = model.motion(ship_time_s)
+    return {
+        "deck_roll_deg": math.degrees(float(motion[2])),
+        "deck_pitch_deg": math.degrees(float(motion[1])),
+        "pad_vertical_speed_mps": float(model.pad_vertical_velocity(ship_time_s, lever_arm)),
+        "sink_rate_mps": float(sink),
+        "miss_distance_m": float(math.hypot(lx, ly)),
+        "tilt_rel_deck_deg": math.degrees(math.acos(max(-1.0, min(1.0, cos_tilt)))),
+        "time_s": float(episode_time_s),
+        "in_rest_period": bool(rest_window_ok(model, ship_time_s, rest, lever_arm)),
+    }
+
+
+def judge_touchdown(record: dict[str, Any], gear_only: bool, limits: LandingCriteria) -> str:
+    """Outcome of a touchdown, first failing check wins: ``crash`` (something
+    besides the gear touched), ``hard_landing``, ``tipped``, ``off_pad``,
+    ``outside_rest_period``, else ``success``."""
+    if not gear_only:
+        return "crash"
+    if record["sink_rate_mps"] > limits.max_sink_rate_mps:
+        return "hard_landing"
+    if math.radians(record["tilt_rel_deck_deg"]) > limits.max_tilt_rad:
+        return "tipped"
+    if record["miss_distance_m"] > limits.max_miss_distance_m:
+        return "off_pad"
+    if not record["in_rest_period"]:
+        return "outside_rest_period"
+    return "success"

@@ -1,0 +1,151 @@
+"""``ShipLanding/Timing-v0``: decide *when* to commit to a fixed descent."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from ship_landing_env.envs import config as cfg
+from ship_landing_env.envs.base import ShipLandingBase
+from ship_landing_env.obs import ObservationLayout
+
+__all__ = ["TimingEnv"]
+
+POSITION_GAIN = 1.0
+"""Station-keeping and profile-tracking gain (1/s)."""
+MAX_STATION_SPEED_MPS = 2.0
+
+
+class TimingEnv(ShipLandingBase):
+    """
+    ## Description
+
+    The same world as ``ShipLanding/Landing-v0`` (tilt-rotor, moving frigate
+    deck, sensor, forecaster in the observation), with the flying done by a
+    built-in controller: it holds station ``hold_height_m`` (default 4 m, centre
+    of mass) above the pad, tracking the pad's heave and drift. The agent only
+    decides **when to commit** to the descent, the decision the deck forecast
+    exists for. On commit the controller flies a fixed profile: the height above
+    the pad falls at a constant rate relative to the deck, ``(hold_height_m −
+    gear height 0.39 m) / descent_duration_s`` (0.90 m/s by default), so the gear
+    reaches the deck about **descent_duration_s (default 4.0 s) after the
+    commit** (tracking lag adds a few tenths of a second); the profile keeps
+    descending until contact. A commit is **irreversible** (no wave-off).
+
+    ## Action Space
+
+    ``Discrete(2)``: 0 = hold station, 1 = commit (ignored once committed).
+    Any value other than 1 (including NaN) is treated as hold.
+
+    ## Observation Space
+
+    The ``Landing-v0`` observation followed by two phase entries, ``committed``
+    and ``descent_elapsed_s``; 81 entries with the default forecaster (horizon 20).
+    Named access: :func:`ship_landing_env.obs.unpack_observation` with
+    ``env.unwrapped.layout``; forecast row spacing ``env.unwrapped.forecast_dt``.
+
+    {observation_table}
+
+    ## Rewards
+
+    ``reward = time + terminal``: ``time = −time_weight · dt`` (default 0) and
+    ``terminal = +success_bonus`` on success, ``−failure_penalty`` on any other
+    episode end (timeout included). Terms in ``info`` as ``reward_<term>``.
+
+    ## Starting State
+
+    Holding station at ``hold_height_m`` above the pad, within ±1 m of it in x
+    and y; sea, phase and sensor history as in ``Landing-v0``.
+
+    ## Episode End
+
+    As ``Landing-v0`` (same outcomes and ``info`` keys): terminated at the first
+    contact with the ship, a tilt beyond 60° or leaving the arena; truncated
+    only by the time limit (``episode_seconds``, default 300 s): ``timeout``.
+
+    ## Arguments
+
+    All ``Landing-v0`` arguments except the shaping weights, plus
+    ``hold_height_m`` (in [1.5, 15], default 4.0), ``descent_duration_s``
+    (in [1, 20], default 4.0) and ``time_weight`` (≥ 0, default 0).
+
+    ## Version History
+
+    - v0: initial release.
+    """
+
+    reward_terms = ("time", "terminal")
+    _timing = True
+
+    def __init__(
+        self,
+        *,
+        hold_height_m: float = 4.0,
+        descent_duration_s: float = 4.0,
+        time_weight: float = 0.0,
+        **kwargs: Any,
+    ) -> None:
+        self.hold_height_m = cfg.check_range("hold_height_m", hold_height_m, 1.5, 15.0, False)
+        self.descent_duration_s = cfg.check_range(
+            "descent_duration_s", descent_duration_s, 1.0, 20.0, False
+        )
+        self.time_weight = cfg.check_range("time_weight", time_weight, 0.0, 1e3, False)
+        super().__init__(**kwargs)
+        self._kwargs.update(
+            hold_height_m=hold_height_m,
+            descent_duration_s=descent_duration_s,
+            time_weight=time_weight,
+        )
+        self.action_space = gym.spaces.Discrete(2)
+        self.descent_rate_mps = (
+            self.hold_height_m - self.params.gear_height_m
+        ) / self.descent_duration_s
+
+    def _start_offset(self, rng: np.random.Generator) -> tuple[tuple[float, float, float], float]:
+        x, y = rng.uniform(-1.0, 1.0, size=2)
+        return (float(x), float(y), self.hold_height_m), 0.0
+
+    def _reset_task(self) -> None:
+        self.committed = False
+        self.commit_t = 0.0
+
+    def _observe_task(self) -> None:
+        lay = self.layout
+        self._obs[lay.committed] = 1.0 if self.committed else 0.0
+        self._obs[lay.descent_elapsed] = (self.t - self.commit_t) if self.committed else 0.0
+
+    def _command(self, action: Any) -> tuple[tuple[float, float, float], float]:
+        if not self.committed and _is_commit(action):
+            self.committed, self.commit_t = True, self.t
+        x, y, z = self._rel
+        vx, vy = -POSITION_GAIN * x, -POSITION_GAIN * y
+        vh = math.hypot(vx, vy)
+        if vh > MAX_STATION_SPEED_MPS:
+            vx, vy = vx * MAX_STATION_SPEED_MPS / vh, vy * MAX_STATION_SPEED_MPS / vh
+        if self.committed:
+            z_ref = self.hold_height_m - self.descent_rate_mps * (self.t - self.commit_t)
+            vz = -self.descent_rate_mps + POSITION_GAIN * (z_ref - z)
+        else:
+            vz = POSITION_GAIN * (self.hold_height_m - z)
+        vz = min(max(vz, -MAX_STATION_SPEED_MPS), MAX_STATION_SPEED_MPS)
+        return (vx, vy, vz), -1.0 * self._att[2]
+
+    def _shaped_terms(self) -> dict[str, float]:
+        return {"time": -self.time_weight * self.control_dt}
+
+
+def _is_commit(action: Any) -> bool:
+    try:
+        return bool(np.asarray(action).reshape(()) == 1)
+    except (TypeError, ValueError):
+        return False
+
+
+assert TimingEnv.__doc__ is not None
+TimingEnv.__doc__ = TimingEnv.__doc__.replace(
+    "{observation_table}",
+    ObservationLayout(20, timing=True).markdown_table().replace("\n", "\n    "),
+)

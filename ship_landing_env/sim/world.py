@@ -1,0 +1,263 @@
+"""The PyBullet world: one client, the tilt-rotor rigid body and the kinematic ship.
+
+One :class:`World` per environment, built once and reused by every reset
+(``reset`` only moves bodies). Physics at 240 Hz. Per substep the world applies
+ONE force and ONE torque (the summed rotor wrench plus drag, body frame) and
+steps; the deck body is re-posed and given its linear and angular velocity every
+substep while the UAV is close to the ship (so contacts feel the moving deck),
+and once per control step otherwise (no contact is possible then).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import os
+import sys
+from collections.abc import Iterator
+from dataclasses import dataclass
+
+import pybullet as pb
+from pybullet_utils import bullet_client
+
+from assets import asset_path
+from ship_landing_env.sim.ship import DeckPose
+from ship_landing_env.sim.vehicle import (
+    VehicleParams,
+    motor_lag,
+    rotor_wrench,
+    tilt_servo,
+)
+
+__all__ = ["PHYSICS_HZ", "ContactEvent", "UavState", "World"]
+
+PHYSICS_HZ = 240
+GEAR_CONTACT_Z_M = -0.30
+"""Contacts on the UAV below this body-frame height are landing-gear contacts."""
+
+
+@dataclass(frozen=True)
+class UavState:
+    """UAV rigid-body state, world frame; ``rotation`` row-major body→world."""
+
+    position: tuple[float, float, float]
+    quaternion: tuple[float, float, float, float]
+    velocity: tuple[float, float, float]
+    angular_velocity: tuple[float, float, float]
+    rotation: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class ContactEvent:
+    """First contact of the UAV with the ship during a control step."""
+
+    gear_only: bool
+    """True when every contact point lies on the landing gear."""
+    substep: int
+    velocity_before: tuple[float, float, float]
+    """UAV world velocity at the start of the contact substep."""
+
+
+class World:
+    """PyBullet client with the UAV and the ship; owns the actuator states."""
+
+    def __init__(self, params: VehicleParams, gui: bool = False) -> None:
+        self.params = params
+        mode = pb.GUI if gui else pb.DIRECT
+        self.client = bullet_client.BulletClient(connection_mode=mode)
+        self.cid = self.client._client
+        c = self.client
+        c.setTimeStep(1.0 / PHYSICS_HZ)
+        c.setGravity(0.0, 0.0, -9.81)
+        c.setPhysicsEngineParameter(numSolverIterations=10, deterministicOverlappingPairs=1)
+        with _quiet_stdout():  # the URDF merger prints every merged link
+            self.uav = c.loadURDF(
+                str(asset_path("vehicles", "tiltrotor.urdf")), flags=pb.URDF_MERGE_FIXED_LINKS
+            )
+        c.changeDynamics(
+            self.uav,
+            -1,
+            mass=params.mass_kg,
+            localInertiaDiagonal=list(params.inertia_kgm2),
+            linearDamping=0.0,
+            angularDamping=0.0,
+            lateralFriction=0.8,
+            restitution=0.0,
+        )
+        # Maximal coordinates make the massless ship a kinematic rigid body whose
+        # set velocity enters the contact solver.
+        self.ship = c.loadURDF(str(asset_path("vehicles", "ship.urdf")), useMaximalCoordinates=True)
+        c.changeDynamics(self.ship, -1, lateralFriction=0.8, restitution=0.0)
+        n = len(params.rotor_spin)
+        self.rotor_speeds = [0.0] * n
+        self.tilt = 0.0
+        """Collective nacelle tilt (rad), the servo's state."""
+        self.dt = 1.0 / PHYSICS_HZ
+        self._motor_alpha = 1.0 - math.exp(-self.dt / params.motor_time_constant_s)
+        self._pods: list[int] = []
+        self.closed = False
+
+    # --- state --------------------------------------------------------------
+    def reset_uav(
+        self,
+        position: tuple[float, float, float],
+        yaw: float,
+        velocity: tuple[float, float, float] = (0.0, 0.0, 0.0),
+    ) -> None:
+        """Place the UAV level at ``position`` with rotors at hover speed, tilt 0."""
+        quat = (0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2))
+        pb.resetBasePositionAndOrientation(self.uav, position, quat, physicsClientId=self.cid)
+        pb.resetBaseVelocity(self.uav, velocity, (0.0, 0.0, 0.0), physicsClientId=self.cid)
+        n = len(self.rotor_speeds)
+        self.rotor_speeds = [self.params.hover_rotor_speed_radps] * n
+        self.tilt = 0.0
+
+    def set_deck(self, pose: DeckPose) -> None:
+        """Pose the ship body and set its velocity (kinematic drive)."""
+        cid = self.cid
+        pb.resetBasePositionAndOrientation(
+            self.ship, pose.position, pose.quaternion, physicsClientId=cid
+        )
+        pb.resetBaseVelocity(self.ship, pose.velocity, pose.angular_velocity, physicsClientId=cid)
+
+    def uav_state(self) -> UavState:
+        pos, quat = pb.getBasePositionAndOrientation(self.uav, physicsClientId=self.cid)
+        vel, ang = pb.getBaseVelocity(self.uav, physicsClientId=self.cid)
+        return UavState(pos, quat, vel, ang, quaternion_to_matrix(quat))
+
+    # --- stepping -------------------------------------------------------------
+    def step(
+        self,
+        rotor_commands: list[float],
+        tilt_command: float,
+        drag_body: tuple[float, float, float],
+        n_substeps: int,
+        deck_poses: list[DeckPose] | None,
+    ) -> ContactEvent | None:
+        """Advance ``n_substeps`` physics steps with held commands.
+
+        ``deck_poses`` (one per substep) drives the deck every substep and turns
+        on contact checks; ``None`` means the UAV is far from the ship.
+        Returns the first contact, which ends the step early, or ``None``.
+        """
+        p, cid, uav, dt = self.params, self.cid, self.uav, self.dt
+        lo, hi = p.tilt_range_rad
+        tau_s, rate = p.tilt_time_constant_s, p.tilt_rate_limit_radps
+        alpha = self._motor_alpha
+        speeds, tilt = self.rotor_speeds, self.tilt
+        dfx, dfy, dfz = drag_body
+        apply_force, apply_torque, step = (
+            pb.applyExternalForce,
+            pb.applyExternalTorque,
+            pb.stepSimulation,
+        )
+        link, origin = pb.LINK_FRAME, (0.0, 0.0, 0.0)
+        event = None
+        for k in range(n_substeps):
+            speeds = motor_lag(speeds, rotor_commands, alpha)
+            tilt = tilt_servo(tilt, tilt_command, dt, tau_s, rate, lo, hi)
+            fx, fy, fz, tx, ty, tz = rotor_wrench(speeds, tilt, p)
+            apply_force(uav, -1, (fx + dfx, fy + dfy, fz + dfz), origin, link, physicsClientId=cid)
+            apply_torque(uav, -1, (tx, ty, tz), link, physicsClientId=cid)
+            if deck_poses is None:
+                step(physicsClientId=cid)
+                continue
+            self.set_deck(deck_poses[k])
+            vel_before = pb.getBaseVelocity(uav, physicsClientId=cid)[0]
+            step(physicsClientId=cid)
+            event = self._contact(k, vel_before)
+            if event is not None:
+                break
+        self.rotor_speeds, self.tilt = speeds, tilt
+        return event
+
+    def _contact(self, substep: int, vel_before: tuple[float, float, float]) -> ContactEvent | None:
+        points = pb.getContactPoints(self.uav, self.ship, physicsClientId=self.cid)
+        if not points:
+            return None
+        s = self.uav_state()
+        gear_only = True
+        for pt in points:
+            wx, wy, wz = (pt[5][i] - s.position[i] for i in range(3))
+            r = s.rotation
+            z_body = r[2] * wx + r[5] * wy + r[8] * wz  # (Rᵀ·d)_z
+            if z_body > GEAR_CONTACT_Z_M:
+                gear_only = False
+        return ContactEvent(gear_only, substep, vel_before)
+
+    # --- rendering --------------------------------------------------------------
+    def update_pods(self) -> None:
+        """Draw the nacelle rotor pods at their current tilt (rendering only)."""
+        c = self.client
+        if not self._pods:
+            shape = c.createVisualShapeArray(
+                shapeTypes=[pb.GEOM_CYLINDER, pb.GEOM_CYLINDER],
+                radii=[0.045, 0.19],
+                lengths=[0.22, 0.008],
+                rgbaColors=[[0.35, 0.35, 0.4, 1.0], [0.1, 0.1, 0.1, 0.6]],
+                visualFramePositions=[[0, 0, 0], [0, 0, 0.12]],
+            )
+            self._pods = [c.createMultiBody(0.0, -1, shape) for _ in self.rotor_speeds]
+        s = self.uav_state()
+        tilt = self.tilt
+        for body, hub in zip(self._pods, self.params.rotor_positions_m):
+            pos, _ = c.multiplyTransforms(s.position, s.quaternion, hub, (0, 0, 0, 1))
+            _, quat = c.multiplyTransforms(
+                (0, 0, 0),
+                s.quaternion,
+                (0, 0, 0),
+                (0.0, math.sin(tilt / 2), 0.0, math.cos(tilt / 2)),
+            )
+            c.resetBasePositionAndOrientation(body, pos, quat)
+
+    def close(self) -> None:
+        if not self.closed:
+            self.closed = True
+            try:
+                self.client.disconnect()
+            except pb.error:  # already gone (e.g. GUI closed by the user)
+                pass
+
+
+def quaternion_to_matrix(q: tuple[float, ...]) -> tuple[float, ...]:
+    """Row-major rotation matrix (body→world) of a unit quaternion (x, y, z, w)."""
+    x, y, z, w = q
+    xx, yy, zz, xy, xz, yz, wx, wy, wz = (
+        x * x,
+        y * y,
+        z * z,
+        x * y,
+        x * z,
+        y * z,
+        w * x,
+        w * y,
+        w * z,
+    )
+    return (
+        1 - 2 * (yy + zz), 2 * (xy - wz), 2 * (xz + wy),
+        2 * (xy + wz), 1 - 2 * (xx + zz), 2 * (yz - wx),
+        2 * (xz - wy), 2 * (yz + wx), 1 - 2 * (xx + yy),
+    )  # fmt: skip
+
+
+@contextlib.contextmanager
+def _quiet_stdout() -> Iterator[None]:
+    """Silence C-level stdout (file descriptor 1) for the duration."""
+    try:
+        sys.stdout.flush()
+        saved = os.dup(1)
+    except (OSError, ValueError):  # no usable fd 1: nothing to silence
+        yield
+        return
+    try:
+        with open(os.devnull, "w") as null:
+            os.dup2(null.fileno(), 1)
+            yield
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+
+
+def display_available() -> bool:
+    """Whether a GUI window can open (an X display is set)."""
+    return bool(os.environ.get("DISPLAY"))

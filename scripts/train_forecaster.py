@@ -83,6 +83,8 @@ class Args:
     """wall-clock cap on the training loop"""
     seed: int = 0
     """torch and batch-sampling seed"""
+    threads: int = 2
+    """torch CPU threads"""
     progress: bool = True
     """show a tqdm progress bar"""
 
@@ -129,6 +131,7 @@ def main(args: Args) -> dict[str, Any]:
         input_noise_std=tuple(data["noise"]),
         max_minutes=args.max_minutes,
         seed=args.seed,
+        threads=args.threads,
         progress=args.progress,
     )
     net, info = train_lstm(

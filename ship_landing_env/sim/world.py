@@ -34,6 +34,7 @@ __all__ = ["PHYSICS_HZ", "ContactEvent", "UavState", "World"]
 PHYSICS_HZ = 240
 GEAR_CONTACT_Z_M = -0.30
 """Contacts on the UAV below this body-frame height are landing-gear contacts."""
+SHIP_MASS_KG = 1.0e6
 
 
 @dataclass(frozen=True)
@@ -84,10 +85,22 @@ class World:
             lateralFriction=0.8,
             restitution=0.0,
         )
-        # Maximal coordinates make the massless ship a kinematic rigid body whose
-        # set velocity enters the contact solver.
+        # The ship is driven kinematically. Bullet's solver ignores the set velocity
+        # of a massless (static) body, so the ship, loaded massless (no gravity is
+        # ever attached to it), is then given a huge mass: it keeps the velocity we
+        # set, which now enters the contact solver, and the UAV's impulses barely
+        # move it. Its pose and velocity are reset every substep.
         self.ship = c.loadURDF(str(asset_path("vehicles", "ship.urdf")), useMaximalCoordinates=True)
-        c.changeDynamics(self.ship, -1, lateralFriction=0.8, restitution=0.0)
+        c.changeDynamics(
+            self.ship,
+            -1,
+            mass=SHIP_MASS_KG,
+            lateralFriction=0.8,
+            restitution=0.0,
+            linearDamping=0.0,
+            angularDamping=0.0,
+            activationState=pb.ACTIVATION_STATE_DISABLE_SLEEPING,
+        )
         n = len(params.rotor_spin)
         self.rotor_speeds = [0.0] * n
         self.tilt = 0.0

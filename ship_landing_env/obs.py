@@ -116,7 +116,8 @@ class ObservationLayout:
                 scale = f"{FORECAST_SCALE[c]:.4g} {unit}"
                 out.append((len(out), f"forecast row {k} {name} / {scale}", "-", "ship"))
         if self.timing:
-            out += [(len(out), m, u, f) for m, u, f in _TIMING_ROWS]
+            for m, u, f in _TIMING_ROWS:
+                out.append((len(out), m, u, f))
         return out
 
     def markdown_table(self) -> str:

@@ -1,0 +1,132 @@
+"""What the policies and the evaluator read from a ShipLanding environment.
+
+This is the one module that knows the environments' public attributes
+(``layout``, ``forecast_dt``, ``rest``, ``lever_arm``, ``model``, ``t0``, ``t``,
+``episode_seconds``, ``descent_duration_s``, ``params.gear_height_m``) and the
+Landing-v0 action scaling; everything else goes through :class:`EnvFacts`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ship_landing_env.obs import ObservationLayout, unpack_observation
+from ship_landing_env.rest import RestCriteria, first_usable_rest
+
+__all__ = [
+    "EnvFacts",
+    "env_facts",
+    "fill_trace_start",
+    "record_step",
+    "sea_has_usable_rest",
+    "sim_time",
+]
+
+
+@dataclass(frozen=True)
+class EnvFacts:
+    """Constants of one environment instance that a policy needs."""
+
+    env_id: str
+    timing: bool
+    layout: ObservationLayout
+    forecast_dt_s: float
+    criteria: RestCriteria
+    lever_arm: tuple[float, float]
+    control_dt_s: float
+    touchdown_height_m: float
+    """Height of the centre of mass over the pad when the gear touches (m)."""
+    descent_duration_s: float = 0.0
+    """Timing-v0: seconds from commit to touchdown (0 on Landing-v0)."""
+    velocity_scale: tuple[float, float, float, float] = (1.0, 1.0, 1.0, 1.0)
+    """Landing-v0: (vx, vy, vz m/s, yaw rate rad/s) at action ±1."""
+
+    def scale_velocity_command(
+        self, vx: float, vy: float, vz: float, yaw_rate: float
+    ) -> NDArray[np.float32]:
+        """SI velocity command → Landing-v0 action in [-1, 1]^4."""
+        a = np.array([vx, vy, vz, yaw_rate]) / np.asarray(self.velocity_scale)
+        return np.clip(a, -1.0, 1.0).astype(np.float32)
+
+
+def env_facts(env: Any) -> EnvFacts:
+    """Read :class:`EnvFacts` from a (possibly wrapped) ShipLanding env."""
+    u = env.unwrapped
+    if not hasattr(u, "layout"):
+        raise ValueError(f"env: not a ShipLanding environment: {type(u).__name__}")
+    env_id = u.spec.id if u.spec is not None else type(u).__name__
+    timing = bool(u.layout.timing)
+    scale: tuple[float, float, float, float] = (1.0, 1.0, 1.0, 1.0)
+    if not timing:
+        from ship_landing_env.envs import landing
+
+        h = landing.MAX_HORIZONTAL_SPEED_MPS
+        scale = (h, h, landing.MAX_VERTICAL_SPEED_MPS, landing.MAX_YAW_RATE_RADPS)
+    return EnvFacts(
+        env_id=env_id,
+        timing=timing,
+        layout=u.layout,
+        forecast_dt_s=float(u.forecast_dt),
+        criteria=u.rest,
+        lever_arm=tuple(u.lever_arm),  # type: ignore[arg-type]
+        control_dt_s=float(u.control_dt),
+        touchdown_height_m=float(u.params.gear_height_m),
+        descent_duration_s=float(getattr(u, "descent_duration_s", 0.0)) if timing else 0.0,
+        velocity_scale=scale,
+    )
+
+
+def sim_time(env: Any) -> float:
+    """Simulated seconds since the episode's reset."""
+    return float(env.unwrapped.t)
+
+
+def sea_has_usable_rest(env: Any) -> bool:
+    """Whether the current episode's sea offers a usable rest period (at rest for
+    the whole securing time) inside its time limit, from the episode's start phase."""
+    u = env.unwrapped
+    t = first_usable_rest(u.model, float(u.episode_seconds), u.rest, u.lever_arm, t0=float(u.t0))
+    return t is not None
+
+
+# --- traces for plots -------------------------------------------------------------
+
+
+def fill_trace_start(env: Any, trace: Any) -> None:
+    """Episode constants a plot needs (call right after reset)."""
+    u = env.unwrapped
+    trace.deck, trace.deck_t0_s = u.model, float(u.t0)
+    trace.lever_arm, trace.criteria = tuple(u.lever_arm), u.rest
+    trace.forecast_dt_s = float(u.forecast_dt)
+    trace.episode_s = float(u.episode_seconds)
+    trace.touchdown_height_m = float(u.params.gear_height_m)
+
+
+def _is_descending(facts: EnvFacts, o: Any, action: Any) -> bool:
+    if facts.timing:
+        return bool(o.committed) or bool(np.asarray(action).reshape(()) == 1)
+    a = np.asarray(action, dtype=float).reshape(-1)
+    return bool(a[2] * facts.velocity_scale[2] < -0.2)
+
+
+def record_step(env: Any, obs: NDArray[np.floating], action: Any, trace: Any) -> None:
+    """Append one step; remember the forecast where the last descent began."""
+    facts = getattr(trace, "_facts", None)
+    if facts is None:
+        facts = env_facts(env)
+        trace._facts = facts
+        trace._descending = False
+    o = unpack_observation(np.asarray(obs), facts.layout)
+    t = sim_time(env)
+    trace.time_s.append(t)
+    trace.height_over_pad_m.append(float(o.pos_rel_pad_m[2]))
+    desc = _is_descending(facts, o, action)
+    if desc and not trace._descending:
+        trace.commit_time_s = t
+        trace.forecast_at_commit = o.forecast.copy() if facts.layout.horizon else None
+        trace.forecast_age_s = o.forecast_age_s
+    trace._descending = desc

@@ -1,0 +1,167 @@
+"""Reading a deck forecast for rest periods: will the deck be at rest at the
+predicted touchdown time and for the securing time after it?
+
+A forecast is ``(horizon, 3)`` or ``(B, horizon, 3)`` rows of [heave m, pitch rad,
+roll rad]; row ``k`` is the motion ``(k + 1) * dt - age_s`` seconds from now, where
+``age_s`` is the time since the last deck sample the forecaster saw. The pad's
+vertical speed is the slope of a natural cubic spline through the forecast pad
+heights (the pad height uses the lever arm as :mod:`ship_landing_env.deck` does);
+the angles are read along the same spline every 0.05 s, so a rest period that
+starts between two forecast rows is located to within the spline's error.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ship_landing_env.rest import RestCriteria
+
+__all__ = ["RestMargins", "forecast_at_rest", "forecast_rest_ok", "rest_margin_profile"]
+
+
+@dataclass(frozen=True)
+class RestMargins:
+    """Safety margins on the rest criteria for an imperfect forecast.
+
+    ``scale`` multiplies every limit (0.8 = demand 20 % headroom); ``lead_s`` and
+    ``lag_s`` widen the checked window before the touchdown and after the securing
+    time, to absorb error in the predicted touchdown time."""
+
+    scale: float = 1.0
+    lead_s: float = 0.0
+    lag_s: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not (0 < self.scale <= 2):
+            raise ValueError(f"scale: must be in (0, 2], got {self.scale!r}")
+        if self.lead_s < 0 or self.lag_s < 0:
+            raise ValueError(f"lead_s/lag_s: must be >= 0 s, got {self.lead_s}, {self.lag_s}")
+
+
+def _batched(forecast: ArrayLike) -> tuple[NDArray[np.float64], bool]:
+    f = np.asarray(forecast, dtype=np.float64)
+    if f.ndim not in (2, 3) or f.shape[-1] != 3:
+        raise ValueError(f"forecast: expected (horizon, 3) or (B, horizon, 3), got {f.shape}")
+    return (f, True) if f.ndim == 3 else (f[None], False)
+
+
+def _pad_height(f: NDArray[np.float64], lever_arm: Sequence[float]) -> NDArray[np.float64]:
+    x, y = float(lever_arm[0]), float(lever_arm[1])
+    h, th, ph = f[..., 0], f[..., 1], f[..., 2]
+    return h - x * np.sin(th) + y * np.cos(th) * np.sin(ph)
+
+
+@lru_cache(maxsize=32)
+def _spline_operators(
+    n: int, dt: float, step: float
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Natural cubic spline through ``n`` rows ``dt`` apart, as linear maps:
+    ``(tau (F,), P (F, n), D (F, n))`` with values ``P @ y`` and slopes ``D @ y``
+    at ``tau`` (seconds after the first row, every ``step``)."""
+    # second derivatives M solve A M = R y (natural ends: M_0 = M_{n-1} = 0)
+    a = np.zeros((n, n))
+    r = np.zeros((n, n))
+    a[0, 0] = a[-1, -1] = 1.0
+    for i in range(1, n - 1):
+        a[i, i - 1 : i + 2] = (dt / 6, 2 * dt / 3, dt / 6)
+        r[i, i - 1 : i + 2] = (1 / dt, -2 / dt, 1 / dt)
+    m_of_y = np.linalg.solve(a, r)
+    tau = np.arange(int(round((n - 1) * dt / step)) + 1) * step
+    seg = np.minimum((tau / dt).astype(int), n - 2)
+    u = tau - seg * dt
+    p = np.zeros((tau.size, n))
+    d = np.zeros((tau.size, n))
+    rows = np.arange(tau.size)
+    b, c = (dt - u) / dt, u / dt  # linear weights of y_i and y_{i+1}
+    p[rows, seg] += b
+    p[rows, seg + 1] += c
+    d[rows, seg] -= 1 / dt
+    d[rows, seg + 1] += 1 / dt
+    wi = ((dt - u) ** 3 / dt - dt * (dt - u)) / 6  # weight of M_i in the value
+    wj = (u**3 / dt - dt * u) / 6
+    dwi = (-3 * (dt - u) ** 2 / dt + dt) / 6
+    dwj = (3 * u**2 / dt - dt) / 6
+    p += wi[:, None] * m_of_y[seg] + wj[:, None] * m_of_y[seg + 1]
+    d += dwi[:, None] * m_of_y[seg] + dwj[:, None] * m_of_y[seg + 1]
+    return tau, p, d
+
+
+def rest_margin_profile(
+    forecast: ArrayLike,
+    dt: float,
+    criteria: RestCriteria,
+    lever_arm: Sequence[float] = (0.0, 0.0),
+    step: float = 0.05,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Worst normalised rest margin ``max(|roll|/roll_max, |pitch|/pitch_max,
+    |vz_pad|/vz_max)`` along a cubic spline through the forecast rows (the deck
+    is at rest where it is ≤ 1), every ``step`` seconds.
+
+    Returns ``(t, margin)``: ``t`` (F,) seconds after the *last history sample*
+    (the first row is at ``dt``), ``margin`` (F,) or (B, F) like the forecast."""
+    f, batched = _batched(forecast)
+    n = f.shape[1]
+    if n < 3:
+        raise ValueError(f"forecast: needs at least 3 rows for a spline, got {n}")
+    tau, p, d = _spline_operators(n, float(dt), float(step))
+    z = _pad_height(f, lever_arm)  # (B, n)
+    pitch = f[..., 1] @ p.T
+    roll = f[..., 2] @ p.T
+    vz = z @ d.T
+    worst = np.maximum.reduce(
+        [
+            np.abs(roll) / criteria.max_roll_rad,
+            np.abs(pitch) / criteria.max_pitch_rad,
+            np.abs(vz) / criteria.max_pad_vertical_speed_mps,
+        ]
+    )
+    t = tau + float(dt)
+    return t, (worst if batched else worst[0])
+
+
+def forecast_at_rest(
+    forecast: ArrayLike,
+    dt: float,
+    criteria: RestCriteria,
+    lever_arm: Sequence[float] = (0.0, 0.0),
+    scale: float = 1.0,
+) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+    """``(t, mask)``: at-rest mask along the forecast spline, every limit × ``scale``."""
+    t, margin = rest_margin_profile(forecast, dt, criteria, lever_arm)
+    return t, margin <= scale
+
+
+def forecast_rest_ok(
+    forecast: ArrayLike,
+    dt: float,
+    touchdown_in_s: ArrayLike,
+    criteria: RestCriteria,
+    lever_arm: Sequence[float] = (0.0, 0.0),
+    margins: RestMargins | None = None,
+    age_s: ArrayLike = 0.0,
+) -> NDArray[np.bool_] | bool:
+    """True where the forecast has the deck at rest over
+    ``[touchdown - lead, touchdown + securing + lag]`` (seconds from now).
+
+    The spline must be at rest everywhere in that window; a window reaching
+    outside the forecast (before its first row or past its horizon) is never OK.
+    Returns a bool for one forecast, a ``(B,)`` mask for a batch."""
+    m = margins or RestMargins()
+    f, batched = _batched(forecast)
+    t, mask = forecast_at_rest(f, dt, criteria, lever_arm, m.scale)  # (F,), (B, F)
+    b = mask.shape[0]
+    t_td = np.broadcast_to(np.asarray(touchdown_in_s, dtype=float), (b,))
+    age = np.broadcast_to(np.asarray(age_s, dtype=float), (b,))
+    t_now = t[None, :] - age[:, None]  # (B, F) seconds from now
+    lo = (t_td - m.lead_s)[:, None]
+    hi = (t_td + criteria.securing_time_s + m.lag_s)[:, None]
+    inside = (t_now >= lo - 1e-9) & (t_now <= hi + 1e-9)
+    ok = np.all(mask | ~inside, axis=1)
+    ok &= (t_td + criteria.securing_time_s + m.lag_s) <= t_now[:, -1] + 1e-9
+    ok &= (t_td - m.lead_s) >= t_now[:, 0] - 1e-9
+    return ok if batched else bool(ok[0])

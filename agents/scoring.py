@@ -1,0 +1,189 @@
+"""Scores of landing episodes: success rates with Wilson intervals, outcome counts,
+touchdown statistics, the comparison table and the JSON report.
+
+Everything here works on plain :class:`EpisodeResult` records, so the numbers in
+the printed table and in ``--json`` come from one function (:func:`summarize`).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+__all__ = [
+    "OUTCOMES",
+    "TOUCHDOWN_STATS",
+    "EpisodeResult",
+    "PolicySummary",
+    "format_table",
+    "summarize",
+    "wilson_interval",
+    "write_json",
+]
+
+OUTCOMES: tuple[str, ...] = (
+    "success",
+    "outside_rest_period",
+    "hard_landing",
+    "off_pad",
+    "tipped",
+    "crash",
+    "out_of_bounds",
+    "timeout",
+)
+"""Every ``info["outcome"]`` the environments report (DESIGN.md)."""
+
+TOUCHDOWN_STATS: dict[str, str] = {
+    # summary name -> key of info["touchdown"] (absolute value taken)
+    "sink_rate_mps": "sink_rate_mps",
+    "deck_roll_deg": "deck_roll_deg",
+    "deck_pitch_deg": "deck_pitch_deg",
+    "miss_distance_m": "miss_distance_m",
+}
+"""Touchdown quantities summarised by median and 95th percentile."""
+
+
+@dataclass(frozen=True)
+class EpisodeResult:
+    """What one evaluated episode leaves behind (plain values, picklable)."""
+
+    episode: int
+    seed: int
+    outcome: str
+    is_success: bool
+    steps: int
+    sim_time_s: float
+    touchdown: dict[str, float] = field(default_factory=dict)
+    """Absolute touchdown quantities by :data:`TOUCHDOWN_STATS` name, plus ``time_s``;
+    empty when the episode ended without touching down."""
+    usable_rest: bool = True
+    """Whether the episode's sea offered a usable rest period inside its time limit."""
+
+
+@dataclass(frozen=True)
+class PolicySummary:
+    policy: str
+    env: str
+    sea: str
+    episodes: int
+    seed: int
+    success_rate: float
+    success_ci95: tuple[float, float]
+    outcomes: dict[str, int]
+    touchdown: dict[str, dict[str, float | None]]
+    median_time_to_land_s: float | None
+    seas_without_usable_rest: int
+
+    def to_json(self) -> dict[str, Any]:
+        d = asdict(self)
+        d["success_ci95"] = list(self.success_ci95)
+        return d
+
+
+def wilson_interval(successes: int, n: int, z: float = 1.959963984540054) -> tuple[float, float]:
+    """Wilson score interval of a binomial proportion (95 % by default)."""
+    if n < 0 or successes < 0 or successes > n:
+        raise ValueError(f"successes/n: need 0 <= successes <= n, got {successes}/{n}")
+    if n == 0:
+        return (0.0, 1.0)
+    p = successes / n
+    den = 1.0 + z * z / n
+    centre = (p + z * z / (2 * n)) / den
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / den
+    return (max(0.0, centre - half), min(1.0, centre + half))
+
+
+def _quantiles(values: Sequence[float]) -> dict[str, float | None]:
+    if not values:
+        return {"median": None, "p95": None}
+    arr = np.asarray(values, dtype=float)
+    return {"median": float(np.median(arr)), "p95": float(np.percentile(arr, 95))}
+
+
+def summarize(
+    results: Sequence[EpisodeResult], policy: str, env: str, sea: str, seed: int
+) -> PolicySummary:
+    """Aggregate one policy's episodes (order does not matter)."""
+    n = len(results)
+    wins = sum(1 for r in results if r.is_success)
+    outcomes = {o: 0 for o in OUTCOMES}
+    for r in results:
+        outcomes[r.outcome] = outcomes.get(r.outcome, 0) + 1
+    landed = [r for r in results if r.touchdown]
+    touchdown = {
+        name: _quantiles([r.touchdown[name] for r in landed if name in r.touchdown])
+        for name in TOUCHDOWN_STATS
+    }
+    times = [r.touchdown["time_s"] for r in results if r.is_success and "time_s" in r.touchdown]
+    return PolicySummary(
+        policy=policy,
+        env=env,
+        sea=sea,
+        episodes=n,
+        seed=seed,
+        success_rate=wins / n if n else 0.0,
+        success_ci95=wilson_interval(wins, n),
+        outcomes=outcomes,
+        touchdown=touchdown,
+        median_time_to_land_s=float(np.median(times)) if times else None,
+        seas_without_usable_rest=sum(1 for r in results if not r.usable_rest),
+    )
+
+
+def _fmt(v: float | None, digits: int = 2) -> str:
+    return "–" if v is None else f"{v:.{digits}f}"
+
+
+_OUTCOME_ABBR = {
+    "success": "ok",
+    "outside_rest_period": "rest",
+    "hard_landing": "hard",
+    "off_pad": "pad",
+    "tipped": "tip",
+    "crash": "crash",
+    "out_of_bounds": "oob",
+    "timeout": "time",
+}
+
+
+def format_table(summaries: Sequence[PolicySummary]) -> str:
+    """One Markdown comparison table (success, outcomes, touchdown statistics)."""
+    head = (
+        "| policy | env | episodes | success | 95 % CI | outcomes | sink rate m/s med / p95 "
+        "| deck roll ° med / p95 | deck pitch ° med / p95 | miss m med / p95 "
+        "| median time to land s |\n"
+        "|---|---|---:|---:|---|---|---|---|---|---|---:|\n"
+    )
+    lines = []
+    for s in summaries:
+        lo, hi = s.success_ci95
+        outs = " ".join(f"{_OUTCOME_ABBR.get(k, k)} {v}" for k, v in s.outcomes.items() if v)
+        td = [
+            f"{_fmt(s.touchdown[k]['median'])} / {_fmt(s.touchdown[k]['p95'])}"
+            for k in TOUCHDOWN_STATS
+        ]
+        lines.append(
+            f"| {s.policy} | {s.env} | {s.episodes} | {100 * s.success_rate:.1f} % "
+            f"| {100 * lo:.1f}–{100 * hi:.1f} % | {outs} | "
+            + " | ".join(td)
+            + f" | {_fmt(s.median_time_to_land_s, 1)} |"
+        )
+    legend = (
+        "\noutcomes: ok success, rest outside_rest_period, hard hard_landing, pad off_pad, "
+        "tip tipped, crash crash, oob out_of_bounds, time timeout"
+    )
+    return head + "\n".join(lines) + "\n" + legend
+
+
+def write_json(summaries: Sequence[PolicySummary], path: Path) -> Path:
+    """Write ``{"results": [...]}`` (the schema of the evaluate command)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps({"results": [s.to_json() for s in summaries]}, indent=2) + "\n")
+    return path

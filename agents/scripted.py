@@ -1,0 +1,187 @@
+"""Scripted descent policies for both environments.
+
+Each policy has SB3's ``predict(obs, state=None, episode_start=None,
+deterministic=True) -> (action, state)``, takes one observation or a batch
+``(n_envs, obs_dim)``, and is stateless between steps (every decision is read
+from the observation), so ``evaluate_policy`` and vectorised envs need no reset.
+
+On ``Timing-v0`` the action is the decision (0 hold, 1 commit to the env's fixed
+descent profile). On ``Landing-v0`` the policy flies the whole approach: it
+tracks the pad laterally, holds station ``station_height_m`` above touchdown
+height, and descends at ``descent_speed_mps`` relative to the pad when its rule
+allows; above ``decision_height_m`` it keeps checking and climbs back to station
+(a wave-off) when the rule stops allowing; below it the landing continues.
+
+Rules:
+
+* ``naive`` — descend at once;
+* ``reactive`` — descend when the measured deck is at rest *now*;
+* ``forecast`` — descend when the forecast has the deck at rest at the predicted
+  touchdown time and for the securing time after it (with safety margins);
+* ``oracle`` — the forecast rule on the env built with ``forecaster="oracle"``
+  (true future motion), with small margins.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from agents.envinfo import EnvFacts
+from agents.rest_forecast import RestMargins, forecast_rest_ok
+from ship_landing_env.obs import unpack_observation
+
+__all__ = ["RULES", "LandingFlight", "ScriptedPolicy", "landing_command", "landing_centred"]
+
+RULES = ("naive", "reactive", "forecast", "oracle")
+
+DEFAULT_MARGINS: dict[str, RestMargins] = {
+    "reactive": RestMargins(scale=1.0),
+    "forecast": RestMargins(scale=0.8, lead_s=0.5, lag_s=0.5),
+    "oracle": RestMargins(scale=0.98, lead_s=0.15, lag_s=0.15),
+}
+
+
+@dataclass(frozen=True)
+class LandingFlight:
+    """How the scripted policies fly Landing-v0 (SI)."""
+
+    station_height_m: float = 3.0
+    """Hold height above touchdown height while waiting."""
+    descent_speed_mps: float = 1.0
+    """Sink rate relative to the pad while descending."""
+    decision_height_m: float = 1.0
+    """Below this height above touchdown the descent always continues."""
+    lateral_gain: float = 0.8
+    """Horizontal velocity command per metre of pad offset (1/s)."""
+    max_lateral_speed_mps: float = 2.0
+    lateral_ok_m: float = 0.35
+    """Descend only while the pad offset is below this (m)."""
+    height_gain: float = 1.0
+    """Vertical velocity command per metre of station-height error (1/s)."""
+    yaw_gain: float = 1.0
+
+
+class ScriptedPolicy:
+    """One scripted rule on one environment (see the module docstring)."""
+
+    def __init__(
+        self,
+        rule: str,
+        facts: EnvFacts,
+        margins: RestMargins | None = None,
+        flight: LandingFlight | None = None,
+    ) -> None:
+        if rule not in RULES:
+            raise ValueError(f"rule: unknown scripted policy {rule!r}; allowed: {', '.join(RULES)}")
+        self.rule = rule
+        self.facts = facts
+        self.margins = margins or DEFAULT_MARGINS.get(rule, RestMargins())
+        self.flight = flight or LandingFlight()
+
+    def __repr__(self) -> str:
+        return f"ScriptedPolicy({self.rule!r}, env={self.facts.env_id!r})"
+
+    def reset(self) -> None:
+        """Nothing to reset: the policy is stateless."""
+
+    # --- SB3 interface ---------------------------------------------------------
+    def predict(
+        self,
+        observation: NDArray[np.floating] | Any,
+        state: tuple[NDArray[Any], ...] | None = None,
+        episode_start: NDArray[np.bool_] | None = None,
+        deterministic: bool = True,
+    ) -> tuple[NDArray[Any], tuple[NDArray[Any], ...] | None]:
+        obs = np.asarray(observation, dtype=np.float64)
+        batched = obs.ndim == 2
+        rows = obs if batched else obs[None]
+        acts = np.stack([self._act(row) for row in rows])
+        return (acts if batched else acts[0]), state
+
+    # --- decisions ------------------------------------------------------------
+    def _act(self, row: NDArray[np.float64]) -> NDArray[Any]:
+        o = unpack_observation(row, self.facts.layout)
+        if self.facts.timing:
+            if o.committed:
+                return np.asarray(1, dtype=np.int64)
+            ok = self.allows_landing(o, self.facts.descent_duration_s)
+            return np.asarray(int(ok), dtype=np.int64)
+        return self._fly(o)
+
+    def allows_landing(self, o: Any, touchdown_in_s: float) -> bool:
+        """Whether the rule lets a touchdown happen ``touchdown_in_s`` from now."""
+        if self.rule == "naive":
+            return True
+        f = self.facts
+        if self.rule == "reactive":
+            return self._at_rest_now(o)
+        if f.layout.horizon == 0:
+            raise ValueError(f"{self.rule}: the env has no forecast in its observation")
+        return bool(
+            forecast_rest_ok(
+                o.forecast,
+                f.forecast_dt_s,
+                touchdown_in_s,
+                f.criteria,
+                f.lever_arm,
+                self.margins,
+                o.forecast_age_s,
+            )
+        )
+
+    def _at_rest_now(self, o: Any) -> bool:
+        c, s = self.facts.criteria, self.margins.scale
+        _, th, ph = o.deck_measured
+        dh, dth, dph = o.deck_rates_measured
+        x, y = self.facts.lever_arm
+        vz = (
+            dh
+            - x * math.cos(th) * dth
+            + y * (-math.sin(th) * math.sin(ph) * dth + math.cos(th) * math.cos(ph) * dph)
+        )
+        return (
+            abs(ph) <= s * c.max_roll_rad
+            and abs(th) <= s * c.max_pitch_rad
+            and abs(vz) <= s * c.max_pad_vertical_speed_mps
+        )
+
+    def _fly(self, o: Any) -> NDArray[np.float32]:
+        """Velocity command for Landing-v0: descend when the rule allows."""
+        fl, f = self.flight, self.facts
+        height = float(o.pos_rel_pad_m[2]) - f.touchdown_height_m
+        t_td = max(height, 0.0) / fl.descent_speed_mps
+        wants = landing_centred(o, fl) and self.allows_landing(o, t_td)
+        return landing_command(o, f, fl, wants)
+
+
+def landing_centred(o: Any, flight: LandingFlight) -> bool:
+    """Whether the UAV is close enough over the pad to descend."""
+    dx, dy, _ = o.pos_rel_pad_m
+    return math.hypot(dx, dy) <= flight.lateral_ok_m
+
+
+def landing_command(
+    o: Any, facts: EnvFacts, flight: LandingFlight, descend: bool
+) -> NDArray[np.float32]:
+    """Landing-v0 action: track the pad laterally, then descend at
+    ``flight.descent_speed_mps`` (when ``descend``, or always once centred below
+    the decision height) or hold/climb back to the station height."""
+    fl = flight
+    dx, dy, dz = o.pos_rel_pad_m
+    height = dz - facts.touchdown_height_m
+    vx, vy = -fl.lateral_gain * dx, -fl.lateral_gain * dy
+    lat = math.hypot(vx, vy)
+    if lat > fl.max_lateral_speed_mps:
+        vx, vy = vx * fl.max_lateral_speed_mps / lat, vy * fl.max_lateral_speed_mps / lat
+    committed = height <= fl.decision_height_m and landing_centred(o, fl)
+    if descend or committed:
+        vz = -fl.descent_speed_mps
+    else:
+        vz = fl.height_gain * (fl.station_height_m - height)
+    yaw_rate = -fl.yaw_gain * o.attitude_rad[2]
+    return facts.scale_velocity_command(vx, vy, vz, yaw_rate)

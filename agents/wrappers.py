@@ -1,0 +1,156 @@
+"""Wrappers for training agents on the ShipLanding environments.
+
+At 30 Hz a Timing-v0 episode can last 9,000 steps with one sparse outcome at the
+end. The decision wrappers make one agent step a ``decision_interval_s`` of
+simulated time (default 0.5 s, the forecaster's sample interval), and append
+**rest features** to the observation: for every forecast row ``k`` the worst
+normalised rest margin over the securing window that starts there (``≤ 1``
+means the forecast has the deck at rest from row ``k`` through the securing
+time; see :func:`rest_window_features`). The raw observation stays in front.
+
+* :class:`TimingDecisions` — Timing-v0: 0 hold for one interval, 1 commit (then
+  the env's fixed descent runs to its end inside the same agent step).
+* :class:`LandingDecisions` — Landing-v0 as a decision problem: 0 hold station
+  (or climb back to it: a wave-off), 1 descend; the flying (pad tracking,
+  station height, descent rate) is the scripted policies' :class:`LandingFlight`.
+
+Both can be named in an rl-zoo3 hyperparameter file's ``env_wrapper``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from numpy.typing import NDArray
+
+from agents.envinfo import EnvFacts, env_facts
+from agents.rest_forecast import rest_margin_profile
+from agents.scripted import LandingFlight, landing_command
+from ship_landing_env.obs import unpack_observation
+
+__all__ = [
+    "WRAPPERS",
+    "LandingDecisions",
+    "TimingDecisions",
+    "feature_observation",
+    "resolve_wrapper",
+    "rest_window_features",
+]
+
+FEATURE_CLIP = 5.0
+
+
+def rest_window_features(forecast: NDArray[np.float64], facts: EnvFacts) -> NDArray[np.float32]:
+    """``(horizon,)``: entry k = max of the rest margin (along the forecast spline)
+    over the securing window that starts at row ``k``; windows reaching past the
+    horizon count as :data:`FEATURE_CLIP`. Values clipped to ``[0, FEATURE_CLIP]``."""
+    dt, secure = facts.forecast_dt_s, facts.criteria.securing_time_s
+    t, margin = rest_margin_profile(forecast, dt, facts.criteria, facts.lever_arm)
+    margin = np.minimum(margin, FEATURE_CLIP)
+    h = facts.layout.horizon
+    out = np.full(h, FEATURE_CLIP, dtype=np.float32)
+    for k in range(h):
+        start = (k + 1) * dt
+        if start + secure > t[-1] + 1e-9:
+            break
+        sel = (t >= start - 1e-9) & (t <= start + secure + 1e-9)
+        out[k] = float(np.max(margin[sel]))
+    return out
+
+
+def feature_observation(obs: NDArray[np.floating], facts: EnvFacts) -> NDArray[np.float32]:
+    """Raw observation followed by :func:`rest_window_features` (one observation)."""
+    o = unpack_observation(np.asarray(obs), facts.layout)
+    return np.concatenate([np.asarray(obs, np.float32), rest_window_features(o.forecast, facts)])
+
+
+class _DecisionWrapper(gym.Wrapper):
+    """Shared machinery: decision interval, feature observation, summed rewards."""
+
+    def __init__(self, env: gym.Env, decision_interval_s: float = 0.5) -> None:
+        super().__init__(env)
+        self.facts = env_facts(env)
+        if self.facts.layout.horizon == 0:
+            raise ValueError("forecaster: the decision wrappers need a forecast (not None)")
+        if not (decision_interval_s > 0 and math.isfinite(decision_interval_s)):
+            raise ValueError(f"decision_interval_s: must be > 0 s, got {decision_interval_s!r}")
+        self.decision_interval_s = float(decision_interval_s)
+        self.steps_per_decision = max(1, round(decision_interval_s / self.facts.control_dt_s))
+        n = self.facts.layout.size + self.facts.layout.horizon
+        self.observation_space = gym.spaces.Box(-np.inf, np.inf, (n,), np.float32)
+        self.action_space = gym.spaces.Discrete(2)
+        self._obs: NDArray[np.floating] = np.zeros(self.facts.layout.size)
+
+    def reset(self, **kwargs: Any) -> tuple[NDArray[np.float32], dict[str, Any]]:
+        obs, info = self.env.reset(**kwargs)
+        self._obs = obs
+        return feature_observation(obs, self.facts), info
+
+    def _run(
+        self, action_of: Callable[[NDArray[np.floating]], Any], n_steps: int | None
+    ) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
+        total, k = 0.0, 0
+        terminated = truncated = False
+        info: dict[str, Any] = {}
+        while n_steps is None or k < n_steps:
+            self._obs, r, terminated, truncated, info = self.env.step(action_of(self._obs))
+            total += float(r)
+            k += 1
+            if terminated or truncated:
+                break
+        return feature_observation(self._obs, self.facts), total, terminated, truncated, info
+
+
+class TimingDecisions(_DecisionWrapper):
+    """Timing-v0 with one decision per ``decision_interval_s`` and rest features."""
+
+    def __init__(self, env: gym.Env, decision_interval_s: float = 0.5) -> None:
+        super().__init__(env, decision_interval_s)
+        if not self.facts.timing:
+            raise ValueError("TimingDecisions: wraps ShipLanding/Timing-v0 only")
+
+    def step(self, action: Any) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
+        if int(np.asarray(action).reshape(())) == 1:
+            return self._run(lambda _: 1, None)  # the commit is irreversible: fly it out
+        return self._run(lambda _: 0, self.steps_per_decision)
+
+
+class LandingDecisions(_DecisionWrapper):
+    """Landing-v0 as hold-or-descend decisions flown by the scripted flight rules."""
+
+    def __init__(
+        self, env: gym.Env, decision_interval_s: float = 0.5, flight: LandingFlight | None = None
+    ) -> None:
+        super().__init__(env, decision_interval_s)
+        if self.facts.timing:
+            raise ValueError("LandingDecisions: wraps ShipLanding/Landing-v0 only")
+        self.flight = flight or LandingFlight()
+
+    def step(self, action: Any) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
+        descend = int(np.asarray(action).reshape(())) == 1
+        return self._run(lambda o: self.pilot(o, descend), self.steps_per_decision)
+
+    def pilot(self, obs: NDArray[np.floating], descend: bool) -> NDArray[np.float32]:
+        """The Landing-v0 action for one raw observation and one decision."""
+        o = unpack_observation(np.asarray(obs), self.facts.layout)
+        return landing_command(o, self.facts, self.flight, descend)
+
+
+WRAPPERS: dict[str, type[_DecisionWrapper] | None] = {
+    "timing_decisions": TimingDecisions,
+    "landing_decisions": LandingDecisions,
+    "none": None,
+}
+
+
+def resolve_wrapper(name: str, env_id: str) -> type[_DecisionWrapper] | None:
+    """Wrapper class by name; ``auto`` picks by environment id."""
+    if name == "auto":
+        name = "timing_decisions" if "Timing" in env_id else "landing_decisions"
+    if name not in WRAPPERS:
+        raise ValueError(f"wrapper: unknown {name!r}; allowed: auto, {', '.join(WRAPPERS)}")
+    return WRAPPERS[name]

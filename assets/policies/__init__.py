@@ -1,0 +1,1 @@
+"""Shipped SB3 landing policies (model .zip, VecNormalize .pkl, training .json)."""

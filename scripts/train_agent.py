@@ -1,0 +1,262 @@
+"""Train a Stable-Baselines3 agent on a ship-landing environment.
+
+CleanRL-style: one dataclass of arguments, one ``make_env`` thunk, then a
+straight-line ``main(args)``. PPO by default, SAC as an option (continuous
+actions only). Vectorised with ``SubprocVecEnv``; observations (and rewards)
+normalised by ``VecNormalize``, whose statistics are saved beside the model;
+an ``EvalCallback`` on a separate, frozen-statistics env logs the success rate;
+checkpoints and TensorBoard logs go under ``--out``.
+
+Examples::
+
+    python scripts/train_agent.py --env-id ShipLanding/Timing-v0 --timesteps 200000
+    python scripts/train_agent.py --env-id ShipLanding/Landing-v0 --wrapper landing_decisions
+
+Outputs in ``out``: ``model.zip``, ``vecnormalize.pkl``, ``train.json`` (the exact
+command, seed, wrapper and wall time), ``best/``, ``checkpoints/``, ``tb/``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import shlex
+import sys
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+__all__ = ["Args", "main", "make_env", "parse_args"]
+
+
+@dataclass
+class Args:
+    env_id: str = "ShipLanding/Timing-v0"
+    """Gymnasium id of the environment."""
+    algo: str = "ppo"
+    """``ppo`` or ``sac`` (SAC needs a continuous action space)."""
+    wrapper: str = "auto"
+    """Name in ``agents.wrappers.WRAPPERS`` (``timing_decisions``, ``landing_decisions``,
+    ``none``); ``auto`` picks the one made for ``env_id``."""
+    decision_interval_s: float = 0.5
+    """Simulated seconds per agent decision (wrappers only)."""
+    timesteps: int = 200_000
+    """Total agent steps to train for."""
+    n_envs: int = 2
+    """Parallel training environments (``SubprocVecEnv`` when > 1)."""
+    seed: int = 0
+    """Seed of the agent, the training envs (seed + i) and the eval env (seed + 10_000)."""
+    episode_length_s: float | None = None
+    """Simulated seconds per episode (None: the env's default)."""
+    env_kwargs: dict[str, Any] = field(default_factory=dict)
+    """Extra ``gym.make`` keyword arguments (JSON on the command line)."""
+    learning_rate: float = 3e-4
+    """Optimizer step size."""
+    n_steps: int = 256
+    """PPO rollout length per env."""
+    batch_size: int = 64
+    """Minibatch size."""
+    n_epochs: int = 10
+    """PPO epochs per rollout."""
+    gamma: float = 0.99
+    """Discount factor (per agent decision)."""
+    ent_coef: float = 0.01
+    """PPO entropy bonus."""
+    net_arch: tuple[int, ...] = (64, 64)
+    """Hidden layer sizes of actor and critic."""
+    eval_freq: int = 10_000
+    """Agent steps (summed over envs) between evaluations; 0 disables."""
+    eval_episodes: int = 20
+    """Episodes per evaluation."""
+    checkpoint_freq: int = 50_000
+    """Agent steps (summed over envs) between checkpoints; 0 disables."""
+    out: str = "runs/train"
+    """Output directory."""
+    tensorboard: bool = True
+    """Write TensorBoard logs (needs the ``tensorboard`` package)."""
+    progress: bool = True
+    """Show a progress bar."""
+    verbose: int = 0
+    """SB3 verbosity."""
+
+
+def parse_args(argv: Sequence[str] | None = None) -> Args:
+    """Command-line flags mirror the fields of :class:`Args` (``--env-id`` for ``env_id``)."""
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    for f in dataclasses.fields(Args):
+        flag = "--" + f.name.replace("_", "-")
+        default = f.default_factory() if callable(f.default_factory) else f.default  # type: ignore[misc]
+        if f.type == "bool":
+            p.add_argument(flag, action=argparse.BooleanOptionalAction, default=default)
+        elif f.name == "env_kwargs":
+            p.add_argument(flag, type=json.loads, default=default, help="JSON object")
+        elif f.name == "net_arch":
+            p.add_argument(flag, type=int, nargs="+", default=list(default))
+        elif f.name == "episode_length_s":
+            p.add_argument(flag, type=float, default=default)
+        else:
+            p.add_argument(flag, type=type(default), default=default)
+    ns = p.parse_args(argv)
+    args = Args(**vars(ns))
+    args.net_arch = tuple(args.net_arch)
+    return args
+
+
+def make_env(args: Args, rank: int, seed: int) -> Callable[[], Any]:
+    """Thunk building one monitored, wrapped env (importable in a subprocess)."""
+
+    def thunk() -> Any:
+        import gymnasium as gym
+        from stable_baselines3.common.monitor import Monitor
+
+        import ship_landing_env  # noqa: F401
+        from agents.wrappers import resolve_wrapper
+
+        kwargs = dict(args.env_kwargs)
+        if args.episode_length_s is not None:
+            kwargs["episode_length_s"] = args.episode_length_s
+        env = gym.make(args.env_id, **kwargs)
+        wrap = resolve_wrapper(args.wrapper, args.env_id)
+        if wrap is not None:
+            env = wrap(env, decision_interval_s=args.decision_interval_s)
+        env = Monitor(env, info_keywords=("is_success",))
+        env.reset(seed=seed + rank)
+        env.action_space.seed(seed + rank)
+        return env
+
+    return thunk
+
+
+def _vec_env(args: Args, n: int, seed: int) -> Any:
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+
+    thunks = [make_env(args, i, seed) for i in range(n)]
+    return SubprocVecEnv(thunks, start_method="spawn") if n > 1 else DummyVecEnv(thunks)
+
+
+def _make_model(args: Args, venv: Any, out: Path) -> Any:
+    from stable_baselines3 import PPO, SAC
+
+    tb = str(out / "tb") if args.tensorboard else None
+    policy_kwargs = {"net_arch": list(args.net_arch)}
+    if args.algo == "ppo":
+        return PPO(
+            "MlpPolicy",
+            venv,
+            learning_rate=args.learning_rate,
+            n_steps=args.n_steps,
+            batch_size=args.batch_size,
+            n_epochs=args.n_epochs,
+            gamma=args.gamma,
+            ent_coef=args.ent_coef,
+            policy_kwargs=policy_kwargs,
+            tensorboard_log=tb,
+            seed=args.seed,
+            verbose=args.verbose,
+            device="cpu",
+        )
+    if args.algo == "sac":
+        return SAC(
+            "MlpPolicy",
+            venv,
+            learning_rate=args.learning_rate,
+            batch_size=max(args.batch_size, 256),
+            gamma=args.gamma,
+            policy_kwargs=policy_kwargs,
+            tensorboard_log=tb,
+            seed=args.seed,
+            verbose=args.verbose,
+            device="cpu",
+        )
+    raise ValueError(f"algo: unknown {args.algo!r}; allowed: ppo, sac")
+
+
+def main(args: Args) -> Path:
+    """Train, save ``model.zip`` + ``vecnormalize.pkl`` + ``train.json``; return ``out``."""
+    import torch
+    from stable_baselines3.common.callbacks import CheckpointCallback, EvalCallback
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    if args.algo not in ("ppo", "sac"):
+        raise ValueError(f"algo: unknown {args.algo!r}; allowed: ppo, sac")
+    if args.timesteps < 1 or args.n_envs < 1:
+        raise ValueError("timesteps and n_envs: must be >= 1")
+    torch.set_num_threads(1)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    t0 = time.time()
+    venv = VecNormalize(_vec_env(args, args.n_envs, args.seed), gamma=args.gamma)
+    callbacks: list[Any] = []
+    eval_env = None
+    if args.eval_freq > 0:
+        eval_env = VecNormalize(
+            _vec_env(args, 1, args.seed + 10_000), training=False, norm_reward=False
+        )
+        callbacks.append(
+            EvalCallback(
+                eval_env,
+                n_eval_episodes=args.eval_episodes,
+                eval_freq=max(1, args.eval_freq // args.n_envs),
+                best_model_save_path=str(out / "best"),
+                log_path=str(out / "eval"),
+                deterministic=True,
+                verbose=args.verbose,
+            )
+        )
+    if args.checkpoint_freq > 0:
+        callbacks.append(
+            CheckpointCallback(
+                max(1, args.checkpoint_freq // args.n_envs),
+                str(out / "checkpoints"),
+                name_prefix="model",
+                save_vecnormalize=True,
+            )
+        )
+    model = _make_model(args, venv, out)
+    model.learn(args.timesteps, callback=callbacks, progress_bar=args.progress)
+    model.save(out / "model.zip")
+    venv.save(str(out / "vecnormalize.pkl"))
+    meta = {
+        "command": "python scripts/train_agent.py " + shlex.join(_argv_of(args)),
+        "seed": args.seed,
+        "env_id": args.env_id,
+        "algo": args.algo,
+        "wrapper": args.wrapper,
+        "decision_interval_s": args.decision_interval_s,
+        "env_kwargs": args.env_kwargs,
+        "episode_length_s": args.episode_length_s,
+        "timesteps": args.timesteps,
+        "wall_time_s": round(time.time() - t0, 1),
+    }
+    (out / "train.json").write_text(json.dumps(meta, indent=2) + "\n")
+    venv.close()
+    if eval_env is not None:
+        eval_env.close()
+    return out
+
+
+def _argv_of(args: Args) -> list[str]:
+    """Flags that reproduce ``args`` (only the ones that differ from the defaults)."""
+    argv: list[str] = []
+    default = Args()
+    for f in dataclasses.fields(Args):
+        v, d = getattr(args, f.name), getattr(default, f.name)
+        if v == d:
+            continue
+        flag = "--" + f.name.replace("_", "-")
+        if isinstance(v, bool):
+            argv.append(flag if v else "--no-" + f.name.replace("_", "-"))
+        elif isinstance(v, dict):
+            argv += [flag, json.dumps(v)]
+        elif isinstance(v, tuple):
+            argv += [flag, *map(str, v)]
+        else:
+            argv += [flag, str(v)]
+    return argv
+
+
+if __name__ == "__main__":
+    main(parse_args(sys.argv[1:]))

@@ -26,9 +26,22 @@ def _cmd_deck(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_evaluate(args: argparse.Namespace) -> int:
+    from agents.evaluate_cli import run_evaluate
+
+    return run_evaluate(args)
+
+
 def _cmd_demo(args: argparse.Namespace) -> int:
-    """The main job. Today: the deck models and their rest periods."""
-    return _cmd_deck(args)
+    """The main job: the deck models and their rest periods, then the landing
+    evaluation on ``sea_state_5`` of the scripted and shipped policies."""
+    rc = _cmd_deck(args)
+    if rc != 0 or args.episodes == 0:
+        return rc
+    from agents.evaluate_cli import demo_evaluate
+
+    print()
+    return demo_evaluate(args)
 
 
 def _build_parser() -> argparse.ArgumentParser:
@@ -49,12 +62,26 @@ def _build_parser() -> argparse.ArgumentParser:
             help="write a PNG of the preset decks here",
         )
         sp.add_argument("--quiet", action="store_true", help="no progress bars")
+        if name == "demo":
+            sp.add_argument(
+                "--episodes",
+                type=int,
+                default=100,
+                help="landing episodes per policy and env (0 skips the evaluation)",
+            )
+            sp.add_argument("--workers", type=int, default=2, help="worker processes")
         sp.set_defaults(func=fn)
+    from agents.evaluate_cli import add_evaluate_parser
+
+    add_evaluate_parser(sub, _cmd_evaluate)
     return p
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     args = _build_parser().parse_args(argv)
+    if args.command == "demo" and (args.episodes < 0 or args.workers < 1):
+        print("ship-landing: error: --episodes must be >= 0 and --workers >= 1", file=sys.stderr)
+        return 2
     if getattr(args, "seas", 1) < 1:
         print("ship-landing: error: --seas must be >= 1", file=sys.stderr)
         return 2

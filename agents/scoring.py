@@ -21,7 +21,9 @@ __all__ = [
     "TOUCHDOWN_STATS",
     "EpisodeResult",
     "PolicySummary",
+    "format_seas",
     "format_table",
+    "seas_report",
     "summarize",
     "wilson_interval",
     "write_json",
@@ -78,11 +80,17 @@ class PolicySummary:
     outcomes: dict[str, int]
     touchdown: dict[str, dict[str, float | None]]
     median_time_to_land_s: float | None
+    """Median episode time at touchdown, over the episodes that touched down."""
     seas_without_usable_rest: int
 
     def to_json(self) -> dict[str, Any]:
+        """The evaluate command's JSON entry: exactly ``policy, env, sea, episodes,
+        seed, success_rate, success_ci95, outcomes, touchdown``; the median time to
+        land sits in ``touchdown["time_to_land_s"]``."""
         d = asdict(self)
         d["success_ci95"] = list(self.success_ci95)
+        d["touchdown"]["time_to_land_s"] = {"median": d.pop("median_time_to_land_s")}
+        d.pop("seas_without_usable_rest")
         return d
 
 
@@ -120,7 +128,7 @@ def summarize(
         name: _quantiles([r.touchdown[name] for r in landed if name in r.touchdown])
         for name in TOUCHDOWN_STATS
     }
-    times = [r.touchdown["time_s"] for r in results if r.is_success and "time_s" in r.touchdown]
+    times = [r.touchdown["time_s"] for r in landed if "time_s" in r.touchdown]
     return PolicySummary(
         policy=policy,
         env=env,
@@ -181,9 +189,33 @@ def format_table(summaries: Sequence[PolicySummary]) -> str:
     return head + "\n".join(lines) + "\n" + legend
 
 
+def seas_report(summaries: Sequence[PolicySummary]) -> list[dict[str, Any]]:
+    """Per (env, sea, episodes, seed): how many seas offered no usable rest period."""
+    out: dict[tuple[str, str, int, int], int] = {}
+    for s in summaries:
+        out.setdefault((s.env, s.sea, s.episodes, s.seed), s.seas_without_usable_rest)
+    return [
+        {"env": e, "sea": sea, "episodes": n, "seed": seed, "without_usable_rest": k}
+        for (e, sea, n, seed), k in out.items()
+    ]
+
+
+def format_seas(summaries: Sequence[PolicySummary]) -> str:
+    """One line per environment: seas without a usable rest period in the time limit."""
+    return "\n".join(
+        f"{r['env']} / {r['sea']}: {r['without_usable_rest']} of {r['episodes']} seas "
+        "offered no usable rest period inside the time limit"
+        for r in seas_report(summaries)
+    )
+
+
 def write_json(summaries: Sequence[PolicySummary], path: Path) -> Path:
-    """Write ``{"results": [...]}`` (the schema of the evaluate command)."""
+    """Write ``{"results": [...], "seas_without_usable_rest": [...]}``."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps({"results": [s.to_json() for s in summaries]}, indent=2) + "\n")
+    doc = {
+        "results": [s.to_json() for s in summaries],
+        "seas_without_usable_rest": seas_report(summaries),
+    }
+    path.write_text(json.dumps(doc, indent=2) + "\n")
     return path

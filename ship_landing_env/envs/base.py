@@ -75,6 +75,7 @@ class ShipLandingBase(gym.Env[NDArray[np.float32], Any]):
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (self.layout.size,), np.float32)
         self.substeps = PHYSICS_HZ // self.control_hz
         self.control_dt = 1.0 / self.control_hz
+        self._substep_offsets = np.arange(self.substeps) / PHYSICS_HZ
         self.max_steps = int(round(self.episode_seconds * self.control_hz))
         self.params = load_vehicle_params()
         self.controller = InnerController(self.params)
@@ -203,10 +204,8 @@ class ShipLandingBase(gym.Env[NDArray[np.float32], Any]):
         drag = body_drag(self._vel_body, self.params)
         poses = None
         if self._near_ship():
-            dt = 1.0 / PHYSICS_HZ
-            poses = [
-                deck_pose(self.kin.state(ts + k * dt), self.lever_arm) for k in range(self.substeps)
-            ]
+            states = self.kin.states(ts + self._substep_offsets)
+            poses = [deck_pose(s, self.lever_arm) for s in states]
         event = self.world.step(rotor, tilt_cmd, drag, self.substeps, poses)
         done = self.substeps if event is None else event.substep + 1
         self.t += done / PHYSICS_HZ

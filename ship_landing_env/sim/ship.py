@@ -14,6 +14,9 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+import numpy as np
+from numpy.typing import NDArray
+
 from ship_landing_env.deck import CompositeSineDeck
 
 __all__ = ["DeckKinematics", "DeckPose", "deck_pose"]
@@ -26,30 +29,45 @@ class DeckKinematics:
 
     def __init__(self, model: CompositeSineDeck) -> None:
         self.model = model
+        comps = (model.heave, model.pitch, model.roll)
         self._chans = tuple(
-            tuple((float(a), float(w), float(p)) for a, w, p in comp)
-            for comp in (model.heave, model.pitch, model.roll)
+            tuple((float(a), float(w), float(p), float(a * w)) for a, w, p in comp)
+            for comp in comps
         )
+        stacked = np.concatenate(comps)
+        self._a, self._w, self._p = stacked[:, 0], stacked[:, 1], stacked[:, 2]
+        self._aw = self._a * self._w
+        sel = np.zeros((len(stacked), 3))
+        sel[np.arange(len(stacked)), np.repeat(np.arange(3), [len(c) for c in comps])] = 1.0
+        self._sel = sel
 
     def state(self, t: float) -> tuple[float, float, float, float, float, float]:
         """``(h, θ, φ, ḣ, θ̇, φ̇)`` at time ``t`` (m, rad, m/s, rad/s)."""
-        out = [0.0] * 6
+        sin, cos = math.sin, math.cos
+        x = [0.0, 0.0, 0.0]
+        v = [0.0, 0.0, 0.0]
         for c, comp in enumerate(self._chans):
-            x = v = 0.0
-            for a, w, p in comp:
+            xs = vs = 0.0
+            for a, w, p, aw in comp:
                 arg = w * t + p
-                x += a * math.sin(arg)
-                v += a * w * math.cos(arg)
-            out[c] = x
-            out[c + 3] = v
-        return out[0], out[1], out[2], out[3], out[4], out[5]
+                xs += a * sin(arg)
+                vs += aw * cos(arg)
+            x[c], v[c] = xs, vs
+        return x[0], x[1], x[2], v[0], v[1], v[2]
+
+    def states(self, times: NDArray[np.float64]) -> list[list[float]]:
+        """:meth:`state` at many times at once (one numpy pass), as lists."""
+        arg = np.multiply.outer(times, self._w) + self._p
+        pos = (np.sin(arg) * self._a) @ self._sel
+        vel = (np.cos(arg) * self._aw) @ self._sel
+        return np.concatenate([pos, vel], axis=1).tolist()
 
     def pad_vertical_acceleration(self, t: float, lever_arm: tuple[float, float]) -> float:
         """Small-angle vertical acceleration of the pad point, ``ḧ − x θ̈ + y φ̈``
         (m/s²): a feed-forward for vertical tracking."""
         acc = [0.0, 0.0, 0.0]
         for c, comp in enumerate(self._chans):
-            acc[c] = -sum(a * w * w * math.sin(w * t + p) for a, w, p in comp)
+            acc[c] = -sum(aw * w * math.sin(w * t + p) for _, w, p, aw in comp)
         return acc[0] - lever_arm[0] * acc[1] + lever_arm[1] * acc[2]
 
 

@@ -211,6 +211,10 @@ class World:
                 visualFramePositions=[[0, 0, 0], [0, 0, 0.12]],
             )
             self._pods = [c.createMultiBody(0.0, -1, shape) for _ in self.rotor_speeds]
+            sea = c.createVisualShape(
+                pb.GEOM_BOX, halfExtents=[400, 400, 0.05], rgbaColor=[0.10, 0.25, 0.45, 1.0]
+            )
+            c.createMultiBody(0.0, -1, sea, [150.0, 0.0, -5.0])  # the sea, 5 m below the deck
         s = self.uav_state()
         tilt = self.tilt
         for body, hub in zip(self._pods, self.params.rotor_positions_m):

@@ -1,0 +1,98 @@
+"""Record ``docs/landing.gif``: a Timing-v0 landing timed from the observation's forecast.
+
+The rule reads only the observation (through ``unpack_observation``): commit
+when every forecast row between touchdown (``descent_duration_s`` after now) and
+the end of the securing time shows the deck inside the rest limits. The demo
+uses the oracle forecaster, the evaluation upper bound.
+"""
+
+from __future__ import annotations
+
+import argparse
+from dataclasses import dataclass
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+from PIL import Image
+
+import ship_landing_env  # noqa: F401  (registers the ids)
+from ship_landing_env.obs import unpack_observation
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@dataclass
+class Args:
+    seed: int = 3
+    """Episode seed."""
+    forecaster: str = "oracle"
+    fps: int = 10
+    """GIF frame rate (the env runs at 30 Hz; every third step is drawn)."""
+    lead_s: float = 3.0
+    """Seconds of station keeping shown before the commit."""
+    width: int = 400
+    """GIF width in pixels (4:3)."""
+    out: Path = ROOT / "docs" / "landing.gif"
+
+
+def deck_quiet_ahead(env: gym.Env, obs: np.ndarray) -> bool:
+    """Whether the forecast shows the deck at rest over touchdown + securing time."""
+    u = env.unwrapped
+    o = unpack_observation(obs, u.layout)
+    t_rows = (np.arange(u.forecast_horizon) + 1) * u.forecast_dt - o.forecast_age_s
+    t_td = u.descent_duration_s
+    window = (t_rows >= t_td - 0.5) & (t_rows <= t_td + u.rest.securing_time_s + 0.5)
+    fc = o.forecast[window]
+    heave_rate = np.diff(o.forecast[:, 0]) / u.forecast_dt
+    rate_ok = np.all(np.abs(heave_rate[window[1:]]) < 0.8 * u.rest.max_pad_vertical_speed_mps)
+    return bool(
+        rate_ok
+        and np.all(np.abs(fc[:, 1]) < 0.8 * u.rest.max_pitch_rad)
+        and np.all(np.abs(fc[:, 2]) < 0.8 * u.rest.max_roll_rad)
+    )
+
+
+def main(args: Args) -> dict[str, object]:
+    env = gym.make("ShipLanding/Timing-v0", forecaster=args.forecaster, render_mode="rgb_array")
+    obs, _ = env.reset(seed=args.seed)
+    every = max(1, env.unwrapped.control_hz // args.fps)
+    frames: list[np.ndarray] = []
+    committed_step, info, i = None, {}, 0
+    while True:
+        action = 0
+        if committed_step is None and i * env.unwrapped.control_dt >= args.lead_s:
+            if deck_quiet_ahead(env, obs):
+                action, committed_step = 1, i
+        obs, _, term, trunc, info = env.step(action)
+        if i % every == 0:
+            frames.append(env.render())
+        if committed_step is None and len(frames) > args.lead_s * args.fps:
+            frames.pop(0)  # keep only the lead-in before the commit
+        i += 1
+        if term or trunc:
+            break
+    frames += [env.render()] * args.fps  # hold the touchdown for a second
+    env.close()
+    size = (args.width, args.width * 3 // 4)
+    images = [
+        Image.fromarray(f).resize(size, Image.Resampling.LANCZOS).quantize(colors=64)
+        for f in frames
+    ]
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    images[0].save(
+        args.out, save_all=True, append_images=images[1:], duration=int(1000 / args.fps), loop=0
+    )
+    return {
+        "outcome": info.get("outcome"),
+        "touchdown": info.get("touchdown"),
+        "frames": len(frames),
+    }
+
+
+if __name__ == "__main__":
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--seed", type=int, default=Args.seed)
+    p.add_argument("--out", type=Path, default=Args.out)
+    ns = p.parse_args()
+    print(main(Args(seed=ns.seed, out=ns.out)))

@@ -154,12 +154,8 @@ def unpack_observation(obs: NDArray[np.floating], layout: ObservationLayout) -> 
     if o.shape != (layout.size,):
         raise ValueError(f"obs: expected shape ({layout.size},) for {layout}, got {o.shape}")
     forecast = o[layout.forecast].reshape(layout.horizon, 3) * np.asarray(FORECAST_SCALE)
-    timing = {}
-    if layout.timing:
-        timing = {
-            "committed": bool(o[layout.committed] > 0.5),
-            "descent_elapsed_s": float(o[layout.descent_elapsed]),
-        }
+    committed = bool(o[layout.committed] > 0.5) if layout.timing else None
+    elapsed = float(o[layout.descent_elapsed]) if layout.timing else None
     return Observation(
         pos_rel_pad_m=o[POS].copy(),
         vel_rel_pad_mps=o[VEL].copy(),
@@ -169,5 +165,6 @@ def unpack_observation(obs: NDArray[np.floating], layout: ObservationLayout) -> 
         deck_rates_measured=o[DECK_RATES].copy(),
         forecast_age_s=float(o[FORECAST_AGE]),
         forecast=forecast,
-        **timing,
+        committed=committed,
+        descent_elapsed_s=elapsed,
     )

@@ -79,7 +79,10 @@ class ShipLandingBase(gym.Env[NDArray[np.float32], Any]):
         self.max_steps = int(round(self.episode_seconds * self.control_hz))
         self.params = load_vehicle_params()
         self.controller = InnerController(self.params)
-        self.world = World(self.params, gui=render_mode == "human" and display_available())
+        gui = render_mode == "human" and display_available()
+        if render_mode == "human" and not gui:
+            gym.logger.warn("render_mode='human': no display found, running headless")
+        self.world = World(self.params, gui=gui)
         self._obs = np.zeros(self.layout.size, dtype=np.float32)
         self._scale = np.asarray(FORECAST_SCALE, dtype=np.float64)
         self._noise6 = np.tile(self.noise_std, 2)
@@ -124,7 +127,7 @@ class ShipLandingBase(gym.Env[NDArray[np.float32], Any]):
         self.t0 = float(rng.uniform(0.0, 1000.0))  # random phase of the sea
         self.t = 0.0
         self.steps = 0
-        self.sensor = DeckSensor(model, 1.0 / self.forecast_dt, self.noise_std, rng)
+        self.sensor = DeckSensor(model, 1.0 / self.forecast_dt, self.noise_std.tolist(), rng)
         self._prefill_history()
         self._deck_state = self.kin.state(self.t0)
         self.deck = deck_pose(self._deck_state, self.lever_arm)
@@ -243,8 +246,8 @@ class ShipLandingBase(gym.Env[NDArray[np.float32], Any]):
         yaw = math.atan2(r[3], r[0])
         self._att = (roll, pitch, yaw)
         w, v = s.angular_velocity, s.velocity
-        self._rates = tuple(r[j] * w[0] + r[3 + j] * w[1] + r[6 + j] * w[2] for j in range(3))
-        self._vel_body = tuple(r[j] * v[0] + r[3 + j] * v[1] + r[6 + j] * v[2] for j in range(3))
+        self._rates = _transpose_times(r, w)
+        self._vel_body = _transpose_times(r, v)
         self._cos_tilt = r[8]
         # rates get the same standard deviations per second
         deck = self.np_random.standard_normal(6) * self._noise6 + self._deck_state
@@ -299,6 +302,9 @@ class ShipLandingBase(gym.Env[NDArray[np.float32], Any]):
             return None
         self.world.update_pods()
         if self.render_mode == "human":
+            if self.world.gui:
+                uav = self.world.uav_state().position
+                self.world.client.resetDebugVisualizerCamera(12.0, -60.0, -22.0, uav)
             return None
         return self._chase_camera_image()
 
@@ -317,3 +323,12 @@ class ShipLandingBase(gym.Env[NDArray[np.float32], Any]):
     def close(self) -> None:
         if hasattr(self, "world"):
             self.world.close()
+
+
+def _transpose_times(r: Sequence[float], v: Sequence[float]) -> tuple[float, float, float]:
+    """``Rᵀ·v`` for a row-major 3×3 ``r`` (world → body)."""
+    return (
+        r[0] * v[0] + r[3] * v[1] + r[6] * v[2],
+        r[1] * v[0] + r[4] * v[1] + r[7] * v[2],
+        r[2] * v[0] + r[5] * v[1] + r[8] * v[2],
+    )

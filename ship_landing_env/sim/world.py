@@ -64,6 +64,7 @@ class World:
 
     def __init__(self, params: VehicleParams, gui: bool = False) -> None:
         self.params = params
+        self.gui = gui
         mode = pb.GUI if gui else pb.DIRECT
         self.client = bullet_client.BulletClient(connection_mode=mode)
         self.cid = self.client._client

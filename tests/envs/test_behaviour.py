@@ -233,3 +233,32 @@ def test_invalid_render_mode_is_named() -> None:
 
     with pytest.raises(ValueError, match="render_mode"):
         LandingEnv(render_mode="ascii")
+
+
+@pytest.mark.slow
+def test_record_video_wrapper(tmp_path) -> None:
+    pytest.importorskip("moviepy")
+    from gymnasium.wrappers import RecordVideo
+
+    env = gym.make("ShipLanding/Timing-v0", render_mode="rgb_array", episode_seconds=1.0)
+    env = RecordVideo(env, str(tmp_path), episode_trigger=lambda e: e == 0, disable_logger=True)
+    env.reset(seed=0)
+    done = False
+    while not done:
+        _, _, term, trunc, _ = env.step(0)
+        done = term or trunc
+    env.close()
+    assert list(tmp_path.glob("*.mp4"))
+
+
+def test_zero_action_holds_station_relative_to_the_heaving_pad() -> None:
+    env = gym.make("ShipLanding/Landing-v0")
+    obs, _ = env.reset(seed=1)
+    heights, pad_speed = [], []
+    for _ in range(600):
+        obs, *_ = env.step(np.zeros(4, dtype=np.float32))
+        heights.append(obs[2])
+        pad_speed.append(abs(env.unwrapped.deck.velocity[2]))
+    assert max(pad_speed) > 0.5  # the pad really heaves ...
+    assert np.ptp(heights) < 0.4  # ... and the UAV follows it
+    env.close()

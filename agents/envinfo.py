@@ -72,7 +72,7 @@ def env_facts(env: Any) -> EnvFacts:
         layout=u.layout,
         forecast_dt_s=float(u.forecast_dt),
         criteria=u.rest,
-        lever_arm=tuple(u.lever_arm),  # type: ignore[arg-type]
+        lever_arm=(float(u.lever_arm[0]), float(u.lever_arm[1])),
         control_dt_s=float(u.control_dt),
         touchdown_height_m=float(u.params.gear_height_m),
         descent_duration_s=float(getattr(u, "descent_duration_s", 0.0)) if timing else 0.0,

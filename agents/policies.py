@@ -93,8 +93,11 @@ class SB3Policy:
 
         meta_path = _sidecar(path, ".json", "train.json")
         meta: dict[str, Any] = json.loads(meta_path.read_text()) if meta_path else {}
-        algo = {"ppo": PPO, "sac": SAC}.get(str(meta.get("algo", "ppo")), PPO)
-        self.model = algo.load(path, device="cpu")
+        algo: Any = {"ppo": PPO, "sac": SAC}.get(str(meta.get("algo", "ppo")), PPO)
+        try:
+            self.model = algo.load(path, device="cpu")
+        except Exception as err:  # SB3 raises many types for a bad archive
+            raise ValueError(f"policy {path}: cannot load an SB3 model ({err})") from None
         self.path, self.facts, self.meta = path, facts, meta
         norm = _sidecar(path, "_vecnormalize.pkl", "vecnormalize.pkl")
         self.vecnorm: Any = None

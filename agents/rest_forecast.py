@@ -88,7 +88,7 @@ def _spline_operators(
     dwj = (3 * u**2 / dt - dt) / 6
     p += wi[:, None] * m_of_y[seg] + wj[:, None] * m_of_y[seg + 1]
     d += dwi[:, None] * m_of_y[seg] + dwj[:, None] * m_of_y[seg + 1]
-    return tau, p, d
+    return np.asarray(tau, dtype=np.float64), p, d
 
 
 def rest_margin_profile(

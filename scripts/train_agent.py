@@ -49,7 +49,7 @@ class Args:
     """Parallel training environments (``SubprocVecEnv`` when > 1)."""
     seed: int = 0
     """Seed of the agent, the training envs (seed + i) and the eval env (seed + 10_000)."""
-    episode_length_s: float | None = None
+    episode_seconds: float | None = None
     """Simulated seconds per episode (None: the env's default)."""
     env_kwargs: dict[str, Any] = field(default_factory=dict)
     """Extra ``gym.make`` keyword arguments (JSON on the command line)."""
@@ -95,7 +95,7 @@ def parse_args(argv: Sequence[str] | None = None) -> Args:
             p.add_argument(flag, type=json.loads, default=default, help="JSON object")
         elif f.name == "net_arch":
             p.add_argument(flag, type=int, nargs="+", default=list(default))
-        elif f.name == "episode_length_s":
+        elif f.name == "episode_seconds":
             p.add_argument(flag, type=float, default=default)
         else:
             p.add_argument(flag, type=type(default), default=default)
@@ -116,8 +116,8 @@ def make_env(args: Args, rank: int, seed: int) -> Callable[[], Any]:
         from agents.wrappers import resolve_wrapper
 
         kwargs = dict(args.env_kwargs)
-        if args.episode_length_s is not None:
-            kwargs["episode_length_s"] = args.episode_length_s
+        if args.episode_seconds is not None:
+            kwargs["episode_seconds"] = args.episode_seconds
         env = gym.make(args.env_id, **kwargs)
         wrap = resolve_wrapper(args.wrapper, args.env_id)
         if wrap is not None:
@@ -224,10 +224,10 @@ def main(args: Args) -> Path:
         "seed": args.seed,
         "env_id": args.env_id,
         "algo": args.algo,
-        "wrapper": args.wrapper,
+        "wrapper": _wrapper_name(args),
         "decision_interval_s": args.decision_interval_s,
         "env_kwargs": args.env_kwargs,
-        "episode_length_s": args.episode_length_s,
+        "episode_seconds": args.episode_seconds,
         "timesteps": args.timesteps,
         "wall_time_s": round(time.time() - t0, 1),
     }
@@ -236,6 +236,13 @@ def main(args: Args) -> Path:
     if eval_env is not None:
         eval_env.close()
     return out
+
+
+def _wrapper_name(args: Args) -> str:
+    from agents.wrappers import WRAPPERS, resolve_wrapper
+
+    cls = resolve_wrapper(args.wrapper, args.env_id)
+    return next(k for k, v in WRAPPERS.items() if v is cls)
 
 
 def _argv_of(args: Args) -> list[str]:

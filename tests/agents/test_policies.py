@@ -1,0 +1,71 @@
+"""Scripted policies and the policy registry on both environments."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from stable_baselines3.common.evaluation import evaluate_policy
+from stable_baselines3.common.monitor import Monitor
+from stable_baselines3.common.vec_env import DummyVecEnv
+
+import ship_landing_env  # noqa: F401
+from agents.evaluate import EvalSpec, make_eval_env, run_episode
+from agents.policies import make_policy, policy_names
+from agents.scripted import RULES
+
+ENVS = ("ShipLanding/Timing-v0", "ShipLanding/Landing-v0")
+SHORT = {"episode_seconds": 20.0}
+
+
+@pytest.mark.parametrize("env_id", ENVS)
+@pytest.mark.parametrize("rule", RULES)
+def test_scripted_policies_run_an_episode(env_id: str, rule: str) -> None:
+    env = make_eval_env(EvalSpec(rule, env_id, env_kwargs=SHORT))
+    policy = make_policy(rule, env)
+    res = run_episode(env, policy, 0, 123)
+    assert res.outcome in ship_landing_env.envs.OUTCOMES
+    assert res.steps >= 1
+    obs, _ = env.reset(seed=1)
+    single, _ = policy.predict(obs)
+    batch, _ = policy.predict(np.stack([obs, obs]))
+    assert np.shape(batch) == (2, *np.shape(single))
+    assert env.action_space.contains(single if np.ndim(single) else int(single))
+    env.close()
+
+
+def test_sb3_evaluate_policy_accepts_a_scripted_policy() -> None:
+    def make() -> gym.Env:
+        return Monitor(gym.make("ShipLanding/Timing-v0", episode_seconds=10.0))
+
+    venv = DummyVecEnv([make, make])
+    venv.seed(5)
+    policy = make_policy("naive", venv.envs[0])
+    mean, _ = evaluate_policy(policy, venv, n_eval_episodes=2, warn=False)  # type: ignore[arg-type]
+    assert np.isfinite(mean)
+    venv.close()
+
+
+def test_oracle_succeeds_more_often_than_naive_on_fixed_seeds() -> None:
+    wins = {}
+    for rule in ("oracle", "naive"):
+        env = make_eval_env(
+            EvalSpec(rule, "ShipLanding/Timing-v0", env_kwargs={"episode_seconds": 90.0})
+        )
+        policy = make_policy(rule, env)
+        wins[rule] = sum(run_episode(env, policy, i, 1000 + i).is_success for i in range(10))
+        env.close()
+    assert wins["oracle"] >= 8
+    assert wins["oracle"] > wins["naive"]
+
+
+def test_registry_errors() -> None:
+    env = gym.make("ShipLanding/Timing-v0", episode_seconds=5.0)
+    assert set(RULES) <= set(policy_names())
+    with pytest.raises(ValueError, match="unknown name"):
+        make_policy("nope", env)
+    with pytest.raises(FileNotFoundError):
+        make_policy("missing/model.zip", env)
+    with pytest.raises(ValueError, match="oracle"):
+        make_policy("oracle", env)  # needs forecaster="oracle"
+    env.close()

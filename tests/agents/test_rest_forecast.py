@@ -1,0 +1,56 @@
+"""Reading a forecast for rest periods (spline through the rows)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from agents.rest_forecast import RestMargins, forecast_rest_ok, rest_margin_profile
+from ship_landing_env.deck import deck_model
+from ship_landing_env.rest import RestCriteria, model_at_rest
+
+
+def test_spline_margin_matches_the_true_deck_inside_the_forecast() -> None:
+    model = deck_model("sea_state_5_paper")
+    crit = RestCriteria()
+    t_last, dt = 3.0, 0.5
+    rows = model.motion(t_last + dt * (np.arange(20) + 1))
+    t, margin = rest_margin_profile(rows, dt, crit)
+    inner = (t > 1.5) & (t < 9.0)
+    ts = t_last + t[inner]
+    vz = np.abs(model.pad_vertical_velocity(ts))
+    m = model.motion(ts)
+    truth = np.maximum.reduce(
+        [np.abs(m[:, 2]) / crit.max_roll_rad, np.abs(m[:, 1]) / crit.max_pitch_rad, vz]
+    )
+    assert np.max(np.abs(margin[inner] - truth)) < 0.08
+
+
+def test_forecast_rest_ok_agrees_with_the_model_away_from_edges() -> None:
+    model = deck_model("sea_state_5", rng=3)
+    crit = RestCriteria()
+    agree = total = 0
+    for t_last in np.arange(0.0, 120.0, 0.5):
+        rows = model.motion(t_last + 0.5 * (np.arange(20) + 1))
+        ok = forecast_rest_ok(rows, 0.5, 4.0, crit)
+        ts = t_last + 4.0 + np.linspace(0.0, crit.securing_time_s, 41)
+        truth = bool(np.all(model_at_rest(model, ts, crit)))
+        agree += ok == truth
+        total += 1
+    assert agree / total > 0.95
+
+
+def test_batched_and_margins() -> None:
+    rows = np.zeros((20, 3))
+    rows[12:, 2] = math.radians(5.0)  # roll out of limits from row 12 (6.5 s)
+    crit = RestCriteria()
+    assert forecast_rest_ok(rows, 0.5, 2.0, crit) is True
+    assert forecast_rest_ok(rows, 0.5, 6.0, crit) is False
+    assert forecast_rest_ok(rows, 0.5, 9.0, crit) is False  # past the horizon
+    batch = np.stack([rows, np.zeros((20, 3))])
+    out = forecast_rest_ok(batch, 0.5, [6.0, 6.0], crit, margins=RestMargins(0.8))
+    assert out.tolist() == [False, True]
+    with pytest.raises(ValueError, match="forecast"):
+        forecast_rest_ok(np.zeros((20, 2)), 0.5, 1.0, crit)

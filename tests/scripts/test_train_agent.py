@@ -1,0 +1,76 @@
+"""scripts/train_agent.py and the rl-zoo3 hyperparameters, at tiny budgets."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import ship_landing_env  # noqa: F401
+from agents.envinfo import env_facts
+from agents.policies import SB3Policy, make_policy
+from agents.wrappers import feature_observation
+from scripts.train_agent import Args, main, parse_args
+
+ROOT = Path(__file__).resolve().parents[2]
+TINY = {"episode_seconds": 20.0}
+
+
+@pytest.mark.slow
+def test_tiny_training_saves_and_reloads_with_normalisation(tmp_path: Path) -> None:
+    args = Args(
+        timesteps=256, n_envs=2, n_steps=64, batch_size=32, n_epochs=1, eval_freq=128,
+        eval_episodes=1, checkpoint_freq=128, env_kwargs=TINY, out=str(tmp_path),
+        progress=False, seed=3,
+    )  # fmt: skip
+    out = main(args)
+    for name in ("model.zip", "vecnormalize.pkl", "train.json", "best/best_model.zip"):
+        assert (out / name).is_file(), name
+    assert list((out / "checkpoints").glob("model_vecnormalize_*_steps.pkl"))
+    assert list((out / "tb").iterdir())
+    meta = json.loads((out / "train.json").read_text())
+    assert meta["seed"] == 3 and meta["wrapper"] == "timing_decisions"
+    assert meta["command"].startswith("python scripts/train_agent.py")
+
+    env = gym.make("ShipLanding/Timing-v0", **TINY)
+    policy = make_policy(str(out / "model.zip"), env)
+    assert isinstance(policy, SB3Policy) and policy.vecnorm is not None
+    assert policy.vecnorm.obs_rms.count > 100  # statistics were learned and saved
+    obs, _ = env.reset(seed=0)
+    x = policy.vecnorm.normalize_obs(feature_observation(obs, env_facts(env))[None])
+    want, _ = policy.model.predict(x, deterministic=True)
+    got, _ = policy.predict(obs, episode_start=np.array([True]))
+    assert int(got) == int(want[0])
+    env.close()
+
+
+def test_parse_args_round_trip() -> None:
+    args = parse_args(["--env-id", "ShipLanding/Landing-v0", "--timesteps", "10",
+                       "--env-kwargs", '{"episode_seconds": 5}', "--net-arch", "32", "32",
+                       "--no-tensorboard"])  # fmt: skip
+    assert args.env_id == "ShipLanding/Landing-v0" and args.timesteps == 10
+    assert args.env_kwargs == {"episode_seconds": 5} and args.net_arch == (32, 32)
+    assert args.tensorboard is False
+    with pytest.raises(ValueError, match="algo"):
+        main(Args(algo="dqn", out="/nonexistent/never"))
+
+
+@pytest.mark.slow
+def test_rl_zoo3_trains_with_the_repo_hyperparameters(tmp_path: Path) -> None:
+    cmd = [
+        sys.executable, "-m", "rl_zoo3.train", "--algo", "ppo", "--env", "ShipLanding/Timing-v0",
+        "--gym-packages", "ship_landing_env", "-conf", str(ROOT / "scripts/hyperparams/ppo.yml"),
+        "-n", "256", "--seed", "0", "-f", str(tmp_path), "--eval-freq", "-1",
+        "--vec-env", "dummy", "--env-kwargs", "episode_seconds:20.0", "-params", "n_steps:64",
+    ]  # fmt: skip
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    subprocess.run(cmd, check=True, cwd=tmp_path, env=env, capture_output=True, timeout=300)
+    (zipped,) = tmp_path.glob("ppo/ShipLanding-Timing-v0_1/ShipLanding-Timing-v0.zip")
+    assert zipped.stat().st_size > 0
+    assert list(tmp_path.glob("ppo/ShipLanding-Timing-v0_1/ShipLanding-Timing-v0/vecnormalize.pkl"))

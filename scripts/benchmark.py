@@ -21,7 +21,6 @@ import gymnasium as gym
 import numpy as np
 
 import ship_landing_env
-from ship_landing_env.envs import DEFAULT_FORECASTER
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -31,8 +30,9 @@ class Args:
     env_id: str = "ShipLanding/Landing-v0"
     """Environment to time."""
     forecaster: str = "lstm"
-    """Forecaster for the headline step rate; falls back to the env default when
-    it cannot be loaded (e.g. weights not shipped yet), and says so."""
+    """Forecaster for the headline figures. When the shipped LSTM weights are
+    missing, the LSTM runtime is timed with random weights of the same
+    architecture, and the output says so."""
     steps: int = 20_000
     """Single-process steps timed (after 500 warm-up steps)."""
     resets: int = 300
@@ -50,27 +50,28 @@ def make(env_id: str, forecaster: Any) -> gym.Env:
     return gym.make(env_id, forecaster=forecaster)
 
 
-def step_rate(env: gym.Env, steps: int, seed: int) -> float:
-    """Env steps per second with random actions (resets excluded from the clock)."""
+def step_rate(env: gym.Env, steps: int, seed: int, block: int = 2000) -> dict[str, float]:
+    """Env steps per second with random actions, timed in blocks (resets off the
+    clock); the median block is the headline, the best block shows the
+    uncontended speed on a shared machine."""
     env.action_space.seed(seed)
     actions = [env.action_space.sample() for _ in range(1000)]
     env.reset(seed=seed)
     for i in range(500):
         if any(env.step(actions[i % 1000])[2:4]):
             env.reset()
-    elapsed, done = 0.0, 0
-    while done < steps:
-        n = min(1000, steps - done)
-        t = time.perf_counter()
-        for i in range(n):
-            _, _, term, trunc, _ = env.step(actions[i])
+    rates = []
+    for _ in range(max(1, steps // block)):
+        elapsed, t = 0.0, time.perf_counter()
+        for i in range(block):
+            _, _, term, trunc, _ = env.step(actions[i % 1000])
             if term or trunc:
                 elapsed += time.perf_counter() - t
                 env.reset()
                 t = time.perf_counter()
         elapsed += time.perf_counter() - t
-        done += n
-    return steps / elapsed
+        rates.append(block / elapsed)
+    return {"median": float(np.median(rates)), "best": float(np.max(rates))}
 
 
 def reset_ms(env: gym.Env, resets: int, seed: int) -> float:
@@ -97,16 +98,14 @@ def forecaster_cost_us(env: gym.Env, calls: int = 300) -> dict[str, float]:
     return {"per_call_us": per_call, "per_step_us": per_call / steps_per_call}
 
 
-def vec_throughput(env_id: str, forecaster: str, n_envs: int, steps: int, seed: int) -> float:
+def vec_throughput(env_id: str, forecaster: Any, n_envs: int, steps: int, seed: int) -> float:
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import SubprocVecEnv
 
+    kwargs = {} if env_id == "CartPole-v1" else {"forecaster": forecaster}
+    full_id = env_id if env_id == "CartPole-v1" else f"ship_landing_env:{env_id}"
     venv = make_vec_env(
-        f"ship_landing_env:{env_id}",
-        n_envs=n_envs,
-        seed=seed,
-        vec_env_cls=SubprocVecEnv,
-        env_kwargs={"forecaster": forecaster},
+        full_id, n_envs=n_envs, seed=seed, vec_env_cls=SubprocVecEnv, env_kwargs=kwargs
     )
     try:
         venv.reset()
@@ -121,22 +120,44 @@ def vec_throughput(env_id: str, forecaster: str, n_envs: int, steps: int, seed: 
         venv.close()
 
 
-def resolve_forecaster(name: str) -> tuple[str, str]:
-    try:
-        from predictors import load_forecaster
+STAND_IN_LSTM = {"dt": 0.5, "window": 40, "horizon": 20, "hidden": 64, "layers": 1, "chunk": 4,
+                 "scale_window": True, "skip": True}  # fmt: skip
+"""Architecture of the landing LSTM (scripts/train_forecaster.py defaults)."""
 
+
+def stand_in_lstm(seed: int) -> Any:
+    """The LSTM runtime with random weights of the landing architecture: its cost
+    does not depend on the weight values."""
+    from predictors.lstm import LSTMForecaster, _expected_shapes, check_config
+
+    rng = np.random.default_rng(seed)
+    shapes = _expected_shapes(check_config(STAND_IN_LSTM))
+    arrays = {k: 0.1 * rng.standard_normal(s) for k, s in shapes.items()}
+    arrays["std"] = np.ones(3)
+    return LSTMForecaster(arrays, STAND_IN_LSTM)
+
+
+def resolve_forecaster(name: str, seed: int) -> tuple[Any, str, str]:
+    """(forecaster for gym.make, its label, a note when it had to be replaced)."""
+    from predictors import load_forecaster
+
+    try:
         load_forecaster(name)
-        return name, ""
-    except (FileNotFoundError, ValueError) as err:
-        return DEFAULT_FORECASTER, f"{name!r} unavailable ({err}); used {DEFAULT_FORECASTER!r}"
+        return name, name, ""
+    except FileNotFoundError as err:
+        if name != "lstm":
+            raise
+        note = f"shipped LSTM weights missing ({err}); timed the LSTM runtime with random weights"
+        return stand_in_lstm(seed), "lstm (stand-in weights)", note
 
 
 def main(args: Args) -> dict[str, Any]:
-    fc_name, note = resolve_forecaster(args.forecaster)
-    env = make(args.env_id, fc_name)
+    load = os.getloadavg()[0]
+    fc, fc_label, note = resolve_forecaster(args.forecaster, args.seed)
+    env = make(args.env_id, fc)
     res: dict[str, Any] = {
         "env_id": args.env_id,
-        "forecaster": fc_name,
+        "forecaster": fc_label,
         "note": note,
         "control_hz": env.unwrapped.control_hz,
         "physics_substeps": env.unwrapped.substeps,
@@ -149,10 +170,11 @@ def main(args: Args) -> dict[str, Any]:
     res["steps_per_s_no_forecaster"] = step_rate(bare, args.steps, args.seed)
     bare.close()
     res["subproc_steps_per_s"] = {
-        str(n): vec_throughput(args.env_id, fc_name, n, args.vec_steps, args.seed)
-        for n in args.vec_envs
+        str(n): vec_throughput(args.env_id, fc, n, args.vec_steps, args.seed) for n in args.vec_envs
     }
+    res["subproc_cartpole_steps_per_s"] = vec_throughput("CartPole-v1", None, 1, args.vec_steps, 0)
     res["machine"] = {
+        "load_average": load,
         "cpus": os.cpu_count(),
         "python": platform.python_version(),
         "platform": platform.platform(),
@@ -165,8 +187,17 @@ def main(args: Args) -> dict[str, Any]:
 def markdown(res: dict[str, Any]) -> str:
     fc = res["forecaster_cost"]
     rows = [
-        ("Single-process step rate", f"{res['steps_per_s']:,.0f} steps/s", "≥ 6,000"),
-        ("… without forecaster", f"{res['steps_per_s_no_forecaster']:,.0f} steps/s", ""),
+        (
+            "Single-process step rate (median / best block)",
+            f"{res['steps_per_s']['median']:,.0f} / {res['steps_per_s']['best']:,.0f} steps/s",
+            "≥ 6,000",
+        ),
+        (
+            "… same, forecaster=None",
+            f"{res['steps_per_s_no_forecaster']['median']:,.0f} / "
+            f"{res['steps_per_s_no_forecaster']['best']:,.0f} steps/s",
+            "",
+        ),
         ("Reset", f"{res['reset_ms']:.2f} ms", "≤ 5 ms"),
         (
             f"Forecaster `{res['forecaster']}` per env step (amortised)",
@@ -178,10 +209,18 @@ def markdown(res: dict[str, Any]) -> str:
         (f"SubprocVecEnv, {n} env{'s' if n != '1' else ''}", f"{v:,.0f} steps/s", "")
         for n, v in res["subproc_steps_per_s"].items()
     ]
+    rows.append(
+        (
+            "CartPole-v1, 1 env in SubprocVecEnv (IPC floor)",
+            f"{res['subproc_cartpole_steps_per_s']:,.0f} steps/s",
+            "",
+        )
+    )
     lines = [
         f"`{res['env_id']}`, forecaster `{res['forecaster']}`, {res['control_hz']} Hz control, "
         f"{res['physics_substeps']} physics substeps at 240 Hz, no rendering; "
-        f"{res['machine']['cpus']} CPU cores, Python {res['machine']['python']}.",
+        f"{res['machine']['cpus']} CPU cores, Python {res['machine']['python']}, "
+        f"load average {res['machine']['load_average']:.1f} at the start (a shared machine).",
         "",
         "| Measure | Result | Target |",
         "|---|---|---|",

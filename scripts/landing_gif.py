@@ -53,25 +53,34 @@ def deck_quiet_ahead(env: gym.Env, obs: np.ndarray) -> bool:
     )
 
 
-def main(args: Args) -> dict[str, object]:
-    env = gym.make("ShipLanding/Timing-v0", forecaster=args.forecaster, render_mode="rgb_array")
+def choose_actions(args: Args) -> list[int]:
+    """Fly the episode without rendering; return the actions taken."""
+    env = gym.make("ShipLanding/Timing-v0", forecaster=args.forecaster)
     obs, _ = env.reset(seed=args.seed)
-    every = max(1, env.unwrapped.control_hz // args.fps)
-    frames: list[np.ndarray] = []
-    committed_step, info, i = None, {}, 0
+    actions: list[int] = []
     while True:
-        action = 0
-        if committed_step is None and i * env.unwrapped.control_dt >= args.lead_s:
-            if deck_quiet_ahead(env, obs):
-                action, committed_step = 1, i
-        obs, _, term, trunc, info = env.step(action)
-        if i % every == 0:
-            frames.append(env.render())
-        if committed_step is None and len(frames) > args.lead_s * args.fps:
-            frames.pop(0)  # keep only the lead-in before the commit
-        i += 1
+        lead_over = len(actions) * env.unwrapped.control_dt >= args.lead_s
+        commit = 1 not in actions and lead_over and deck_quiet_ahead(env, obs)
+        actions.append(int(commit))
+        obs, _, term, trunc, _ = env.step(actions[-1])
         if term or trunc:
-            break
+            env.close()
+            return actions
+
+
+def main(args: Args) -> dict[str, object]:
+    actions = choose_actions(args)
+    # replay the same seed (the env is deterministic), drawing only the end
+    env = gym.make("ShipLanding/Timing-v0", forecaster=args.forecaster, render_mode="rgb_array")
+    env.reset(seed=args.seed)
+    every = max(1, env.unwrapped.control_hz // args.fps)
+    first = actions.index(1) - int(args.lead_s * env.unwrapped.control_hz) if 1 in actions else 0
+    frames: list[np.ndarray] = []
+    info: dict = {}
+    for i, a in enumerate(actions):
+        _, _, _, _, info = env.step(a)
+        if i >= first and (i - first) % every == 0:
+            frames.append(env.render())
     frames += [env.render()] * args.fps  # hold the touchdown for a second
     env.close()
     size = (args.width, args.width * 3 // 4)

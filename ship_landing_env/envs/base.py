@@ -48,7 +48,7 @@ class ShipLandingBase(gym.Env[NDArray[np.float32], Any]):
         forecaster: Any = cfg.DEFAULT_FORECASTER,
         sensor_noise: str | Sequence[float] | None = "mru",
         rest_criteria: Any = None,
-        landing_criteria: cfg.LandingCriteria | None = None,
+        landing_criteria: cfg.LandingCriteria | dict[str, float] | None = None,
         lever_arm: Sequence[float] = (0.0, 0.0),
         control_hz: int = 30,
         episode_seconds: float = 300.0,
@@ -60,7 +60,7 @@ class ShipLandingBase(gym.Env[NDArray[np.float32], Any]):
         self.sea = cfg.check_sea(sea)
         self.noise_std = cfg.check_sensor_noise(sensor_noise)
         self.rest = cfg.check_rest_criteria(rest_criteria)
-        self.limits = landing_criteria or cfg.LandingCriteria()
+        self.limits = cfg.check_landing_criteria(landing_criteria)
         self.lever_arm = cfg.check_lever_arm(lever_arm)
         self.control_hz = cfg.check_control_hz(control_hz)
         self.episode_seconds = cfg.check_range("episode_seconds", episode_seconds, 0.0, 86_400.0)

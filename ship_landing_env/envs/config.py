@@ -93,10 +93,20 @@ def check_sea(value: Any) -> str | CompositeSineDeck:
 
 
 def check_sensor_noise(value: Any) -> np.ndarray:
-    try:
-        return sensor_noise_std(value)
-    except ValueError as err:
-        raise ValueError(f"{err} (field: sensor_noise)") from None
+    """Noise level name, three standard deviations or None (errors name ``sensor_noise``)."""
+    return sensor_noise_std(value)
+
+
+def check_landing_criteria(value: Any) -> LandingCriteria:
+    if value is None:
+        return LandingCriteria()
+    if isinstance(value, LandingCriteria):
+        return value
+    if isinstance(value, dict):
+        return LandingCriteria(**value)
+    raise ValueError(
+        f"landing_criteria: expected a LandingCriteria, a dict of its fields or None, got {value!r}"
+    )
 
 
 def check_rest_criteria(value: Any) -> RestCriteria:

@@ -50,6 +50,8 @@ def run_episode(env: gym.Env, policy, max_steps: int = 20_000) -> tuple[list, di
         ("ShipLanding/Landing-v0", {"forecaster": "crystal_ball"}, "forecaster"),
         ("ShipLanding/Landing-v0", {"distance_weight": -1.0}, "distance_weight"),
         ("ShipLanding/Landing-v0", {"rest_criteria": {"max_roll_rad": -1.0}}, "max_roll_rad"),
+        ("ShipLanding/Landing-v0", {"landing_criteria": {"max_tilt_rad": 3.0}}, "max_tilt_rad"),
+        ("ShipLanding/Landing-v0", {"sensor_noise": (0.1, -1.0, 0.0)}, "sensor_noise"),
         ("ShipLanding/Timing-v0", {"hold_height_m": 0.5}, "hold_height_m"),
         ("ShipLanding/Timing-v0", {"descent_duration_s": 100.0}, "descent_duration_s"),
     ],

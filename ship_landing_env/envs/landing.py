@@ -113,6 +113,12 @@ class LandingEnv(ShipLandingBase):
     - ``distance_weight`` (0.05), ``speed_weight`` (0.02), ``success_bonus`` (100),
       ``failure_penalty`` (50).
 
+    Read-only attributes for policies and evaluators (on ``env.unwrapped``):
+    ``layout`` (:class:`~ship_landing_env.obs.ObservationLayout`), ``forecast_dt``,
+    ``forecast_horizon``, ``control_dt``, ``rest``, ``limits``, ``lever_arm``,
+    ``episode_seconds``, ``params`` (vehicle), and per episode ``model`` (the deck
+    model), ``t0`` (ship time at reset) and ``t`` (seconds since reset).
+
     ## Version History
 
     - v0: initial release.

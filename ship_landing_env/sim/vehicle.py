@@ -9,7 +9,7 @@ and ``δ > 0`` tilts the thrust forward.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -47,6 +47,11 @@ class VehicleParams:
     drag_area_m2: Vec3
     air_density_kgpm3: float
     gear_height_m: float
+    rotor_gains: tuple[tuple[float, float, float, float, float], ...] = field(
+        init=False, repr=False, compare=False
+    )
+    """Derived: per rotor, what one unit of ω² adds to the rotor sums
+    A = ΣT, B = ΣTy, C = ΣTx, E = ΣTz, D = −κΣsT (see :func:`rotor_wrench`)."""
 
     def __post_init__(self) -> None:
         positive = (
@@ -69,6 +74,12 @@ class VehicleParams:
         lo, hi = self.tilt_range_rad
         if not lo < hi:
             raise ValueError(f"tilt_range_rad: need lower < upper, got {self.tilt_range_rad}")
+        kf, kappa = self.thrust_coefficient, self.torque_to_thrust_m
+        gains = tuple(
+            (kf, kf * y, kf * x, kf * z, -kf * kappa * s)
+            for (x, y, z), s in zip(self.rotor_positions_m, self.rotor_spin)
+        )
+        object.__setattr__(self, "rotor_gains", gains)
 
     @property
     def max_thrust_n(self) -> float:
@@ -117,6 +128,14 @@ def motor_lag(speeds: list[float], commands: list[float], alpha: float) -> list[
     return [w + alpha * (c - w) for w, c in zip(speeds, commands)]
 
 
+def motor_speeds_after(
+    speeds: list[float], commands: list[float], alpha: float, n_steps: int
+) -> list[float]:
+    """:func:`motor_lag` applied ``n_steps`` times, in closed form."""
+    decay = (1.0 - alpha) ** n_steps
+    return [c + (w - c) * decay for w, c in zip(speeds, commands)]
+
+
 def tilt_servo(
     angle: float, command: float, dt: float, tau: float, rate_limit: float, lo: float, hi: float
 ) -> float:
@@ -131,6 +150,17 @@ def tilt_servo(
     return lo if angle < lo else hi if angle > hi else angle
 
 
+Sums = tuple[float, float, float, float, float]
+
+
+def wrench_from_sums(sums: Sums, tilt: float) -> tuple[float, float, float, float, float, float]:
+    """Body-frame ``(Fx, Fy, Fz, τx, τy, τz)`` from the rotor sums at a common tilt ``δ``:
+    ``F = A a`` with axis ``a = (sin δ, 0, cos δ)``, ``τ = Σ r × T a − Σ s κ T a``."""
+    a, b, c, e, d = sums
+    sd, cd = math.sin(tilt), math.cos(tilt)
+    return a * sd, 0.0, a * cd, b * cd + d * sd, e * sd - c * cd, d * cd - b * sd
+
+
 def rotor_wrench(
     speeds: list[float], tilt: float, params: VehicleParams
 ) -> tuple[float, float, float, float, float, float]:
@@ -138,20 +168,45 @@ def rotor_wrench(
     thrust ``T = k_f ω²`` along the axis ``a = (sin δ, 0, cos δ)``, moment
     ``r × T a`` and reaction torque ``−s κ T a`` (``s = +1`` for a counter-clockwise
     rotor; momentum theory, e.g. Mahony, Kumar & Corke, IEEE RAM 2012, with the
-    axis tilted). Summed as ``A = ΣT``, ``B = ΣTy``, ``C = ΣTx``, ``E = ΣTz``,
-    ``D = −κ ΣsT``."""
-    kf = params.thrust_coefficient
-    a = b = c = e = d = 0.0
-    for (x, y, z), s, w in zip(params.rotor_positions_m, params.rotor_spin, speeds):
-        thrust = kf * w * w
-        a += thrust
-        b += thrust * y
-        c += thrust * x
-        e += thrust * z
-        d -= s * thrust
-    d *= params.torque_to_thrust_m
-    sd, cd = math.sin(tilt), math.cos(tilt)
-    return a * sd, 0.0, a * cd, b * cd + d * sd, e * sd - c * cd, -b * sd + d * cd
+    axis tilted)."""
+    sums = [0.0] * 5
+    for g, w in zip(params.rotor_gains, speeds):
+        w2 = w * w
+        for j in range(5):
+            sums[j] += g[j] * w2
+    return wrench_from_sums((sums[0], sums[1], sums[2], sums[3], sums[4]), tilt)
+
+
+def rotor_sums_held(
+    speeds: list[float], commands: list[float], alpha: float, n_steps: int, params: VehicleParams
+) -> list[Sums]:
+    """Rotor sums after each of ``n_steps`` motor-lag steps with a held command,
+    in closed form: ``ω_k = c + d βᵏ`` (``β = 1 − α``, ``d = ω₀ − c``), so every
+    sum is ``P + Q βᵏ + R β²ᵏ`` — identical to :func:`motor_lag` then
+    :func:`rotor_wrench` step by step, at a fraction of the cost."""
+    p, q, r = [0.0] * 5, [0.0] * 5, [0.0] * 5
+    for g, w0, c in zip(params.rotor_gains, speeds, commands):
+        d = w0 - c
+        cc, cd2, dd = c * c, 2.0 * c * d, d * d
+        for j in range(5):
+            p[j] += g[j] * cc
+            q[j] += g[j] * cd2
+            r[j] += g[j] * dd
+    beta, bk = 1.0 - alpha, 1.0
+    out: list[Sums] = []
+    for _ in range(n_steps):
+        bk *= beta
+        b2 = bk * bk
+        out.append(
+            (
+                p[0] + q[0] * bk + r[0] * b2,
+                p[1] + q[1] * bk + r[1] * b2,
+                p[2] + q[2] * bk + r[2] * b2,
+                p[3] + q[3] * bk + r[3] * b2,
+                p[4] + q[4] * bk + r[4] * b2,
+            )
+        )
+    return out
 
 
 def body_drag(vel_body: Vec3, params: VehicleParams) -> Vec3:

@@ -24,9 +24,10 @@ from assets import asset_path
 from ship_landing_env.sim.ship import DeckPose
 from ship_landing_env.sim.vehicle import (
     VehicleParams,
-    motor_lag,
-    rotor_wrench,
+    motor_speeds_after,
+    rotor_sums_held,
     tilt_servo,
+    wrench_from_sums,
 )
 
 __all__ = ["PHYSICS_HZ", "ContactEvent", "UavState", "World"]
@@ -166,11 +167,11 @@ class World:
             pb.stepSimulation,
         )
         link, origin = pb.LINK_FRAME, (0.0, 0.0, 0.0)
-        event = None
+        event, done = None, n_substeps
+        sums = rotor_sums_held(speeds, rotor_commands, alpha, n_substeps, p)
         for k in range(n_substeps):
-            speeds = motor_lag(speeds, rotor_commands, alpha)
             tilt = tilt_servo(tilt, tilt_command, dt, tau_s, rate, lo, hi)
-            fx, fy, fz, tx, ty, tz = rotor_wrench(speeds, tilt, p)
+            fx, fy, fz, tx, ty, tz = wrench_from_sums(sums[k], tilt)
             apply_force(uav, -1, (fx + dfx, fy + dfy, fz + dfz), origin, link, physicsClientId=cid)
             apply_torque(uav, -1, (tx, ty, tz), link, physicsClientId=cid)
             if deck_poses is None:
@@ -181,8 +182,10 @@ class World:
             step(physicsClientId=cid)
             event = self._contact(k, vel_before)
             if event is not None:
+                done = k + 1
                 break
-        self.rotor_speeds, self.tilt = speeds, tilt
+        self.rotor_speeds = motor_speeds_after(speeds, rotor_commands, alpha, done)
+        self.tilt = tilt
         return event
 
     def _contact(self, substep: int, vel_before: tuple[float, float, float]) -> ContactEvent | None:

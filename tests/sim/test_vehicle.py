@@ -88,3 +88,20 @@ def test_body_drag_opposes_velocity(params) -> None:
     f = body_drag((2.0, -1.0, 3.0), params)
     assert f[0] < 0 < f[1] and f[2] < 0
     assert body_drag((0.0, 0.0, 0.0), params) == (0.0, 0.0, 0.0)
+
+
+def test_closed_form_held_command_matches_stepwise(params) -> None:
+    from ship_landing_env.sim.vehicle import (
+        motor_speeds_after,
+        rotor_sums_held,
+        wrench_from_sums,
+    )
+
+    alpha = 1 - math.exp(-(1 / 240) / params.motor_time_constant_s)
+    w0, cmd, tilt = [400.0, 420.0, 380.0, 450.0], [430.0, 410.0, 440.0, 390.0], 0.2
+    sums = rotor_sums_held(w0, cmd, alpha, 8, params)
+    w = w0
+    for k in range(8):
+        w = motor_lag(w, cmd, alpha)
+        assert wrench_from_sums(sums[k], tilt) == pytest.approx(rotor_wrench(w, tilt, params))
+    assert motor_speeds_after(w0, cmd, alpha, 8) == pytest.approx(w)

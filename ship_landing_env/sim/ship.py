@@ -65,9 +65,13 @@ class DeckKinematics:
     def pad_vertical_acceleration(self, t: float, lever_arm: tuple[float, float]) -> float:
         """Small-angle vertical acceleration of the pad point, ``ḧ − x θ̈ + y φ̈``
         (m/s²): a feed-forward for vertical tracking."""
+        sin = math.sin
         acc = [0.0, 0.0, 0.0]
         for c, comp in enumerate(self._chans):
-            acc[c] = -sum(aw * w * math.sin(w * t + p) for _, w, p, aw in comp)
+            s = 0.0
+            for _, w, p, aw in comp:
+                s -= aw * w * sin(w * t + p)
+            acc[c] = s
         return acc[0] - lever_arm[0] * acc[1] + lever_arm[1] * acc[2]
 
 

@@ -184,14 +184,15 @@ def rotor_sums_held(
     in closed form: ``ω_k = c + d βᵏ`` (``β = 1 − α``, ``d = ω₀ − c``), so every
     sum is ``P + Q βᵏ + R β²ᵏ`` — identical to :func:`motor_lag` then
     :func:`rotor_wrench` step by step, at a fraction of the cost."""
-    p, q, r = [0.0] * 5, [0.0] * 5, [0.0] * 5
-    for g, w0, c in zip(params.rotor_gains, speeds, commands):
+    pa = pb = pc = pe = pd = qa = qb = qc = qe = qd = ra = rb = rc = re = rd = 0.0
+    for (ga, gb, gc, ge, gd), w0, c in zip(params.rotor_gains, speeds, commands):
         d = w0 - c
         cc, cd2, dd = c * c, 2.0 * c * d, d * d
-        for j in range(5):
-            p[j] += g[j] * cc
-            q[j] += g[j] * cd2
-            r[j] += g[j] * dd
+        pa, qa, ra = pa + ga * cc, qa + ga * cd2, ra + ga * dd
+        pb, qb, rb = pb + gb * cc, qb + gb * cd2, rb + gb * dd
+        pc, qc, rc = pc + gc * cc, qc + gc * cd2, rc + gc * dd
+        pe, qe, re = pe + ge * cc, qe + ge * cd2, re + ge * dd
+        pd, qd, rd = pd + gd * cc, qd + gd * cd2, rd + gd * dd
     beta, bk = 1.0 - alpha, 1.0
     out: list[Sums] = []
     for _ in range(n_steps):
@@ -199,11 +200,11 @@ def rotor_sums_held(
         b2 = bk * bk
         out.append(
             (
-                p[0] + q[0] * bk + r[0] * b2,
-                p[1] + q[1] * bk + r[1] * b2,
-                p[2] + q[2] * bk + r[2] * b2,
-                p[3] + q[3] * bk + r[3] * b2,
-                p[4] + q[4] * bk + r[4] * b2,
+                pa + qa * bk + ra * b2,
+                pb + qb * bk + rb * b2,
+                pc + qc * bk + rc * b2,
+                pe + qe * bk + re * b2,
+                pd + qd * bk + rd * b2,
             )
         )
     return out

@@ -264,3 +264,20 @@ def test_zero_action_holds_station_relative_to_the_heaving_pad() -> None:
     assert max(pad_speed) > 0.5  # the pad really heaves ...
     assert np.ptp(heights) < 0.4  # ... and the UAV follows it
     env.close()
+
+
+def test_named_forecasters_and_bad_instances() -> None:
+    from predictors import forecaster_names
+
+    for name in forecaster_names():
+        try:
+            env = gym.make("ShipLanding/Landing-v0", forecaster=name)
+        except FileNotFoundError:  # weights not shipped (yet)
+            continue
+        obs, _ = env.reset(seed=0)
+        obs, *_ = env.step(np.zeros(4, dtype=np.float32))
+        assert obs.shape == (19 + 3 * env.unwrapped.forecast_horizon,)
+        assert np.all(np.isfinite(obs))
+        env.close()
+    with pytest.raises(ValueError, match="forecaster"):
+        gym.make("ShipLanding/Landing-v0", forecaster=object())

@@ -6,6 +6,13 @@ ONE force and ONE torque (the summed rotor wrench plus drag, body frame) and
 steps; the deck body is re-posed and given its linear and angular velocity every
 substep while the UAV is close to the ship (so contacts feel the moving deck),
 and once per control step otherwise (no contact is possible then).
+
+Why a Python substep loop rather than ``setPhysicsEngineParameter(numSubSteps=8)``
+and one ``stepSimulation`` per control step: PyBullet applies external forces
+only in the first internal substep (measured: 1 N on 1 kg over a stepSimulation
+with numSubSteps=8 gives Δv = 1/240 m/s, not 8/240), and the deck must be
+re-posed every substep near touchdown. The per-call overhead is ~0.5 µs, so the
+loop costs little.
 """
 
 from __future__ import annotations

@@ -113,6 +113,16 @@ class ScriptedPolicy:
             return np.asarray(int(ok), dtype=np.int64)
         return self._fly(o)
 
+    def decide(self, row: NDArray[np.floating]) -> int:
+        """The rule's decision on one raw observation: 1 commit/descend, 0 hold
+        (the action of the decision wrappers in :mod:`agents.wrappers`)."""
+        o = unpack_observation(np.asarray(row, dtype=np.float64), self.facts.layout)
+        if self.facts.timing:
+            return int(bool(o.committed) or self.allows_landing(o, self.facts.descent_duration_s))
+        height = float(o.pos_rel_pad_m[2]) - self.facts.touchdown_height_m
+        t_td = max(height, 0.0) / self.flight.descent_speed_mps
+        return int(landing_centred(o, self.flight) and self.allows_landing(o, t_td))
+
     def allows_landing(self, o: Any, touchdown_in_s: float) -> bool:
         """Whether the rule lets a touchdown happen ``touchdown_in_s`` from now."""
         if self.rule == "naive":

@@ -67,6 +67,12 @@ class Args:
     """PPO entropy bonus."""
     net_arch: tuple[int, ...] = (64, 64)
     """Hidden layer sizes of actor and critic."""
+    bc_steps: int = 0
+    """Agent steps of scripted-expert data for a behaviour-cloning warm start (0: none)."""
+    bc_rule: str = "forecast"
+    """Scripted rule cloned by the warm start (``forecast``, ``reactive``, ``naive``)."""
+    bc_epochs: int = 30
+    """Epochs of the behaviour-cloning fit."""
     eval_freq: int = 10_000
     """Agent steps (summed over envs) between evaluations; 0 disables."""
     eval_episodes: int = 20
@@ -216,6 +222,10 @@ def main(args: Args) -> Path:
             )
         )
     model = _make_model(args, venv, out)
+    bc: dict[str, float] = {}
+    if args.bc_steps > 0:
+        bc = _warm_start(args, model, venv)
+        print(f"behaviour cloning of {args.bc_rule!r}: {bc}")
     model.learn(args.timesteps, callback=callbacks, progress_bar=args.progress)
     model.save(out / "model.zip")
     venv.save(str(out / "vecnormalize.pkl"))
@@ -229,6 +239,7 @@ def main(args: Args) -> Path:
         "env_kwargs": args.env_kwargs,
         "episode_seconds": args.episode_seconds,
         "timesteps": args.timesteps,
+        "behaviour_cloning": bc,
         "wall_time_s": round(time.time() - t0, 1),
     }
     (out / "train.json").write_text(json.dumps(meta, indent=2) + "\n")
@@ -236,6 +247,18 @@ def main(args: Args) -> Path:
     if eval_env is not None:
         eval_env.close()
     return out
+
+
+def _warm_start(args: Args, model: Any, venv: Any) -> dict[str, float]:
+    from agents.envinfo import env_facts
+    from agents.sb3_helpers import behaviour_clone
+
+    probe = make_env(args, 0, args.seed)()
+    facts = env_facts(probe)
+    probe.close()
+    return behaviour_clone(
+        model, venv, facts, args.bc_rule, args.bc_steps, args.bc_epochs, progress=args.progress
+    )
 
 
 def _wrapper_name(args: Args) -> str:

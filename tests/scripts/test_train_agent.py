@@ -27,7 +27,7 @@ def test_tiny_training_saves_and_reloads_with_normalisation(tmp_path: Path) -> N
     args = Args(
         timesteps=256, n_envs=2, n_steps=64, batch_size=32, n_epochs=1, eval_freq=128,
         eval_episodes=1, checkpoint_freq=128, env_kwargs=TINY, out=str(tmp_path),
-        progress=False, seed=3,
+        progress=False, seed=3, bc_steps=20, bc_epochs=2,
     )  # fmt: skip
     out = main(args)
     for name in ("model.zip", "vecnormalize.pkl", "train.json", "best/best_model.zip"):
@@ -36,6 +36,7 @@ def test_tiny_training_saves_and_reloads_with_normalisation(tmp_path: Path) -> N
     assert list((out / "tb").iterdir())
     meta = json.loads((out / "train.json").read_text())
     assert meta["seed"] == 3 and meta["wrapper"] == "timing_decisions"
+    assert meta["behaviour_cloning"]["bc_samples"] == 40
     assert meta["command"].startswith("python scripts/train_agent.py")
 
     env = gym.make("ShipLanding/Timing-v0", **TINY)

@@ -1,0 +1,55 @@
+"""Decision wrappers: interval, irreversible commit, features, Landing decisions."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import ship_landing_env  # noqa: F401
+from agents.envinfo import env_facts
+from agents.wrappers import LandingDecisions, TimingDecisions, rest_window_features
+
+
+def test_timing_decisions_hold_for_one_interval_and_commit_to_the_end() -> None:
+    env = TimingDecisions(gym.make("ShipLanding/Timing-v0", episode_seconds=30.0))
+    obs, _ = env.reset(seed=0)
+    assert env.observation_space.contains(obs)
+    t0 = env.unwrapped.t
+    obs, _, term, trunc, _ = env.step(0)
+    assert env.unwrapped.t - t0 == pytest.approx(0.5, abs=1e-6) and not (term or trunc)
+    obs, _, term, trunc, info = env.step(1)
+    assert term and info["outcome"] in ship_landing_env.envs.OUTCOMES
+    env.close()
+
+
+def test_landing_decisions_descend_and_hold() -> None:
+    env = LandingDecisions(gym.make("ShipLanding/Landing-v0", episode_seconds=60.0))
+    obs, _ = env.reset(seed=1)
+    for _ in range(20):  # hold: settle at station height
+        obs, _, term, trunc, _ = env.step(0)
+    facts = env_facts(env)
+    height = obs[2] - facts.touchdown_height_m
+    assert height == pytest.approx(env.flight.station_height_m, abs=0.4)
+    for _ in range(40):
+        obs, _, term, trunc, info = env.step(1)
+        if term or trunc:
+            break
+    assert term and info["touchdown"] is not None
+    env.close()
+
+
+def test_rest_features_flag_the_rest_window() -> None:
+    env = gym.make("ShipLanding/Timing-v0")
+    facts = env_facts(env)
+    calm = np.zeros((facts.layout.horizon, 3))
+    feats = rest_window_features(calm, facts)
+    n_secure = int(np.ceil(facts.criteria.securing_time_s / facts.forecast_dt_s))
+    assert np.all(feats[: facts.layout.horizon - n_secure] == 0.0)
+    assert np.all(feats[facts.layout.horizon - n_secure :] == 5.0)  # past the horizon
+    rough = calm.copy()
+    rough[10:, 2] = 2 * facts.criteria.max_roll_rad
+    assert rest_window_features(rough, facts)[2] < 1.0 < rest_window_features(rough, facts)[8]
+    with pytest.raises(ValueError, match="Timing-v0 only"):
+        TimingDecisions(gym.make("ShipLanding/Landing-v0"))
+    env.close()

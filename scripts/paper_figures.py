@@ -22,13 +22,17 @@ def _plt():  # type: ignore[no-untyped-def]
     return plt
 
 
-def _three(path: Path, title: str, x: NDArray, curves: dict[str, NDArray], xlabel: str) -> None:
+def _three(
+    path: Path, title: str, x: NDArray, curves: dict[str, NDArray], xlabel: str, log: bool = False
+) -> None:
     plt = _plt()
     fig, axes = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
     for c, ax in enumerate(axes):
         for label, y in curves.items():
             ax.plot(x, y[:, c] * _TO_REPORT[c], label=label, lw=1.0)
         ax.set_ylabel(CHANNELS[c])
+        if log:
+            ax.set_yscale("log")
         ax.grid(alpha=0.3)
     axes[0].legend(loc="upper right", fontsize=8)
     axes[0].set_title(title)
@@ -95,5 +99,13 @@ def write_figures(
         for name, p in preds["sea_state_5_paper"].items()
         if name != "persistence"
     }
-    _three(paths[5], "Fig. 7: absolute error, sea state 5", idx_ss + 1, errs, "sample")
+    errs = {k: np.maximum(v, 1e-9) for k, v in errs.items()}
+    _three(
+        paths[5],
+        "Fig. 7: absolute error, sea state 5 (log scale)",
+        idx_ss + 1,
+        errs,
+        "sample",
+        log=True,
+    )
     return paths

@@ -67,6 +67,8 @@ class Args:
     """AR order (2K = 8 for four sines per channel)"""
     seed: int = 0
     """torch and sampling seed"""
+    threads: int = 1
+    """torch CPU threads (a 64-unit LSTM over 40 steps gains nothing from more)"""
     out_dir: str = str(REPO / "docs" / "paper")
     """where figures and the table go"""
     figures: bool = True
@@ -116,6 +118,7 @@ def main(args: Args) -> dict[str, Any]:
         one_step_weight=1.0,
         max_minutes=args.max_minutes,
         seed=args.seed,
+        threads=args.threads,
         progress=args.progress,
     )
     train_part, val_part = knox[None, :n_fit], knox[None, n_fit - w : n_train]

@@ -1,6 +1,6 @@
 """Train the landing forecaster: the multi-horizon composite LSTM on random sea-state-5 seas.
 
-    python -m scripts.train_forecaster            # the shipped weights (≈ 10 min, 2 cores)
+    python -m scripts.train_forecaster            # the shipped weights (150 epochs; ≈ 6-8 min on 2 idle cores)
 
 Data: ``n_train_seas`` random Table-1 seas (seeds ``TRAIN_SEED0 + i``) and
 ``n_val_seas`` validation seas (seeds ``VAL_SEED0 + i``; split by sea
@@ -75,11 +75,11 @@ class Args:
     """windows per optimiser step"""
     steps_per_epoch: int = 250
     """optimiser steps per epoch"""
-    max_epochs: int = 160
+    max_epochs: int = 150
     """epoch cap"""
-    patience: int = 12
+    patience: int = 15
     """early stopping: epochs without validation improvement"""
-    max_minutes: float = 13.0
+    max_minutes: float = 14.0
     """wall-clock cap on the training loop"""
     seed: int = 0
     """torch and batch-sampling seed"""

@@ -1,0 +1,1 @@
+"""Shipped deck-motion forecaster weights (torch-free exports + metadata)."""

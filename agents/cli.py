@@ -66,7 +66,7 @@ def _build_parser() -> argparse.ArgumentParser:
             sp.add_argument(
                 "--episodes",
                 type=int,
-                default=100,
+                default=50,
                 help="landing episodes per policy and env (0 skips the evaluation)",
             )
             sp.add_argument("--workers", type=int, default=2, help="worker processes")

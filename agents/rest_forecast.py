@@ -28,17 +28,22 @@ __all__ = ["RestMargins", "forecast_at_rest", "forecast_rest_ok", "rest_margin_p
 class RestMargins:
     """Safety margins on the rest criteria for an imperfect forecast.
 
-    ``scale`` multiplies every limit (0.8 = demand 20 % headroom); ``lead_s`` and
-    ``lag_s`` widen the checked window before the touchdown and after the securing
-    time, to absorb error in the predicted touchdown time."""
+    ``scale`` multiplies the angle limits (0.8 = demand 20 % headroom) and
+    ``vz_scale`` the pad vertical-speed limit (``None``: ``scale``; a forecast's
+    slope is less accurate than its value); ``lead_s`` and ``lag_s`` widen the
+    checked window before the touchdown and after the securing time, to absorb
+    error in the predicted touchdown time."""
 
     scale: float = 1.0
     lead_s: float = 0.0
     lag_s: float = 0.0
+    vz_scale: float | None = None
 
     def __post_init__(self) -> None:
-        if not (0 < self.scale <= 2):
-            raise ValueError(f"scale: must be in (0, 2], got {self.scale!r}")
+        for name in ("scale", "vz_scale"):
+            v = getattr(self, name)
+            if v is not None and not (0 < v <= 2):
+                raise ValueError(f"{name}: must be in (0, 2], got {v!r}")
         if self.lead_s < 0 or self.lag_s < 0:
             raise ValueError(f"lead_s/lag_s: must be >= 0 s, got {self.lead_s}, {self.lag_s}")
 
@@ -153,7 +158,14 @@ def forecast_rest_ok(
     Returns a bool for one forecast, a ``(B,)`` mask for a batch."""
     m = margins or RestMargins()
     f, batched = _batched(forecast)
-    t, mask = forecast_at_rest(f, dt, criteria, lever_arm, m.scale)  # (F,), (B, F)
+    vz_scale = m.scale if m.vz_scale is None else m.vz_scale
+    tight = RestCriteria(
+        criteria.max_roll_rad * m.scale,
+        criteria.max_pitch_rad * m.scale,
+        criteria.max_pad_vertical_speed_mps * vz_scale,
+        criteria.securing_time_s,
+    )
+    t, mask = forecast_at_rest(f, dt, tight, lever_arm)  # (F,), (B, F)
     b = mask.shape[0]
     t_td = np.broadcast_to(np.asarray(touchdown_in_s, dtype=float), (b,))
     age = np.broadcast_to(np.asarray(age_s, dtype=float), (b,))

@@ -41,7 +41,7 @@ RULES = ("naive", "reactive", "forecast", "oracle")
 
 DEFAULT_MARGINS: dict[str, RestMargins] = {
     "reactive": RestMargins(scale=1.0),
-    "forecast": RestMargins(scale=0.8, lead_s=0.5, lag_s=0.5),
+    "forecast": RestMargins(scale=0.9, lead_s=0.25, lag_s=0.25, vz_scale=0.75),
     "oracle": RestMargins(scale=0.98, lead_s=0.15, lag_s=0.15),
 }
 

@@ -54,3 +54,15 @@ def test_batched_and_margins() -> None:
     assert out.tolist() == [False, True]
     with pytest.raises(ValueError, match="forecast"):
         forecast_rest_ok(np.zeros((20, 2)), 0.5, 1.0, crit)
+
+
+def test_vz_scale_tightens_only_the_vertical_speed_limit() -> None:
+    crit = RestCriteria()
+    t = 0.5 * (np.arange(20) + 1)
+    rows = np.zeros((20, 3))
+    rows[:, 0] = 0.8 * np.sin(t)  # pad vertical speed up to 0.8 m/s
+    loose = forecast_rest_ok(rows, 0.5, 3.0, crit, margins=RestMargins(1.0, vz_scale=1.0))
+    tight = forecast_rest_ok(rows, 0.5, 3.0, crit, margins=RestMargins(1.0, vz_scale=0.5))
+    assert loose is True and tight is False
+    with pytest.raises(ValueError, match="vz_scale"):
+        RestMargins(vz_scale=0.0)

@@ -26,9 +26,9 @@ __all__ = [
     "resolve_forecaster",
 ]
 
-DEFAULT_FORECASTER = "persistence"
-"""The forecaster an environment uses unless told otherwise. Flip to ``"lstm"``
-once the shipped LSTM lands in :mod:`predictors`."""
+DEFAULT_FORECASTER = "lstm"
+"""The forecaster an environment uses unless told otherwise: the shipped
+multi-horizon LSTM (torch-free inference)."""
 
 CONTROL_RATES_HZ: tuple[int, ...] = (10, 12, 15, 16, 20, 24, 30, 40, 48, 60, 80, 120, 240)
 """Divisors of the 240 Hz physics rate accepted as control rates."""

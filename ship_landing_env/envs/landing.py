@@ -27,7 +27,7 @@ class LandingEnv(ShipLandingBase):
     240 Hz) hovers over the flight deck of a frigate that heaves, pitches and
     rolls by a composite-sine deck model. The agent must put the landing gear on
     the pad during a deck **rest period**. The deck forecast of a forecaster
-    (default ``persistence`` until the LSTM ships; ``"oracle"`` for the upper
+    (default ``"lstm"``, the shipped multi-horizon LSTM; ``"oracle"`` for the upper
     bound) is part of the observation. A built-in inner controller turns the
     action, a deck-relative velocity command, into nacelle tilt and rotor speeds;
     forward/backward acceleration comes from nacelle tilt (the fuselage stays

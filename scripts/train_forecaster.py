@@ -1,6 +1,6 @@
 """Train the landing forecaster: the multi-horizon composite LSTM on random sea-state-5 seas.
 
-    python -m scripts.train_forecaster            # the shipped weights (150 epochs; ≈ 6-8 min on 2 idle cores)
+    python -m scripts.train_forecaster    # the shipped weights: 150 epochs, ≈ 8 min on 2 cores
 
 Data: ``n_train_seas`` random Table-1 seas (seeds ``TRAIN_SEED0 + i``) and
 ``n_val_seas`` validation seas (seeds ``VAL_SEED0 + i``; split by sea

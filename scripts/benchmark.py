@@ -12,6 +12,7 @@ import dataclasses
 import json
 import os
 import platform
+import subprocess
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -30,9 +31,7 @@ class Args:
     env_id: str = "ShipLanding/Landing-v0"
     """Environment to time."""
     forecaster: str = "lstm"
-    """Forecaster for the headline figures. When the shipped LSTM weights are
-    missing, the LSTM runtime is timed with random weights of the same
-    architecture, and the output says so."""
+    """Forecaster for the headline figures (the envs' default)."""
     steps: int = 20_000
     """Single-process steps timed (after 500 warm-up steps)."""
     resets: int = 300
@@ -42,6 +41,9 @@ class Args:
     vec_envs: tuple[int, ...] = (1, 2, 4)
     """SubprocVecEnv sizes."""
     seed: int = 0
+    reference_python: str = ""
+    """Python of a virtual environment with PyFlyt 0.29 installed: when given, its
+    ``QuadX-Hover-v4`` is timed the same way (scripts/reference_benchmark.py)."""
     out_json: Path = field(default_factory=lambda: ROOT / "docs" / "benchmark.json")
     out_md: Path = field(default_factory=lambda: ROOT / "docs" / "benchmark.md")
 
@@ -120,45 +122,25 @@ def vec_throughput(env_id: str, forecaster: Any, n_envs: int, steps: int, seed: 
         venv.close()
 
 
-STAND_IN_LSTM = {"dt": 0.5, "window": 40, "horizon": 20, "hidden": 64, "layers": 1, "chunk": 4,
-                 "scale_window": True, "skip": True}  # fmt: skip
-"""Architecture of the landing LSTM (scripts/train_forecaster.py defaults)."""
-
-
-def stand_in_lstm(seed: int) -> Any:
-    """The LSTM runtime with random weights of the landing architecture: its cost
-    does not depend on the weight values."""
-    from predictors.lstm import LSTMForecaster, _expected_shapes, check_config
-
-    rng = np.random.default_rng(seed)
-    shapes = _expected_shapes(check_config(STAND_IN_LSTM))
-    arrays = {k: 0.1 * rng.standard_normal(s) for k, s in shapes.items()}
-    arrays["std"] = np.ones(3)
-    return LSTMForecaster(arrays, STAND_IN_LSTM)
-
-
-def resolve_forecaster(name: str, seed: int) -> tuple[Any, str, str]:
-    """(forecaster for gym.make, its label, a note when it had to be replaced)."""
-    from predictors import load_forecaster
-
-    try:
-        load_forecaster(name)
-        return name, name, ""
-    except FileNotFoundError as err:
-        if name != "lstm":
-            raise
-        note = f"shipped LSTM weights missing ({err}); timed the LSTM runtime with random weights"
-        return stand_in_lstm(seed), "lstm (stand-in weights)", note
+def reference(python: str, steps: int, resets: int) -> dict[str, Any] | None:
+    """PyFlyt's QuadX-Hover-v4 timed the same way, in its own interpreter
+    (``scripts/reference_benchmark.py``); None when no interpreter is given."""
+    if not python:
+        return None
+    script = Path(__file__).resolve().parent / "reference_benchmark.py"
+    out = subprocess.run(
+        [python, str(script), str(steps), str(resets)], capture_output=True, text=True, check=True
+    ).stdout
+    return json.loads([ln for ln in out.splitlines() if ln.startswith("{")][-1])
 
 
 def main(args: Args) -> dict[str, Any]:
     load = os.getloadavg()[0]
-    fc, fc_label, note = resolve_forecaster(args.forecaster, args.seed)
+    fc = args.forecaster
     env = make(args.env_id, fc)
     res: dict[str, Any] = {
         "env_id": args.env_id,
-        "forecaster": fc_label,
-        "note": note,
+        "forecaster": fc,
         "control_hz": env.unwrapped.control_hz,
         "physics_substeps": env.unwrapped.substeps,
         "steps_per_s": step_rate(env, args.steps, args.seed),
@@ -173,6 +155,7 @@ def main(args: Args) -> dict[str, Any]:
         str(n): vec_throughput(args.env_id, fc, n, args.vec_steps, args.seed) for n in args.vec_envs
     }
     res["subproc_cartpole_steps_per_s"] = vec_throughput("CartPole-v1", None, 1, args.vec_steps, 0)
+    res["reference"] = reference(args.reference_python, args.steps // 2, 50)
     res["machine"] = {
         "load_average": load,
         "cpus": os.cpu_count(),
@@ -216,6 +199,18 @@ def markdown(res: dict[str, Any]) -> str:
             "",
         )
     )
+    ref = res.get("reference")
+    if ref:
+        ratio = res["steps_per_s"]["median"] / ref["steps_per_s"]["median"]
+        rows.append(
+            (
+                f"{ref['package']} `{ref['env_id']}`, same timing (median / best block)",
+                f"{ref['steps_per_s']['median']:,.0f} / {ref['steps_per_s']['best']:,.0f} steps/s, "
+                f"reset {ref['reset_ms']:.1f} ms",
+                "",
+            )
+        )
+        rows.append(("Our step rate over PyFlyt's (medians)", f"{ratio:.1f}×", "≥ 5×"))
     lines = [
         f"`{res['env_id']}`, forecaster `{res['forecaster']}`, {res['control_hz']} Hz control, "
         f"{res['physics_substeps']} physics substeps at 240 Hz, no rendering; "
@@ -226,13 +221,10 @@ def markdown(res: dict[str, Any]) -> str:
         "|---|---|---|",
         *[f"| {a} | {b} | {c} |" for a, b, c in rows],
         "",
-        "Command: `python scripts/benchmark.py` (writes `docs/benchmark.json` and this file).",
-        "For comparison, issue 4 reports on the same machine PyFlyt 0.29 `QuadX-Hover-v4` at "
-        "about 1,100–1,300 steps/s (45 ms reset) and gym-pybullet-drones `HoverAviary` at about "
-        "5,200 steps/s (21 ms reset); those figures are quoted, not re-measured by this script.",
+        "Command: `python scripts/benchmark.py --reference-python /tmp/pyflyt-venv/bin/python` "
+        "(writes `docs/benchmark.json` and this file; the PyFlyt row needs that venv, see "
+        "`scripts/reference_benchmark.py`).",
     ]
-    if res["note"]:
-        lines += ["", f"Note: {res['note']}."]
     return "\n".join(lines) + "\n"
 
 

@@ -4,8 +4,9 @@ A Timing-v0 episode is an optimal-stopping problem with one sparse outcome, and
 every exploratory commit costs a full simulated descent; PPO from scratch spends
 most of a 2-core budget learning not to commit at once. :func:`behaviour_clone`
 first fits the PPO actor to the decisions of a scripted rule (the ``forecast``
-rule by default), on the training VecEnv itself so VecNormalize's statistics
-are learned from the same data; PPO then fine-tunes from there.
+rule by default) and the critic to that rule's returns, on the training VecEnv
+itself so VecNormalize's statistics are learned from the same data; PPO then
+fine-tunes from there.
 """
 
 from __future__ import annotations
@@ -22,22 +23,32 @@ __all__ = ["behaviour_clone", "collect_expert"]
 
 
 def collect_expert(
-    venv: Any, facts: EnvFacts, rule: str, n_steps: int, progress: bool = True
-) -> tuple[np.ndarray, np.ndarray]:
+    venv: Any, facts: EnvFacts, rule: str, n_steps: int, gamma: float, progress: bool = True
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Step the (VecNormalize-wrapped, decision-wrapped) ``venv`` for ``n_steps``
-    agent steps with the scripted ``rule``; return the raw observations and the
-    rule's decisions. VecNormalize's running statistics update on the way."""
+    agent steps with the scripted ``rule``; return the raw observations, the
+    rule's decisions and the discounted returns of the normalised rewards
+    (unfinished episodes bootstrapped with 0). VecNormalize's running statistics
+    update on the way."""
     expert = ScriptedPolicy(rule, facts)
     size = facts.layout.size
     venv.reset()
-    obs_list, act_list = [], []
+    obs_list, act_list, rew_list, done_list = [], [], [], []
     for _ in tqdm(range(n_steps), desc=f"expert {rule}", disable=not progress, leave=False):
         raw = venv.get_original_obs()
         acts = np.array([expert.decide(r[:size]) for r in raw], dtype=np.int64)
         obs_list.append(raw.copy())
         act_list.append(acts)
-        venv.step(acts)
-    return np.concatenate(obs_list), np.concatenate(act_list)
+        _, _, dones, _ = venv.step(acts)
+        rew_list.append(venv.get_original_reward().copy())
+        done_list.append(dones.copy())
+    rewards = venv.normalize_reward(np.asarray(rew_list))
+    returns = np.zeros_like(rewards)
+    g = np.zeros(rewards.shape[1])
+    for t in range(len(rewards) - 1, -1, -1):
+        g = rewards[t] + gamma * (1.0 - np.asarray(done_list[t], dtype=float)) * g
+        returns[t] = g
+    return np.concatenate(obs_list), np.concatenate(act_list), returns.reshape(-1)
 
 
 def behaviour_clone(
@@ -51,12 +62,14 @@ def behaviour_clone(
     progress: bool = True,
 ) -> dict[str, float]:
     """Fit ``model.policy``'s action distribution to the rule's decisions by
-    maximum likelihood; returns the final loss and the training accuracy."""
+    maximum likelihood, and its value head to the rule's returns (so PPO's first
+    advantages are not noise); returns the final loss and the training accuracy."""
     import torch as th
 
-    raw, acts = collect_expert(venv, facts, rule, n_steps, progress)
+    raw, acts, returns = collect_expert(venv, facts, rule, n_steps, model.gamma, progress)
     x = th.as_tensor(venv.normalize_obs(raw.astype(np.float32)), dtype=th.float32)
     y = th.as_tensor(acts)
+    g = th.as_tensor(returns, dtype=th.float32)
     policy = model.policy
     policy.set_training_mode(True)
     opt = th.optim.Adam(policy.parameters(), lr=1e-3)
@@ -67,7 +80,9 @@ def behaviour_clone(
         for i in range(0, len(x), batch_size):
             idx = perm[i : i + batch_size]
             dist = policy.get_distribution(x[idx])
-            loss = -dist.log_prob(y[idx]).mean()
+            value = policy.predict_values(x[idx]).flatten()
+            # actor: maximum likelihood of the expert's decisions; critic: its returns
+            loss = -dist.log_prob(y[idx]).mean() + 0.5 * ((value - g[idx]) ** 2).mean()
             opt.zero_grad()
             loss.backward()
             opt.step()

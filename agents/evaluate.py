@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 import multiprocessing as mp
 import os
+import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
@@ -94,6 +95,7 @@ def run_episode(
     """Run one episode to its end; fill ``trace`` when given."""
     from agents import envinfo
 
+    t_start = time.perf_counter()
     obs, info = env.reset(seed=seed)
     if hasattr(policy, "reset"):
         policy.reset()
@@ -126,6 +128,7 @@ def run_episode(
         sim_time_s=envinfo.sim_time(env),
         touchdown=touchdown,
         usable_rest=envinfo.sea_has_usable_rest(env),
+        wall_s=time.perf_counter() - t_start,
     )
 
 

@@ -146,8 +146,14 @@ def run_evaluate(args: argparse.Namespace) -> int:
     print(seas)
     print(
         f"{args.episodes} episodes × {len(specs)} runs, seed {args.seed}, "
-        f"{args.workers} workers: {wall:.0f} s"
+        f"{args.workers} workers: {wall:.0f} s wall in all"
     )
+    for s, (res, _) in zip(specs, runs):
+        busy = sum(r.wall_s for r in res)
+        print(
+            f"  {s.policy} on {s.env_id}: {busy:.0f} s of worker time "
+            f"(≈ {busy / args.workers:.0f} s wall on {args.workers} workers)"
+        )
     if args.markdown:
         Path(args.markdown).parent.mkdir(parents=True, exist_ok=True)
         Path(args.markdown).write_text(table + "\n\n" + seas + "\n")

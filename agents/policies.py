@@ -22,7 +22,7 @@ from numpy.typing import NDArray
 
 from agents.envinfo import EnvFacts, env_facts
 from agents.scripted import RULES, LandingFlight, ScriptedPolicy, landing_command
-from agents.wrappers import feature_observation, resolve_wrapper
+from agents.wrappers import FEATURE_SETS, feature_observation, resolve_wrapper
 from ship_landing_env.obs import unpack_observation
 
 __all__ = [
@@ -110,7 +110,9 @@ class SB3Policy:
         interval = float(meta.get("decision_interval_s", 0.5))
         self.steps_per_decision = max(1, round(interval / facts.control_dt_s))
         self.flight = LandingFlight(**meta.get("flight", {}))
-        expected = facts.layout.size + (facts.layout.horizon if self.decisions else 0)
+        self.features = str(meta.get("features", "combined"))
+        n_feat = FEATURE_SETS.get(self.features, 1) * facts.layout.horizon
+        expected = facts.layout.size + (n_feat if self.decisions else 0)
         got = self.model.observation_space.shape
         if got != (expected,):
             raise ValueError(
@@ -127,7 +129,11 @@ class SB3Policy:
         self._count = np.zeros(0, dtype=np.int64)
 
     def _model_action(self, rows: NDArray[np.float64]) -> NDArray[Any]:
-        x = np.stack([feature_observation(r, self.facts) for r in rows]) if self.decisions else rows
+        x: NDArray[Any]
+        if self.decisions:
+            x = np.stack([feature_observation(r, self.facts, self.features) for r in rows])
+        else:
+            x = rows
         if self.vecnorm is not None:
             x = self.vecnorm.normalize_obs(x.astype(np.float32))
         act, _ = self.model.predict(x, deterministic=True)

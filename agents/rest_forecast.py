@@ -21,7 +21,13 @@ from numpy.typing import ArrayLike, NDArray
 
 from ship_landing_env.rest import RestCriteria
 
-__all__ = ["RestMargins", "forecast_at_rest", "forecast_rest_ok", "rest_margin_profile"]
+__all__ = [
+    "RestMargins",
+    "forecast_at_rest",
+    "forecast_rest_ok",
+    "rest_channel_profiles",
+    "rest_margin_profile",
+]
 
 
 @dataclass(frozen=True)
@@ -96,6 +102,36 @@ def _spline_operators(
     return np.asarray(tau, dtype=np.float64), p, d
 
 
+def rest_channel_profiles(
+    forecast: ArrayLike,
+    dt: float,
+    criteria: RestCriteria,
+    lever_arm: Sequence[float] = (0.0, 0.0),
+    step: float = 0.05,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Normalised ``|roll|/roll_max``, ``|pitch|/pitch_max`` and ``|vz_pad|/vz_max``
+    along a natural cubic spline through the forecast rows, every ``step`` s.
+
+    Returns ``(t, profiles)``: ``t`` (F,) seconds after the *last history sample*
+    (the first row is at ``dt``), ``profiles`` (3, F) or (B, 3, F)."""
+    f, batched = _batched(forecast)
+    n = f.shape[1]
+    if n < 3:
+        raise ValueError(f"forecast: needs at least 3 rows for a spline, got {n}")
+    tau, p, d = _spline_operators(n, float(dt), float(step))
+    z = _pad_height(f, lever_arm)  # (B, n)
+    prof = np.stack(
+        [
+            np.abs(f[..., 2] @ p.T) / criteria.max_roll_rad,
+            np.abs(f[..., 1] @ p.T) / criteria.max_pitch_rad,
+            np.abs(z @ d.T) / criteria.max_pad_vertical_speed_mps,
+        ],
+        axis=1,
+    )
+    t = tau + float(dt)
+    return t, (prof if batched else prof[0])
+
+
 def rest_margin_profile(
     forecast: ArrayLike,
     dt: float,
@@ -104,29 +140,11 @@ def rest_margin_profile(
     step: float = 0.05,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Worst normalised rest margin ``max(|roll|/roll_max, |pitch|/pitch_max,
-    |vz_pad|/vz_max)`` along a cubic spline through the forecast rows (the deck
-    is at rest where it is ≤ 1), every ``step`` seconds.
-
-    Returns ``(t, margin)``: ``t`` (F,) seconds after the *last history sample*
-    (the first row is at ``dt``), ``margin`` (F,) or (B, F) like the forecast."""
-    f, batched = _batched(forecast)
-    n = f.shape[1]
-    if n < 3:
-        raise ValueError(f"forecast: needs at least 3 rows for a spline, got {n}")
-    tau, p, d = _spline_operators(n, float(dt), float(step))
-    z = _pad_height(f, lever_arm)  # (B, n)
-    pitch = f[..., 1] @ p.T
-    roll = f[..., 2] @ p.T
-    vz = z @ d.T
-    worst = np.maximum.reduce(
-        [
-            np.abs(roll) / criteria.max_roll_rad,
-            np.abs(pitch) / criteria.max_pitch_rad,
-            np.abs(vz) / criteria.max_pad_vertical_speed_mps,
-        ]
-    )
-    t = tau + float(dt)
-    return t, (worst if batched else worst[0])
+    |vz_pad|/vz_max)`` along the forecast spline (the deck is at rest where it is
+    ≤ 1): ``(t, margin)`` with ``margin`` (F,) or (B, F); see
+    :func:`rest_channel_profiles`."""
+    t, prof = rest_channel_profiles(forecast, dt, criteria, lever_arm, step)
+    return t, np.max(prof, axis=-2)
 
 
 def forecast_at_rest(

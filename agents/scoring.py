@@ -66,6 +66,8 @@ class EpisodeResult:
     empty when the episode ended without touching down."""
     usable_rest: bool = True
     """Whether the episode's sea offered a usable rest period inside its time limit."""
+    wall_s: float = field(default=0.0, compare=False)
+    """Wall-clock seconds the episode took in its worker (not part of equality)."""
 
 
 @dataclass(frozen=True)

@@ -3,10 +3,11 @@
 At 30 Hz a Timing-v0 episode can last 9,000 steps with one sparse outcome at the
 end. The decision wrappers make one agent step a ``decision_interval_s`` of
 simulated time (default 0.5 s, the forecaster's sample interval), and append
-**rest features** to the observation: for every forecast row ``k`` the worst
-normalised rest margin over the securing window that starts there (``≤ 1``
-means the forecast has the deck at rest from row ``k`` through the securing
-time; see :func:`rest_window_features`). The raw observation stays in front.
+**rest features** to the observation: for every forecast row ``k`` and each
+rest criterion (roll, pitch, pad vertical speed) the worst normalised margin
+over the securing window that starts there (``≤ 1`` means the forecast has that
+quantity inside its limit from row ``k`` through the securing time; see
+:func:`rest_window_features`). The raw observation stays in front.
 
 * :class:`TimingDecisions` — Timing-v0: 0 hold for one interval, 1 commit (then
   the env's fixed descent runs to its end inside the same agent step).
@@ -28,7 +29,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from agents.envinfo import EnvFacts, env_facts
-from agents.rest_forecast import rest_margin_profile
+from agents.rest_forecast import rest_channel_profiles
 from agents.scripted import LandingFlight, landing_command
 from ship_landing_env.obs import unpack_observation
 
@@ -42,37 +43,56 @@ __all__ = [
 ]
 
 FEATURE_CLIP = 5.0
+FEATURE_SETS: dict[str, int] = {"channels": 3, "combined": 1}
+"""Rest-feature sets and their values per forecast row."""
 
 
-def rest_window_features(forecast: NDArray[np.float64], facts: EnvFacts) -> NDArray[np.float32]:
-    """``(horizon,)``: entry k = max of the rest margin (along the forecast spline)
-    over the securing window that starts at row ``k``; windows reaching past the
-    horizon count as :data:`FEATURE_CLIP`. Values clipped to ``[0, FEATURE_CLIP]``."""
+def rest_window_features(
+    forecast: NDArray[np.float64], facts: EnvFacts, features: str = "channels"
+) -> NDArray[np.float32]:
+    """Rest features of one forecast. Entry k (per channel with ``"channels"``:
+    roll, pitch, pad vertical speed, ``3 × horizon`` values; their maximum with
+    ``"combined"``: ``horizon`` values) = the maximum normalised margin along the
+    forecast spline over the securing window that starts at row ``k``; windows
+    reaching past the horizon count as :data:`FEATURE_CLIP`. Clipped to
+    ``[0, FEATURE_CLIP]``."""
+    if features not in FEATURE_SETS:
+        raise ValueError(f"features: unknown {features!r}; allowed: {', '.join(FEATURE_SETS)}")
     dt, secure = facts.forecast_dt_s, facts.criteria.securing_time_s
-    t, margin = rest_margin_profile(forecast, dt, facts.criteria, facts.lever_arm)
-    margin = np.minimum(margin, FEATURE_CLIP)
+    t, prof = rest_channel_profiles(forecast, dt, facts.criteria, facts.lever_arm)
+    if features == "combined":
+        prof = np.max(prof, axis=0, keepdims=True)
+    prof = np.minimum(prof, FEATURE_CLIP)
     h = facts.layout.horizon
-    out = np.full(h, FEATURE_CLIP, dtype=np.float32)
+    out = np.full((prof.shape[0], h), FEATURE_CLIP, dtype=np.float32)
     for k in range(h):
         start = (k + 1) * dt
         if start + secure > t[-1] + 1e-9:
             break
         sel = (t >= start - 1e-9) & (t <= start + secure + 1e-9)
-        out[k] = float(np.max(margin[sel]))
-    return out
+        out[:, k] = np.max(prof[:, sel], axis=1)
+    return out.reshape(-1)
 
 
-def feature_observation(obs: NDArray[np.floating], facts: EnvFacts) -> NDArray[np.float32]:
+def feature_observation(
+    obs: NDArray[np.floating], facts: EnvFacts, features: str = "channels"
+) -> NDArray[np.float32]:
     """Raw observation followed by :func:`rest_window_features` (one observation)."""
     o = unpack_observation(np.asarray(obs), facts.layout)
-    return np.concatenate([np.asarray(obs, np.float32), rest_window_features(o.forecast, facts)])
+    extra = rest_window_features(o.forecast, facts, features)
+    return np.concatenate([np.asarray(obs, np.float32), extra])
 
 
 class _DecisionWrapper(gym.Wrapper):
     """Shared machinery: decision interval, feature observation, summed rewards."""
 
-    def __init__(self, env: gym.Env, decision_interval_s: float = 0.5) -> None:
+    def __init__(
+        self, env: gym.Env, decision_interval_s: float = 0.5, features: str = "channels"
+    ) -> None:
         super().__init__(env)
+        if features not in FEATURE_SETS:
+            raise ValueError(f"features: unknown {features!r}; allowed: {', '.join(FEATURE_SETS)}")
+        self.features = features
         self.facts = env_facts(env)
         if self.facts.layout.horizon == 0:
             raise ValueError("forecaster: the decision wrappers need a forecast (not None)")
@@ -80,7 +100,7 @@ class _DecisionWrapper(gym.Wrapper):
             raise ValueError(f"decision_interval_s: must be > 0 s, got {decision_interval_s!r}")
         self.decision_interval_s = float(decision_interval_s)
         self.steps_per_decision = max(1, round(decision_interval_s / self.facts.control_dt_s))
-        n = self.facts.layout.size + self.facts.layout.horizon
+        n = self.facts.layout.size + FEATURE_SETS[features] * self.facts.layout.horizon
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (n,), np.float32)
         self.action_space = gym.spaces.Discrete(2)
         self._obs: NDArray[np.floating] = np.zeros(self.facts.layout.size)
@@ -88,7 +108,7 @@ class _DecisionWrapper(gym.Wrapper):
     def reset(self, **kwargs: Any) -> tuple[NDArray[np.float32], dict[str, Any]]:
         obs, info = self.env.reset(**kwargs)
         self._obs = obs
-        return feature_observation(obs, self.facts), info
+        return feature_observation(obs, self.facts, self.features), info
 
     def _run(
         self, action_of: Callable[[NDArray[np.floating]], Any], n_steps: int | None
@@ -102,14 +122,17 @@ class _DecisionWrapper(gym.Wrapper):
             k += 1
             if terminated or truncated:
                 break
-        return feature_observation(self._obs, self.facts), total, terminated, truncated, info
+        obs = feature_observation(self._obs, self.facts, self.features)
+        return obs, total, terminated, truncated, info
 
 
 class TimingDecisions(_DecisionWrapper):
     """Timing-v0 with one decision per ``decision_interval_s`` and rest features."""
 
-    def __init__(self, env: gym.Env, decision_interval_s: float = 0.5) -> None:
-        super().__init__(env, decision_interval_s)
+    def __init__(
+        self, env: gym.Env, decision_interval_s: float = 0.5, features: str = "channels"
+    ) -> None:
+        super().__init__(env, decision_interval_s, features)
         if not self.facts.timing:
             raise ValueError("TimingDecisions: wraps ShipLanding/Timing-v0 only")
 
@@ -123,9 +146,13 @@ class LandingDecisions(_DecisionWrapper):
     """Landing-v0 as hold-or-descend decisions flown by the scripted flight rules."""
 
     def __init__(
-        self, env: gym.Env, decision_interval_s: float = 0.5, flight: LandingFlight | None = None
+        self,
+        env: gym.Env,
+        decision_interval_s: float = 0.5,
+        features: str = "channels",
+        flight: LandingFlight | None = None,
     ) -> None:
-        super().__init__(env, decision_interval_s)
+        super().__init__(env, decision_interval_s, features)
         if self.facts.timing:
             raise ValueError("LandingDecisions: wraps ShipLanding/Landing-v0 only")
         self.flight = flight or LandingFlight()

@@ -43,6 +43,9 @@ class Args:
     ``none``); ``auto`` picks the one made for ``env_id``."""
     decision_interval_s: float = 0.5
     """Simulated seconds per agent decision (wrappers only)."""
+    features: str = "channels"
+    """Rest features the wrappers append: ``channels`` (roll, pitch, vz per row) or
+    ``combined`` (their maximum per row)."""
     timesteps: int = 200_000
     """Total agent steps to train for."""
     n_envs: int = 2
@@ -127,7 +130,7 @@ def make_env(args: Args, rank: int, seed: int) -> Callable[[], Any]:
         env = gym.make(args.env_id, **kwargs)
         wrap = resolve_wrapper(args.wrapper, args.env_id)
         if wrap is not None:
-            env = wrap(env, decision_interval_s=args.decision_interval_s)
+            env = wrap(env, decision_interval_s=args.decision_interval_s, features=args.features)
         env = Monitor(env, info_keywords=("is_success",))
         env.reset(seed=seed + rank)
         env.action_space.seed(seed + rank)
@@ -236,6 +239,7 @@ def main(args: Args) -> Path:
         "algo": args.algo,
         "wrapper": _wrapper_name(args),
         "decision_interval_s": args.decision_interval_s,
+        "features": args.features,
         "env_kwargs": args.env_kwargs,
         "episode_seconds": args.episode_seconds,
         "timesteps": args.timesteps,

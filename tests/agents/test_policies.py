@@ -69,3 +69,18 @@ def test_registry_errors() -> None:
     with pytest.raises(ValueError, match="oracle"):
         make_policy("oracle", env)  # needs forecaster="oracle"
     env.close()
+
+
+@pytest.mark.parametrize("name", ["ppo_timing", "ppo_landing"])
+def test_shipped_policies_load_by_name_and_act(name: str) -> None:
+    import json
+    from importlib import resources
+
+    meta = json.loads(resources.files("assets.policies").joinpath(name + ".json").read_text())
+    assert meta["seed"] is not None and meta["command"].startswith("python ")
+    env = gym.make(meta["env_id"], episode_seconds=5.0)
+    policy = make_policy(name, env)
+    assert policy.vecnorm is not None  # type: ignore[union-attr]
+    res = run_episode(env, policy, 0, 7)
+    assert res.outcome in ship_landing_env.envs.OUTCOMES
+    env.close()

@@ -43,13 +43,16 @@ def test_rest_features_flag_the_rest_window() -> None:
     env = gym.make("ShipLanding/Timing-v0")
     facts = env_facts(env)
     calm = np.zeros((facts.layout.horizon, 3))
-    feats = rest_window_features(calm, facts)
+    feats = rest_window_features(calm, facts, "combined")
     n_secure = int(np.ceil(facts.criteria.securing_time_s / facts.forecast_dt_s))
     assert np.all(feats[: facts.layout.horizon - n_secure] == 0.0)
     assert np.all(feats[facts.layout.horizon - n_secure :] == 5.0)  # past the horizon
     rough = calm.copy()
     rough[10:, 2] = 2 * facts.criteria.max_roll_rad
-    assert rest_window_features(rough, facts)[2] < 1.0 < rest_window_features(rough, facts)[8]
+    combined = rest_window_features(rough, facts, "combined")
+    assert combined[2] < 1.0 < combined[8]
+    roll, pitch, vz = rest_window_features(rough, facts).reshape(3, -1)
+    assert roll[2] < 1.0 < roll[8] and np.all(pitch == combined * 0 + pitch) and vz[8] < 1.0
     with pytest.raises(ValueError, match="Timing-v0 only"):
         TimingDecisions(gym.make("ShipLanding/Landing-v0"))
     env.close()

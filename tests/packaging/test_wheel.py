@@ -19,8 +19,18 @@ ASSET_SUFFIXES = {".urdf", ".yaml", ".json", ".npz", ".zip", ".pkl", ".obj"}
 def wheel(tmp_path_factory: pytest.TempPathFactory) -> Path:
     out = tmp_path_factory.mktemp("wheel")
     subprocess.run(
-        [sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q",
-         "-w", str(out), str(ROOT)],
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "wheel",
+            "--no-deps",
+            "--no-build-isolation",
+            "-q",
+            "-w",
+            str(out),
+            str(ROOT),
+        ],
         check=True,
         cwd=out,
     )
@@ -50,7 +60,9 @@ def test_wheel_install_imports_outside_the_checkout(wheel: Path, tmp_path: Path)
     py = venv / "bin" / "python"
     site = subprocess.run(
         [str(py), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
-        check=True, capture_output=True, text=True,
+        check=True,
+        capture_output=True,
+        text=True,
     ).stdout.strip()
     # Install the wheel by unpacking it (what pip does for a pure wheel), and let the
     # new venv see this venv's third-party packages (numpy, pybullet, ...) but not
@@ -68,6 +80,7 @@ def test_wheel_install_imports_outside_the_checkout(wheel: Path, tmp_path: Path)
         "print(len(files))\n"
     )
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "VIRTUAL_ENV")}
-    res = subprocess.run([str(py), "-c", code], cwd=tmp_path, env=env, capture_output=True,
-                         text=True)
+    res = subprocess.run(
+        [str(py), "-c", code], cwd=tmp_path, env=env, capture_output=True, text=True
+    )
     assert res.returncode == 0, res.stderr

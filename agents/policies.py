@@ -22,7 +22,7 @@ from numpy.typing import NDArray
 
 from agents.envinfo import EnvFacts, env_facts
 from agents.scripted import RULES, LandingFlight, ScriptedPolicy, landing_command
-from agents.wrappers import FEATURE_SETS, feature_observation, resolve_wrapper
+from agents.wrappers import FEATURE_SETS, feature_observation, feature_size, resolve_wrapper
 from ship_landing_env.obs import unpack_observation
 
 __all__ = [
@@ -111,8 +111,9 @@ class SB3Policy:
         self.steps_per_decision = max(1, round(interval / facts.control_dt_s))
         self.flight = LandingFlight(**meta.get("flight", {}))
         self.features = str(meta.get("features", "combined"))
-        n_feat = FEATURE_SETS.get(self.features, 1) * facts.layout.horizon
-        expected = facts.layout.size + (n_feat if self.decisions else 0)
+        if self.features not in FEATURE_SETS:
+            raise ValueError(f"policy {path.name}: unknown feature set {self.features!r}")
+        expected = feature_size(facts, self.features) if self.decisions else facts.layout.size
         got = self.model.observation_space.shape
         if got != (expected,):
             raise ValueError(

@@ -31,12 +31,12 @@ def collect_expert(
     (unfinished episodes bootstrapped with 0). VecNormalize's running statistics
     update on the way."""
     expert = ScriptedPolicy(rule, facts)
-    size = facts.layout.size
     venv.reset()
     obs_list, act_list, rew_list, done_list = [], [], [], []
     for _ in tqdm(range(n_steps), desc=f"expert {rule}", disable=not progress, leave=False):
         raw = venv.get_original_obs()
-        acts = np.array([expert.decide(r[:size]) for r in raw], dtype=np.int64)
+        env_obs = venv.get_attr("last_raw_obs")
+        acts = np.array([expert.decide(r) for r in env_obs], dtype=np.int64)
         obs_list.append(raw.copy())
         act_list.append(acts)
         _, _, dones, _ = venv.step(acts)

@@ -38,13 +38,19 @@ __all__ = [
     "LandingDecisions",
     "TimingDecisions",
     "feature_observation",
+    "feature_size",
     "resolve_wrapper",
     "rest_window_features",
 ]
 
 FEATURE_CLIP = 5.0
-FEATURE_SETS: dict[str, int] = {"channels": 3, "combined": 1}
-"""Rest-feature sets and their values per forecast row."""
+FEATURE_SETS: dict[str, int] = {"compact": 3, "channels": 3, "combined": 1}
+"""Rest-feature sets and their values per forecast row. ``compact`` replaces the raw
+observation by the forecast age alone (the features carry the rest; fewer inputs
+to over-fit); the others append the features to the raw observation."""
+FEATURE_TOLERANCE_S: dict[str, float] = {"compact": 0.25, "channels": 0.25, "combined": 0.0}
+"""Timing tolerance of each feature set: the securing window of row ``k`` is widened
+by this much on both sides (the touchdown time of a descent is not exact)."""
 
 
 def rest_window_features(
@@ -55,21 +61,23 @@ def rest_window_features(
     ``"combined"``: ``horizon`` values) = the maximum normalised margin along the
     forecast spline over the securing window that starts at row ``k``; windows
     reaching past the horizon count as :data:`FEATURE_CLIP`. Clipped to
-    ``[0, FEATURE_CLIP]``."""
+    ``[0, FEATURE_CLIP]``. Each window is widened by the feature set's
+    :data:`FEATURE_TOLERANCE_S` on both sides."""
     if features not in FEATURE_SETS:
         raise ValueError(f"features: unknown {features!r}; allowed: {', '.join(FEATURE_SETS)}")
     dt, secure = facts.forecast_dt_s, facts.criteria.securing_time_s
     t, prof = rest_channel_profiles(forecast, dt, facts.criteria, facts.lever_arm)
-    if features == "combined":
+    if FEATURE_SETS[features] == 1:
         prof = np.max(prof, axis=0, keepdims=True)
     prof = np.minimum(prof, FEATURE_CLIP)
     h = facts.layout.horizon
+    tol = FEATURE_TOLERANCE_S[features]
     out = np.full((prof.shape[0], h), FEATURE_CLIP, dtype=np.float32)
     for k in range(h):
         start = (k + 1) * dt
-        if start + secure > t[-1] + 1e-9:
+        if start + secure + tol > t[-1] + 1e-9:
             break
-        sel = (t >= start - 1e-9) & (t <= start + secure + 1e-9)
+        sel = (t >= start - tol - 1e-9) & (t <= start + secure + tol + 1e-9)
         out[:, k] = np.max(prof[:, sel], axis=1)
     return out.reshape(-1)
 
@@ -77,10 +85,18 @@ def rest_window_features(
 def feature_observation(
     obs: NDArray[np.floating], facts: EnvFacts, features: str = "channels"
 ) -> NDArray[np.float32]:
-    """Raw observation followed by :func:`rest_window_features` (one observation)."""
+    """Raw observation (``compact``: the forecast age only) followed by
+    :func:`rest_window_features` (one observation)."""
     o = unpack_observation(np.asarray(obs), facts.layout)
     extra = rest_window_features(o.forecast, facts, features)
-    return np.concatenate([np.asarray(obs, np.float32), extra])
+    head = np.array([o.forecast_age_s], np.float32) if features == "compact" else obs
+    return np.concatenate([np.asarray(head, np.float32), extra])
+
+
+def feature_size(facts: EnvFacts, features: str) -> int:
+    """Length of :func:`feature_observation` for an env and a feature set."""
+    head = 1 if features == "compact" else facts.layout.size
+    return head + FEATURE_SETS[features] * facts.layout.horizon
 
 
 class _DecisionWrapper(gym.Wrapper):
@@ -100,14 +116,17 @@ class _DecisionWrapper(gym.Wrapper):
             raise ValueError(f"decision_interval_s: must be > 0 s, got {decision_interval_s!r}")
         self.decision_interval_s = float(decision_interval_s)
         self.steps_per_decision = max(1, round(decision_interval_s / self.facts.control_dt_s))
-        n = self.facts.layout.size + FEATURE_SETS[features] * self.facts.layout.horizon
+        n = feature_size(self.facts, features)
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (n,), np.float32)
         self.action_space = gym.spaces.Discrete(2)
         self._obs: NDArray[np.floating] = np.zeros(self.facts.layout.size)
+        self.last_raw_obs: NDArray[np.floating] = self._obs
+        """The last raw (unwrapped) observation, for scripted experts."""
 
     def reset(self, **kwargs: Any) -> tuple[NDArray[np.float32], dict[str, Any]]:
         obs, info = self.env.reset(**kwargs)
         self._obs = obs
+        self.last_raw_obs = obs
         return feature_observation(obs, self.facts, self.features), info
 
     def _run(
@@ -118,6 +137,7 @@ class _DecisionWrapper(gym.Wrapper):
         info: dict[str, Any] = {}
         while n_steps is None or k < n_steps:
             self._obs, r, terminated, truncated, info = self.env.step(action_of(self._obs))
+            self.last_raw_obs = self._obs
             total += float(r)
             k += 1
             if terminated or truncated:

@@ -2,19 +2,22 @@
 #   python -m rl_zoo3.train --algo ppo --env ShipLanding/Timing-v0 \
 #       --gym-packages ship_landing_env -conf scripts/hyperparams/ppo.yml --seed 0
 # One agent step is one decision every 0.5 s of simulated time (the forecaster's
-# sample interval), with rest features appended (agents/wrappers.py).
+# sample interval), with rest features appended (agents/wrappers.py). rl-zoo3
+# trains plain PPO from scratch; the shipped policies were trained by
+# scripts/train_agent.py with a behaviour-cloning warm start (see their JSON).
 ShipLanding/Timing-v0:
   env_wrapper:
     - agents.wrappers.TimingDecisions:
         decision_interval_s: 0.5
-  normalize: "dict(norm_obs=True, norm_reward=True, gamma=0.99)"
+        features: compact
+  normalize: "dict(norm_obs=True, norm_reward=True, gamma=0.999)"
   n_envs: 2
   n_timesteps: !!float 2e5
   policy: "MlpPolicy"
   n_steps: 256
   batch_size: 64
   n_epochs: 10
-  gamma: 0.99
+  gamma: 0.999
   gae_lambda: 0.95
   ent_coef: 0.01
   learning_rate: !!float 3e-4

@@ -56,3 +56,14 @@ def test_rest_features_flag_the_rest_window() -> None:
     with pytest.raises(ValueError, match="Timing-v0 only"):
         TimingDecisions(gym.make("ShipLanding/Landing-v0"))
     env.close()
+
+
+def test_compact_features_drop_the_raw_observation() -> None:
+    base = gym.make("ShipLanding/Timing-v0", episode_seconds=5.0)
+    env = TimingDecisions(base, features="compact")
+    obs, _ = env.reset(seed=0)
+    assert obs.shape == (1 + 3 * env.facts.layout.horizon,) == env.observation_space.shape
+    assert env.last_raw_obs.shape == (env.facts.layout.size,)
+    with pytest.raises(ValueError, match="features"):
+        TimingDecisions(gym.make("ShipLanding/Timing-v0"), features="nope")
+    env.close()

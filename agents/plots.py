@@ -83,14 +83,14 @@ def plot_episode(trace: EpisodeTrace, title: str, path: Path) -> Path:
 def plot_summary(summaries: Sequence[PolicySummary], path: Path) -> Path:
     """Success rate with Wilson 95 % intervals, and the outcome mix, per policy."""
     plt = _pyplot()
-    names = [f"{s.policy}\n{s.env.split('/')[-1]}" for s in summaries]
+    names = [f"{s.policy} ({s.env.split('/')[-1]})" for s in summaries]
     x = np.arange(len(summaries))
     rate = np.array([100 * s.success_rate for s in summaries])
     lo = rate - np.array([100 * s.success_ci95[0] for s in summaries])
     hi = np.array([100 * s.success_ci95[1] for s in summaries]) - rate
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(12, 4.5))
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(13, 5.5))
     a1.bar(x, rate, color="C0", yerr=[lo, hi], capsize=4)
-    a1.set_xticks(x, names, fontsize=8)
+    a1.set_xticks(x, names, fontsize=8, rotation=40, ha="right")
     a1.set_ylabel("landing success (%)")
     a1.set_ylim(0, 105)
     a1.set_title("success rate, Wilson 95 % interval")
@@ -103,10 +103,11 @@ def plot_summary(summaries: Sequence[PolicySummary], path: Path) -> Path:
             continue
         a2.bar(x, 100 * frac, bottom=bottom, color=f"C{k}", label=outcome)
         bottom += 100 * frac
-    a2.set_xticks(x, names, fontsize=8)
+    a2.set_xticks(x, names, fontsize=8, rotation=40, ha="right")
     a2.set_ylabel("episodes (%)")
     a2.set_title("outcomes")
-    a2.legend(fontsize=7, loc="upper right")
+    a2.set_ylim(0, 125)
+    a2.legend(fontsize=7, loc="upper center", ncol=4)
     fig.tight_layout()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)

@@ -75,3 +75,10 @@ def test_bad_arguments_give_one_line_and_exit_2(
     assert main(["evaluate", *argv, "--quiet"]) == 2
     err = capsys.readouterr().err.strip()
     assert err.startswith("ship-landing: error:") and "\n" not in err
+
+
+def test_demo_ends_with_the_policy_table(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    argv = ["demo", "--seas", "2", "--episodes", "1", "--workers", "1", "--quiet"]
+    assert main([*argv, "--plot", str(tmp_path / "deck.png")]) == 0
+    rows = _rows(capsys.readouterr().out)
+    assert {"naive", "reactive", "forecast", "oracle", "ppo_timing", "ppo_landing"} <= set(rows)

@@ -35,7 +35,14 @@ from agents.envinfo import EnvFacts
 from agents.rest_forecast import RestMargins, forecast_rest_ok
 from ship_landing_env.obs import unpack_observation
 
-__all__ = ["RULES", "LandingFlight", "ScriptedPolicy", "landing_command", "landing_centred"]
+__all__ = [
+    "RULES",
+    "LandingFlight",
+    "ScriptedPolicy",
+    "landing_command",
+    "landing_centred",
+    "landing_touchdown_in_s",
+]
 
 RULES = ("naive", "reactive", "forecast", "oracle")
 
@@ -64,6 +71,13 @@ class LandingFlight:
     height_gain: float = 1.0
     """Vertical velocity command per metre of station-height error (1/s)."""
     yaw_gain: float = 1.0
+    steady_sink_ratio: float = 0.95
+    """Steady sink rate relative to the pad as a fraction of the commanded one
+    (the velocity loop settles ≈ 5 % short); see :func:`landing_touchdown_in_s`."""
+    velocity_lag_s: float = 0.60
+    """Time constant of the sink-rate response to a descent command (s)."""
+    touchdown_offset_s: float = -0.06
+    """Constant term of the touchdown-time model (s)."""
 
 
 class ScriptedPolicy:
@@ -119,8 +133,7 @@ class ScriptedPolicy:
         o = unpack_observation(np.asarray(row, dtype=np.float64), self.facts.layout)
         if self.facts.timing:
             return int(bool(o.committed) or self.allows_landing(o, self.facts.descent_duration_s))
-        height = float(o.pos_rel_pad_m[2]) - self.facts.touchdown_height_m
-        t_td = max(height, 0.0) / self.flight.descent_speed_mps
+        t_td = landing_touchdown_in_s(o, self.facts, self.flight)
         return int(landing_centred(o, self.flight) and self.allows_landing(o, t_td))
 
     def allows_landing(self, o: Any, touchdown_in_s: float) -> bool:
@@ -163,10 +176,30 @@ class ScriptedPolicy:
     def _fly(self, o: Any) -> NDArray[np.float32]:
         """Velocity command for Landing-v0: descend when the rule allows."""
         fl, f = self.flight, self.facts
-        height = float(o.pos_rel_pad_m[2]) - f.touchdown_height_m
-        t_td = max(height, 0.0) / fl.descent_speed_mps
+        t_td = landing_touchdown_in_s(o, f, fl)
         wants = landing_centred(o, fl) and self.allows_landing(o, t_td)
         return landing_command(o, f, fl, wants)
+
+
+def landing_touchdown_in_s(o: Any, facts: EnvFacts, flight: LandingFlight) -> float:
+    """Seconds from now to touchdown if the descent is commanded now (Landing-v0).
+
+    The inner controller's velocity loop (gain 1.5/s) makes the sink rate rise
+    towards the commanded ``v`` roughly as a first-order lag and settle a little
+    short of it, so from height ``h`` at current sink rate ``w`` (relative to the
+    pad) the gear touches after ``h / (r·v) + lag · (1 − w / v) + offset``.
+    Calibrated by least squares on every step of the final descent of 27
+    forecast-policy touchdowns (Landing-v0, sea_state_5, seeds 1000–1029, 2,853
+    steps, h 0–3 m, w −1.2 to +0.95 m/s): r = 0.95, lag = 0.60 s, offset = −0.06 s;
+    error mean 0.00 s, sd 0.025 s, max 0.13 s. The former ``h / v`` came 0.40 s
+    early (sd 0.17) above 2.5 m — 0.73 s (sd 0.04, 0.67–0.84) at the commit from
+    station, 3 m, w ≈ 0 — and 0.15 s early (sd 0.20, max 1.45) overall."""
+    fl = flight
+    height = max(float(o.pos_rel_pad_m[2]) - facts.touchdown_height_m, 0.0)
+    sink = -float(o.vel_rel_pad_mps[2])
+    v = fl.descent_speed_mps
+    lag = fl.velocity_lag_s * (1.0 - sink / v) + fl.touchdown_offset_s
+    return max(height / (fl.steady_sink_ratio * v) + lag, 0.0)
 
 
 def landing_centred(o: Any, flight: LandingFlight) -> bool:

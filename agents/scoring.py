@@ -16,6 +16,9 @@ from typing import Any
 
 import numpy as np
 
+# Every ``info["outcome"]`` the environments report (DESIGN.md); re-exported here.
+from ship_landing_env.envs.judge import OUTCOMES
+
 __all__ = [
     "OUTCOMES",
     "TOUCHDOWN_STATS",
@@ -29,17 +32,6 @@ __all__ = [
     "write_json",
 ]
 
-OUTCOMES: tuple[str, ...] = (
-    "success",
-    "outside_rest_period",
-    "hard_landing",
-    "off_pad",
-    "tipped",
-    "crash",
-    "out_of_bounds",
-    "timeout",
-)
-"""Every ``info["outcome"]`` the environments report (DESIGN.md)."""
 
 TOUCHDOWN_STATS: dict[str, str] = {
     # summary name -> key of info["touchdown"] (absolute value taken)

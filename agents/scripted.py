@@ -36,6 +36,8 @@ from agents.rest_forecast import RestMargins, forecast_rest_ok
 from ship_landing_env.obs import unpack_observation
 
 __all__ = [
+    "DEFAULT_MARGINS",
+    "LANDING_MARGINS",
     "RULES",
     "LandingFlight",
     "ScriptedPolicy",
@@ -51,6 +53,19 @@ DEFAULT_MARGINS: dict[str, RestMargins] = {
     "forecast": RestMargins(scale=0.9, lead_s=0.25, lag_s=0.25, vz_scale=0.75),
     "oracle": RestMargins(scale=0.98, lead_s=0.15, lag_s=0.15),
 }
+"""Margins per rule (Timing-v0, and Landing-v0 unless :data:`LANDING_MARGINS` has one)."""
+LANDING_MARGINS: dict[str, RestMargins] = {
+    "forecast": RestMargins(scale=0.95, lead_s=0.15, lag_s=0.15, vz_scale=0.85),
+}
+"""Landing-v0 overrides. The Landing-v0 rule keeps checking the forecast during the
+descent and waves off when it turns, so it can afford smaller margins than a
+Timing-v0 commit, which is final. Both sets were chosen on tuning seas (evaluation
+seed 77, 300 episodes per setting, shipped LSTM), never on the reported seed:
+on Timing-v0 every setting tried from scale 0.85–0.9, lead/lag 0.25–0.35 s and
+vz_scale 0.7–0.75 scored 94.7–95.3 %, and looser ones lost landings outside the
+rest period (vz_scale 0.85: 92.0 %); on Landing-v0 the Timing-v0 margins scored
+95.7 % (13 timeouts), these 98.7 % (4 timeouts), and looser ones (scale 1.0,
+lead/lag 0.1 s, vz_scale 0.95) 95.0 % with 13 landings outside the rest period."""
 
 
 @dataclass(frozen=True)
@@ -94,7 +109,8 @@ class ScriptedPolicy:
             raise ValueError(f"rule: unknown scripted policy {rule!r}; allowed: {', '.join(RULES)}")
         self.rule = rule
         self.facts = facts
-        self.margins = margins or DEFAULT_MARGINS.get(rule, RestMargins())
+        table = DEFAULT_MARGINS if facts.timing else {**DEFAULT_MARGINS, **LANDING_MARGINS}
+        self.margins = margins or table.get(rule, RestMargins())
         self.flight = flight or LandingFlight()
 
     def __repr__(self) -> str:

@@ -30,7 +30,7 @@ from numpy.typing import NDArray
 
 from agents.envinfo import EnvFacts, env_facts
 from agents.rest_forecast import rest_channel_profiles
-from agents.scripted import LandingFlight, landing_command
+from agents.scripted import LandingFlight, landing_command, landing_touchdown_in_s
 from ship_landing_env.obs import unpack_observation
 
 __all__ = [
@@ -41,14 +41,23 @@ __all__ = [
     "feature_size",
     "resolve_wrapper",
     "rest_window_features",
+    "touchdown_in_s",
+    "touchdown_window_features",
 ]
 
 FEATURE_CLIP = 5.0
-FEATURE_SETS: dict[str, int] = {"compact": 3, "channels": 3, "combined": 1}
+FEATURE_SETS: dict[str, int] = {"compact": 3, "touchdown": 3, "channels": 3, "combined": 1}
 """Rest-feature sets and their values per forecast row. ``compact`` replaces the raw
 observation by the forecast age alone (the features carry the rest; fewer inputs
-to over-fit); the others append the features to the raw observation."""
-FEATURE_TOLERANCE_S: dict[str, float] = {"compact": 0.25, "channels": 0.25, "combined": 0.0}
+to over-fit); ``touchdown`` is ``compact`` plus the three channel margins over the
+securing window of a descent commanded *now* (:func:`touchdown_window_features`);
+the others append the features to the raw observation."""
+FEATURE_TOLERANCE_S: dict[str, float] = {
+    "compact": 0.25,
+    "touchdown": 0.25,
+    "channels": 0.25,
+    "combined": 0.0,
+}
 """Timing tolerance of each feature set: the securing window of row ``k`` is widened
 by this much on both sides (the touchdown time of a descent is not exact)."""
 
@@ -65,8 +74,14 @@ def rest_window_features(
     :data:`FEATURE_TOLERANCE_S` on both sides."""
     if features not in FEATURE_SETS:
         raise ValueError(f"features: unknown {features!r}; allowed: {', '.join(FEATURE_SETS)}")
+    t, prof = rest_channel_profiles(forecast, facts.forecast_dt_s, facts.criteria, facts.lever_arm)
+    return _row_features(t, prof, facts, features)
+
+
+def _row_features(
+    t: NDArray[np.float64], prof: NDArray[np.float64], facts: EnvFacts, features: str
+) -> NDArray[np.float32]:
     dt, secure = facts.forecast_dt_s, facts.criteria.securing_time_s
-    t, prof = rest_channel_profiles(forecast, dt, facts.criteria, facts.lever_arm)
     if FEATURE_SETS[features] == 1:
         prof = np.max(prof, axis=0, keepdims=True)
     prof = np.minimum(prof, FEATURE_CLIP)
@@ -82,20 +97,63 @@ def rest_window_features(
     return out.reshape(-1)
 
 
+def touchdown_in_s(o: Any, facts: EnvFacts) -> float:
+    """Seconds to touchdown of a descent commanded now: the env's fixed descent on
+    Timing-v0, the scripted flight's touchdown-time model on Landing-v0."""
+    if facts.timing:
+        return facts.descent_duration_s
+    return landing_touchdown_in_s(o, facts, LandingFlight())
+
+
+def touchdown_window_features(
+    o: Any,
+    facts: EnvFacts,
+    tolerance_s: float = FEATURE_TOLERANCE_S["touchdown"],
+    profiles: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None,
+) -> NDArray[np.float32]:
+    """Worst normalised roll, pitch and pad-vertical-speed margins (3 values) along
+    the forecast spline over ``[td − tol, td + securing + tol]`` seconds from now,
+    where ``td`` = :func:`touchdown_in_s` and the forecast's age is accounted for:
+    the window the ``forecast`` scripted rule checks before it commits. A window
+    reaching outside the forecast gives :data:`FEATURE_CLIP`; clipped to
+    ``[0, FEATURE_CLIP]``. ``o`` is an unpacked observation."""
+    t, prof = profiles or rest_channel_profiles(
+        o.forecast, facts.forecast_dt_s, facts.criteria, facts.lever_arm
+    )
+    t_now = t - float(o.forecast_age_s)
+    td = touchdown_in_s(o, facts)
+    lo, hi = td - tolerance_s, td + facts.criteria.securing_time_s + tolerance_s
+    if lo < t_now[0] - 1e-9 or hi > t_now[-1] + 1e-9:
+        return np.full(3, FEATURE_CLIP, dtype=np.float32)
+    sel = (t_now >= lo - 1e-9) & (t_now <= hi + 1e-9)
+    return np.minimum(np.max(prof[:, sel], axis=1), FEATURE_CLIP).astype(np.float32)
+
+
 def feature_observation(
     obs: NDArray[np.floating], facts: EnvFacts, features: str = "channels"
 ) -> NDArray[np.float32]:
-    """Raw observation (``compact``: the forecast age only) followed by
+    """Raw observation (``compact`` and ``touchdown``: the forecast age only;
+    ``touchdown`` then the three :func:`touchdown_window_features`) followed by
     :func:`rest_window_features` (one observation)."""
+    if features not in FEATURE_SETS:
+        raise ValueError(f"features: unknown {features!r}; allowed: {', '.join(FEATURE_SETS)}")
     o = unpack_observation(np.asarray(obs), facts.layout)
-    extra = rest_window_features(o.forecast, facts, features)
-    head = np.array([o.forecast_age_s], np.float32) if features == "compact" else obs
-    return np.concatenate([np.asarray(head, np.float32), extra])
+    t, prof = rest_channel_profiles(
+        o.forecast, facts.forecast_dt_s, facts.criteria, facts.lever_arm
+    )
+    extra = _row_features(t, prof, facts, features)
+    if features in ("compact", "touchdown"):
+        head = np.array([o.forecast_age_s], np.float32)
+        if features == "touchdown":
+            head = np.concatenate([head, touchdown_window_features(o, facts, profiles=(t, prof))])
+    else:
+        head = np.asarray(obs, np.float32)
+    return np.concatenate([head, extra]).astype(np.float32)
 
 
 def feature_size(facts: EnvFacts, features: str) -> int:
     """Length of :func:`feature_observation` for an env and a feature set."""
-    head = 1 if features == "compact" else facts.layout.size
+    head = {"compact": 1, "touchdown": 4}.get(features, facts.layout.size)
     return head + FEATURE_SETS[features] * facts.layout.horizon
 
 

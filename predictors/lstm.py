@@ -205,15 +205,25 @@ class LSTMForecaster:
 
     def _normalise(self, x: NDArray[np.float64]) -> tuple[NDArray, NDArray | None]:
         """Normalised (and, with ``scale_window``, per-window rescaled) inputs and the scales."""
-        xn = (x.astype(self.dtype) - self._mean) * self._inv_std
+        xn = x.astype(self.dtype)
+        xn -= self._mean
+        xn *= self._inv_std
         if not self.scale_window:
             return xn, None
-        r = np.sqrt(np.mean(xn * xn, axis=1, keepdims=True) + _SCALE_EPS)
+        r = np.einsum("bwc,bwc->bc", xn, xn)[:, None, :]
+        r *= 1.0 / xn.shape[1]
+        r += _SCALE_EPS
+        np.sqrt(r, out=r)
         xn /= r
         return xn, r
 
     def _last_hidden(self, xn: NDArray) -> NDArray:
-        """Run the stack over normalised ``(B, window, 3)``; return the last ``(B, H)``."""
+        """Run the stack over normalised ``(B, window, 3)``; return the last ``(B, H)``.
+
+        Gate rows are fused ``[i, f, o, g]`` with the sigmoid rows pre-scaled by ½,
+        so one ``tanh`` gives all four gates (σ(x) = (tanh(x/2) + 1) / 2). Gate views
+        and buffers are made once per call: at batch 1 numpy's per-call overhead,
+        not arithmetic, is the cost."""
         b, hd = xn.shape[0], self.hidden
         seq = xn.reshape(b, self.steps, 3 * self.chunk)
         hid = np.zeros((b, hd), dtype=self.dtype)
@@ -221,25 +231,31 @@ class LSTMForecaster:
             proj = seq @ self._w_in[layer]
             proj += self._b[layer]
             w_rec = self._w_rec[layer]
-            c = np.zeros((b, hd), dtype=self.dtype)
             z = np.empty((b, 4 * hd), dtype=self.dtype)
+            sig, gi, gf = z[:, : 3 * hd], z[:, :hd], z[:, hd : 2 * hd]
+            go, gg = z[:, 2 * hd : 3 * hd], z[:, 3 * hd :]
+            c = np.empty((b, hd), dtype=self.dtype)
             tc = np.empty((b, hd), dtype=self.dtype)
+            hid = np.empty((b, hd), dtype=self.dtype)
             last = layer + 1 == self.layers
             outs = None if last else np.empty((b, self.steps, hd), dtype=self.dtype)
             for t in range(self.steps):
                 if t == 0:
-                    z[:] = proj[:, 0]
+                    np.tanh(proj[:, 0], out=z)
                 else:
                     np.matmul(hid, w_rec, out=z)
                     z += proj[:, t]
-                np.tanh(z, out=z)
-                sig = z[:, : 3 * hd]
+                    np.tanh(z, out=z)
                 sig *= 0.5
                 sig += 0.5
-                c *= sig[:, hd : 2 * hd]
-                c += sig[:, :hd] * z[:, 3 * hd :]
+                if t == 0:
+                    np.multiply(gi, gg, out=c)  # c starts at zero
+                else:
+                    c *= gf
+                    np.multiply(gi, gg, out=tc)
+                    c += tc
                 np.tanh(c, out=tc)
-                hid = sig[:, 2 * hd : 3 * hd] * tc
+                np.multiply(go, tc, out=hid)
                 if outs is not None:
                     outs[:, t] = hid
             if outs is not None:

@@ -64,6 +64,7 @@ class TrainConfig:
     max_epochs: int = 100
     patience: int = 10
     one_step_weight: float = 0.1
+    schedule: str = "plateau"
     input_noise_std: tuple[float, float, float] = (0.0, 0.0, 0.0)
     max_minutes: float = 14.0
     seed: int = 0
@@ -172,7 +173,10 @@ def train_lstm(
     val_targets: NDArray,
     cfg: TrainConfig,
 ) -> tuple[LSTMNet, dict[str, Any]]:
-    """Train with Adam (learning rate halved on plateaus) and early stopping on validation MSE.
+    """Train with Adam and early stopping on validation MSE.
+
+    ``schedule="plateau"`` halves the learning rate when validation stalls;
+    ``"cosine"`` anneals it to zero over ``max_epochs`` (per optimiser step).
 
     Returns the best network (by validation) and a record with the
     normalisation, per-epoch losses, epochs run and wall time.
@@ -199,7 +203,14 @@ def train_lstm(
     vx_t, vy_t = torch.from_numpy(norm(vx)), torch.from_numpy(norm(vy))
     net = LSTMNet.from_config(model_cfg)
     opt = torch.optim.Adam(net.parameters(), lr=cfg.lr)
-    sched = torch.optim.lr_scheduler.ReduceLROnPlateau(opt, factor=0.5, patience=3)
+    if cfg.schedule not in ("plateau", "cosine"):
+        raise ValueError(f"schedule: expected 'plateau' or 'cosine', got {cfg.schedule!r}")
+    cosine = cfg.schedule == "cosine"
+    sched: Any = (
+        torch.optim.lr_scheduler.CosineAnnealingLR(opt, T_max=cfg.max_epochs * cfg.steps_per_epoch)
+        if cosine
+        else torch.optim.lr_scheduler.ReduceLROnPlateau(opt, factor=0.5, patience=3)
+    )
     best, best_state, bad, record = math.inf, copy.deepcopy(net.state_dict()), 0, []
     t0 = time.monotonic()
     n_series, n_start = xtr.shape[0], xtr.shape[1] - need + 1
@@ -221,9 +232,12 @@ def train_lstm(
             loss.backward()
             nn.utils.clip_grad_norm_(net.parameters(), 1.0)
             opt.step()
+            if cosine:
+                sched.step()
             tr_loss += float(loss.detach()) / cfg.steps_per_epoch
         val = _evaluate(net, vx_t, vy_t)
-        sched.step(val)
+        if not cosine:
+            sched.step(val)
         record.append({"epoch": epoch, "train_loss": tr_loss, "val_mse": val})
         bar.set_postfix(train=f"{tr_loss:.4f}", val=f"{val:.4f}")
         if val < best - 1e-6:

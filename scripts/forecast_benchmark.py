@@ -130,7 +130,7 @@ def _time_us(f: Any, hist: NDArray, calls: int) -> tuple[float, float]:
     for x, n, b in ((one, calls, 1), (batch, max(10, calls // 8), 64)):
         f.predict(x)
         samples = []
-        for _ in range(3):
+        for _ in range(7):  # best of 7 (timeit-style: the least-disturbed run)
             t0 = time.perf_counter()
             for _ in range(n):
                 f.predict(x)

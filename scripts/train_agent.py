@@ -44,8 +44,10 @@ class Args:
     decision_interval_s: float = 0.5
     """Simulated seconds per agent decision (wrappers only)."""
     features: str = "channels"
-    """Rest features the wrappers append: ``channels`` (roll, pitch, vz per row) or
-    ``combined`` (their maximum per row)."""
+    """Rest features the wrappers give (``agents.wrappers.FEATURE_SETS``): ``channels``
+    (raw observation + roll, pitch, vz margins per forecast row), ``combined`` (their
+    maximum per row), ``compact`` (forecast age + per-row margins) or ``touchdown``
+    (``compact`` + the three margins over the securing window of a descent now)."""
     timesteps: int = 200_000
     """Total agent steps to train for."""
     n_envs: int = 2

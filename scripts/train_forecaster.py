@@ -1,6 +1,6 @@
 """Train the landing forecaster: the multi-horizon composite LSTM on random sea-state-5 seas.
 
-    python -m scripts.train_forecaster    # the shipped weights: 150 epochs, ≈ 8 min on 2 cores
+    python -m scripts.train_forecaster    # the shipped weights: 450 epochs, ≈ 12 min on 2 cores
 
 Data: ``n_train_seas`` random Table-1 seas (seeds ``TRAIN_SEED0 + i``) and
 ``n_val_seas`` validation seas (seeds ``VAL_SEED0 + i``; split by sea
@@ -71,14 +71,17 @@ class Args:
     """MRU-class sensor noise on the inputs"""
     lr: float = 3e-3
     """Adam learning rate"""
+    schedule: str = "cosine"
+    """learning-rate schedule: "plateau" (halve on stalls) or "cosine" (to 0 over max_epochs)"""
     batch_size: int = 256
     """windows per optimiser step"""
     steps_per_epoch: int = 250
     """optimiser steps per epoch"""
-    max_epochs: int = 150
+    max_epochs: int = 450
     """epoch cap"""
-    patience: int = 15
-    """early stopping: epochs without validation improvement"""
+    patience: int = 1000
+    """early stopping: epochs without validation improvement (the default never triggers:
+    the cosine schedule runs to its end and the best epoch is kept)"""
     max_minutes: float = 14.0
     """wall-clock cap on the training loop"""
     seed: int = 0
@@ -124,6 +127,7 @@ def main(args: Args) -> dict[str, Any]:
         scale_window=args.scale_window,
         skip=args.skip,
         lr=args.lr,
+        schedule=args.schedule,
         batch_size=args.batch_size,
         steps_per_epoch=args.steps_per_epoch,
         max_epochs=args.max_epochs,

@@ -67,3 +67,36 @@ def test_compact_features_drop_the_raw_observation() -> None:
     with pytest.raises(ValueError, match="features"):
         TimingDecisions(gym.make("ShipLanding/Timing-v0"), features="nope")
     env.close()
+
+
+@pytest.mark.parametrize("env_id", ["ShipLanding/Timing-v0", "ShipLanding/Landing-v0"])
+def test_touchdown_features_reproduce_the_forecast_rule(env_id: str) -> None:
+    """Thresholding the three touchdown-window features at a forecast rule's
+    margins (lead/lag = the feature window's tolerance) gives exactly that rule's
+    rest decision, step by step."""
+    from agents.scripted import ScriptedPolicy
+    from agents.wrappers import touchdown_in_s
+    from ship_landing_env.obs import unpack_observation
+
+    wrap = TimingDecisions if "Timing" in env_id else LandingDecisions
+    env = wrap(gym.make(env_id, episode_seconds=40.0), features="touchdown")
+    assert env.observation_space.shape == (4 + 3 * env.facts.layout.horizon,)
+    from agents.rest_forecast import RestMargins
+    from agents.wrappers import FEATURE_TOLERANCE_S
+
+    tol = FEATURE_TOLERANCE_S["touchdown"]  # the rule with lead/lag = the feature window's
+    m = RestMargins(scale=0.9, lead_s=tol, lag_s=tol, vz_scale=0.75)
+    rule = ScriptedPolicy("forecast", env.facts, margins=m)
+    limits = np.array([m.scale, m.scale, m.vz_scale])
+    both = 0
+    obs, _ = env.reset(seed=5)
+    for _ in range(80):
+        o = unpack_observation(env.last_raw_obs, env.facts.layout)
+        rule_ok = rule.allows_landing(o, touchdown_in_s(o, env.facts))
+        assert bool(np.all(obs[1:4] <= limits)) == rule_ok
+        both += rule_ok
+        obs, _, term, trunc, _ = env.step(0)
+        if term or trunc:
+            break
+    assert both > 0  # the seed has a rest window in its first 40 s
+    env.close()

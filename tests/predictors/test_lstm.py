@@ -154,7 +154,8 @@ def test_checkpoint_round_trip_and_errors(tmp_path: Path) -> None:
         load_checkpoint(tmp_path / "other.pt")
 
 
-def test_overfits_one_small_batch() -> None:
+@pytest.mark.parametrize("schedule", ["plateau", "cosine"])
+def test_overfits_one_small_batch(schedule: str) -> None:
     t = np.arange(80) * 0.5
     series = np.stack([np.sin(0.9 * t[:, None] + p) * SCALE for p in (0.0, 1.0)])  # (2, 80, 3)
     cfg = TrainConfig(
@@ -164,6 +165,7 @@ def test_overfits_one_small_batch() -> None:
         max_epochs=6,
         lr=1e-2,
         patience=100,
+        schedule=schedule,
         progress=False,
         threads=1,
     )
@@ -179,6 +181,9 @@ def test_training_rejects_bad_data() -> None:
         train_lstm(np.zeros((2, 30, 3)), ok, ok, ok, TrainConfig(progress=False))
     with pytest.raises(ValueError, match="std"):
         train_lstm(ok, ok, ok, ok, TrainConfig(progress=False))
+    noisy = np.random.default_rng(0).normal(size=(2, 80, 3))
+    with pytest.raises(ValueError, match="schedule"):
+        train_lstm(noisy, noisy, noisy, noisy, TrainConfig(progress=False, schedule="step"))
 
 
 def test_runtime_imports_no_torch(tmp_path: Path) -> None:

@@ -23,14 +23,30 @@ __all__ = ["behaviour_clone", "collect_expert"]
 
 
 def collect_expert(
-    venv: Any, facts: EnvFacts, rule: str, n_steps: int, gamma: float, progress: bool = True
+    venv: Any,
+    facts: EnvFacts,
+    rule: str,
+    n_steps: int,
+    gamma: float,
+    progress: bool = True,
+    commit_prob: float = 1.0,
+    seed: int = 0,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Step the (VecNormalize-wrapped, decision-wrapped) ``venv`` for ``n_steps``
     agent steps with the scripted ``rule``; return the raw observations, the
     rule's decisions and the discounted returns of the normalised rewards
     (unfinished episodes bootstrapped with 0). VecNormalize's running statistics
-    update on the way."""
+    update on the way.
+
+    With ``commit_prob < 1`` the data are gathered by a hesitant copy of the rule:
+    where the rule says 1 it acts 1 only with that probability (seeded), so a
+    Timing-v0 episode passes several commit states instead of ending at the
+    first. The labels stay the rule's decisions; the returns are those of the
+    hesitant copy."""
+    if not 0.0 < commit_prob <= 1.0:
+        raise ValueError(f"commit_prob: must be in (0, 1], got {commit_prob!r}")
     expert = ScriptedPolicy(rule, facts)
+    rng = np.random.default_rng(seed)
     venv.reset()
     obs_list, act_list, rew_list, done_list = [], [], [], []
     for _ in tqdm(range(n_steps), desc=f"expert {rule}", disable=not progress, leave=False):
@@ -39,7 +55,8 @@ def collect_expert(
         acts = np.array([expert.decide(r) for r in env_obs], dtype=np.int64)
         obs_list.append(raw.copy())
         act_list.append(acts)
-        _, _, dones, _ = venv.step(acts)
+        taken = acts * (rng.random(len(acts)) < commit_prob) if commit_prob < 1 else acts
+        _, _, dones, _ = venv.step(taken)
         rew_list.append(venv.get_original_reward().copy())
         done_list.append(dones.copy())
     rewards = venv.normalize_reward(np.asarray(rew_list))
@@ -60,13 +77,17 @@ def behaviour_clone(
     epochs: int = 30,
     batch_size: int = 256,
     progress: bool = True,
+    commit_prob: float = 1.0,
 ) -> dict[str, float]:
     """Fit ``model.policy``'s action distribution to the rule's decisions by
     maximum likelihood, and its value head to the rule's returns (so PPO's first
-    advantages are not noise); returns the final loss and the training accuracy."""
+    advantages are not noise); returns the final loss and the training accuracy.
+    ``commit_prob``: see :func:`collect_expert`."""
     import torch as th
 
-    raw, acts, returns = collect_expert(venv, facts, rule, n_steps, model.gamma, progress)
+    raw, acts, returns = collect_expert(
+        venv, facts, rule, n_steps, model.gamma, progress, commit_prob, int(model.seed or 0)
+    )
     x = th.as_tensor(venv.normalize_obs(raw.astype(np.float32)), dtype=th.float32)
     y = th.as_tensor(acts)
     g = th.as_tensor(returns, dtype=th.float32)

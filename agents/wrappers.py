@@ -133,8 +133,9 @@ def feature_observation(
     obs: NDArray[np.floating], facts: EnvFacts, features: str = "channels"
 ) -> NDArray[np.float32]:
     """Raw observation (``compact`` and ``touchdown``: the forecast age only;
-    ``touchdown`` then the three :func:`touchdown_window_features`) followed by
-    :func:`rest_window_features` (one observation)."""
+    ``touchdown`` then the three :func:`touchdown_window_features`, and on
+    Landing-v0 the horizontal pad offset and the height above touchdown, m)
+    followed by :func:`rest_window_features` (one observation)."""
     if features not in FEATURE_SETS:
         raise ValueError(f"features: unknown {features!r}; allowed: {', '.join(FEATURE_SETS)}")
     o = unpack_observation(np.asarray(obs), facts.layout)
@@ -145,7 +146,11 @@ def feature_observation(
     if features in ("compact", "touchdown"):
         head = np.array([o.forecast_age_s], np.float32)
         if features == "touchdown":
-            head = np.concatenate([head, touchdown_window_features(o, facts, profiles=(t, prof))])
+            parts = [head, touchdown_window_features(o, facts, profiles=(t, prof))]
+            if not facts.timing:
+                dx, dy, dz = (float(v) for v in o.pos_rel_pad_m)
+                parts.append(np.array([math.hypot(dx, dy), dz - facts.touchdown_height_m]))
+            head = np.concatenate(parts)
     else:
         head = np.asarray(obs, np.float32)
     return np.concatenate([head, extra]).astype(np.float32)
@@ -153,7 +158,7 @@ def feature_observation(
 
 def feature_size(facts: EnvFacts, features: str) -> int:
     """Length of :func:`feature_observation` for an env and a feature set."""
-    head = {"compact": 1, "touchdown": 4}.get(features, facts.layout.size)
+    head = {"compact": 1, "touchdown": 4 if facts.timing else 6}.get(features, facts.layout.size)
     return head + FEATURE_SETS[features] * facts.layout.horizon
 
 

@@ -13,7 +13,9 @@ Examples::
     python scripts/train_agent.py --env-id ShipLanding/Landing-v0 --wrapper landing_decisions
 
 Outputs in ``out``: ``model.zip``, ``vecnormalize.pkl``, ``train.json`` (the exact
-command, seed, wrapper and wall time), ``best/``, ``checkpoints/``, ``tb/``.
+command, seed, wrapper and wall time), ``best/``, ``checkpoints/``, ``tb/``, and
+with a warm start ``bc_model.zip`` + ``bc_model_vecnormalize.pkl`` (the cloned
+policy before any PPO update).
 """
 
 from __future__ import annotations
@@ -78,6 +80,9 @@ class Args:
     """Scripted rule cloned by the warm start (``forecast``, ``reactive``, ``naive``)."""
     bc_epochs: int = 30
     """Epochs of the behaviour-cloning fit."""
+    bc_commit_prob: float = 1.0
+    """While gathering the warm-start data, act on the rule's 1s only with this
+    probability (labels stay the rule's): more commit states per episode."""
     eval_freq: int = 10_000
     """Agent steps (summed over envs) between evaluations; 0 disables."""
     eval_episodes: int = 20
@@ -231,6 +236,9 @@ def main(args: Args) -> Path:
     if args.bc_steps > 0:
         bc = _warm_start(args, model, venv)
         print(f"behaviour cloning of {args.bc_rule!r}: {bc}")
+        # the warm-started policy before any PPO update, loadable like the final one
+        model.save(out / "bc_model.zip")
+        venv.save(str(out / "bc_model_vecnormalize.pkl"))
     model.learn(args.timesteps, callback=callbacks, progress_bar=args.progress)
     model.save(out / "model.zip")
     venv.save(str(out / "vecnormalize.pkl"))
@@ -263,7 +271,14 @@ def _warm_start(args: Args, model: Any, venv: Any) -> dict[str, float]:
     facts = env_facts(probe)
     probe.close()
     return behaviour_clone(
-        model, venv, facts, args.bc_rule, args.bc_steps, args.bc_epochs, progress=args.progress
+        model,
+        venv,
+        facts,
+        args.bc_rule,
+        args.bc_steps,
+        args.bc_epochs,
+        progress=args.progress,
+        commit_prob=args.bc_commit_prob,
     )
 
 

@@ -80,7 +80,8 @@ def test_touchdown_features_reproduce_the_forecast_rule(env_id: str) -> None:
 
     wrap = TimingDecisions if "Timing" in env_id else LandingDecisions
     env = wrap(gym.make(env_id, episode_seconds=40.0), features="touchdown")
-    assert env.observation_space.shape == (4 + 3 * env.facts.layout.horizon,)
+    head = 4 if env.facts.timing else 6  # Landing-v0 adds pad offset and height
+    assert env.observation_space.shape == (head + 3 * env.facts.layout.horizon,)
     from agents.rest_forecast import RestMargins
     from agents.wrappers import FEATURE_TOLERANCE_S
 

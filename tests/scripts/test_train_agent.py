@@ -27,10 +27,11 @@ def test_tiny_training_saves_and_reloads_with_normalisation(tmp_path: Path) -> N
     args = Args(
         timesteps=256, n_envs=2, n_steps=64, batch_size=32, n_epochs=1, eval_freq=128,
         eval_episodes=1, checkpoint_freq=128, env_kwargs=TINY, out=str(tmp_path),
-        progress=False, seed=3, bc_steps=20, bc_epochs=2,
+        progress=False, seed=3, bc_steps=20, bc_epochs=2, bc_commit_prob=0.5,
     )  # fmt: skip
     out = main(args)
-    for name in ("model.zip", "vecnormalize.pkl", "train.json", "best/best_model.zip"):
+    names = ("model.zip", "vecnormalize.pkl", "train.json", "best/best_model.zip")
+    for name in (*names, "bc_model.zip", "bc_model_vecnormalize.pkl"):
         assert (out / name).is_file(), name
     assert list((out / "checkpoints").glob("model_vecnormalize_*_steps.pkl"))
     assert list((out / "tb").iterdir())

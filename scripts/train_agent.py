@@ -45,7 +45,7 @@ class Args:
     ``none``); ``auto`` picks the one made for ``env_id``."""
     decision_interval_s: float = 0.5
     """Simulated seconds per agent decision (wrappers only)."""
-    features: str = "channels"
+    features: str = "touchdown"
     """Rest features the wrappers give (``agents.wrappers.FEATURE_SETS``): ``channels``
     (raw observation + roll, pitch, vz margins per forecast row), ``combined`` (their
     maximum per row), ``compact`` (forecast age + per-row margins) or ``touchdown``

@@ -2,14 +2,15 @@
 #   python -m rl_zoo3.train --algo ppo --env ShipLanding/Timing-v0 \
 #       --gym-packages ship_landing_env -conf scripts/hyperparams/ppo.yml --seed 0
 # One agent step is one decision every 0.5 s of simulated time (the forecaster's
-# sample interval), with rest features appended (agents/wrappers.py). rl-zoo3
+# sample interval), observing rest features of the forecast (agents/wrappers.py,
+# the shipped policies' ``touchdown`` set). rl-zoo3
 # trains plain PPO from scratch; the shipped policies were trained by
 # scripts/train_agent.py with a behaviour-cloning warm start (see their JSON).
 ShipLanding/Timing-v0:
   env_wrapper:
     - agents.wrappers.TimingDecisions:
         decision_interval_s: 0.5
-        features: compact
+        features: touchdown
   normalize: "dict(norm_obs=True, norm_reward=True, gamma=0.999)"
   n_envs: 2
   n_timesteps: !!float 2e5
@@ -28,6 +29,7 @@ ShipLanding/Landing-v0:
   env_wrapper:
     - agents.wrappers.LandingDecisions:
         decision_interval_s: 0.5
+        features: touchdown
   normalize: "dict(norm_obs=True, norm_reward=True, gamma=0.99)"
   n_envs: 2
   n_timesteps: !!float 2e5

@@ -45,7 +45,7 @@ def test_tiny_training_saves_and_reloads_with_normalisation(tmp_path: Path) -> N
     assert isinstance(policy, SB3Policy) and policy.vecnorm is not None
     assert policy.vecnorm.obs_rms.count > 100  # statistics were learned and saved
     obs, _ = env.reset(seed=0)
-    x = policy.vecnorm.normalize_obs(feature_observation(obs, env_facts(env))[None])
+    x = policy.vecnorm.normalize_obs(feature_observation(obs, env_facts(env), "touchdown")[None])
     want, _ = policy.model.predict(x, deterministic=True)
     got, _ = policy.predict(obs, episode_start=np.array([True]))
     assert int(got) == int(want[0])

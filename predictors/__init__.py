@@ -10,6 +10,7 @@ from predictors.baselines import AutoRegressive, LinearExtrapolation, Persistenc
 from predictors.oracle import OracleForecaster
 
 __all__ = [
+    "DEFAULT_AR_ORDER",
     "AutoRegressive",
     "Forecaster",
     "LinearExtrapolation",
@@ -28,20 +29,27 @@ def forecaster_names() -> tuple[str, ...]:
     return _NAMES
 
 
+DEFAULT_AR_ORDER = 12
+"""Order of ``load_forecaster("ar")`` (see its docstring)."""
+
+
 def load_forecaster(name: str, **kwargs: Any) -> Forecaster:
     """Build a forecaster by name (see :func:`forecaster_names`).
 
     ``"lstm"`` loads the shipped multi-horizon weights (dt 0.5 s, window 40,
     horizon 20) into the torch-free runtime; ``path=`` loads another export.
-    ``"ar"`` (order 8 by default), ``"persistence"`` and ``"linear"`` take
-    ``dt``, ``window``, ``horizon`` (and ``order``, ``ridge`` for AR).
+    ``"ar"``, ``"persistence"`` and ``"linear"`` take ``dt``, ``window``,
+    ``horizon`` (and ``order``, ``ridge`` for AR). ``"ar"`` defaults to order
+    :data:`DEFAULT_AR_ORDER` = 12, the best order at most leads and channels of
+    ``scripts/forecast_benchmark.py`` on noisy sea-state-5 windows; the class's own
+    default, 8 = 2K for four noise-free sines, is the paper's one-step case.
     """
     if name == "lstm":
         from predictors.lstm import load_lstm
 
         return load_lstm(**kwargs)
     if name == "ar":
-        return AutoRegressive(**kwargs)
+        return AutoRegressive(**{"order": DEFAULT_AR_ORDER, **kwargs})
     if name == "persistence":
         return Persistence(**kwargs)
     if name == "linear":

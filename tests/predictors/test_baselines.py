@@ -108,3 +108,11 @@ def test_bad_parameters_raise() -> None:
 
 def test_ar_zero_history_gives_zero() -> None:
     np.testing.assert_array_equal(AutoRegressive().predict(np.zeros((WINDOW, 3))), 0.0)
+
+
+def test_load_forecaster_ar_uses_the_benchmarks_best_order() -> None:
+    from predictors import DEFAULT_AR_ORDER
+
+    f = load_forecaster("ar", dt=0.5, window=40, horizon=20)
+    assert f.order == DEFAULT_AR_ORDER == 12
+    assert load_forecaster("ar", dt=0.5, window=40, horizon=20, order=8).order == 8

@@ -23,10 +23,10 @@ from ship_landing_env.rest import RestCriteria
 
 __all__ = [
     "RestMargins",
-    "forecast_at_rest",
     "forecast_rest_ok",
     "rest_channel_profiles",
     "rest_margin_profile",
+    "window_maxima",
 ]
 
 
@@ -147,16 +147,32 @@ def rest_margin_profile(
     return t, np.max(prof, axis=-2)
 
 
-def forecast_at_rest(
-    forecast: ArrayLike,
-    dt: float,
-    criteria: RestCriteria,
-    lever_arm: Sequence[float] = (0.0, 0.0),
-    scale: float = 1.0,
-) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
-    """``(t, mask)``: at-rest mask along the forecast spline, every limit × ``scale``."""
-    t, margin = rest_margin_profile(forecast, dt, criteria, lever_arm)
-    return t, margin <= scale
+def window_maxima(
+    t: ArrayLike, profiles: ArrayLike, start_s: ArrayLike, end_s: ArrayLike
+) -> NDArray[np.float64]:
+    """Per-channel maximum of ``profiles`` over the window ``[start_s, end_s]``.
+
+    ``profiles`` is ``(C, F)`` or ``(B, C, F)`` sampled at ``t`` (``(F,)`` or
+    ``(B, F)``, increasing); ``start_s``/``end_s`` are scalars or ``(B,)`` (one
+    window per forecast, or several windows on one forecast). Returns ``(B, C)``.
+    A window reaching outside ``t`` (before its first or past its last sample)
+    gives ``+inf``: nothing there is known to be at rest. The one window test,
+    shared by :func:`forecast_rest_ok` and the rest features of
+    :mod:`agents.wrappers`."""
+    prof = np.asarray(profiles, dtype=np.float64)
+    if prof.ndim == 2:
+        prof = prof[None]
+    lo = np.atleast_1d(np.asarray(start_s, dtype=np.float64))
+    hi = np.atleast_1d(np.asarray(end_s, dtype=np.float64))
+    b = np.broadcast_shapes(prof.shape[:1], lo.shape, hi.shape)[0]
+    prof = np.broadcast_to(prof, (b, *prof.shape[1:]))
+    lo, hi = np.broadcast_to(lo, (b,)), np.broadcast_to(hi, (b,))
+    tt = np.broadcast_to(np.asarray(t, dtype=np.float64), (b, prof.shape[-1]))
+    inside = (tt >= lo[:, None] - 1e-9) & (tt <= hi[:, None] + 1e-9)
+    out = np.max(np.where(inside[:, None, :], prof, -np.inf), axis=-1)
+    covered = (lo >= tt[:, 0] - 1e-9) & (hi <= tt[:, -1] + 1e-9)
+    out[~covered] = np.inf
+    return out
 
 
 def forecast_rest_ok(
@@ -177,21 +193,11 @@ def forecast_rest_ok(
     m = margins or RestMargins()
     f, batched = _batched(forecast)
     vz_scale = m.scale if m.vz_scale is None else m.vz_scale
-    tight = RestCriteria(
-        criteria.max_roll_rad * m.scale,
-        criteria.max_pitch_rad * m.scale,
-        criteria.max_pad_vertical_speed_mps * vz_scale,
-        criteria.securing_time_s,
-    )
-    t, mask = forecast_at_rest(f, dt, tight, lever_arm)  # (F,), (B, F)
-    b = mask.shape[0]
+    t, prof = rest_channel_profiles(f, dt, criteria, lever_arm)  # (F,), (B, 3, F)
+    b = prof.shape[0]
     t_td = np.broadcast_to(np.asarray(touchdown_in_s, dtype=float), (b,))
     age = np.broadcast_to(np.asarray(age_s, dtype=float), (b,))
     t_now = t[None, :] - age[:, None]  # (B, F) seconds from now
-    lo = (t_td - m.lead_s)[:, None]
-    hi = (t_td + criteria.securing_time_s + m.lag_s)[:, None]
-    inside = (t_now >= lo - 1e-9) & (t_now <= hi + 1e-9)
-    ok = np.all(mask | ~inside, axis=1)
-    ok &= (t_td + criteria.securing_time_s + m.lag_s) <= t_now[:, -1] + 1e-9
-    ok &= (t_td - m.lead_s) >= t_now[:, 0] - 1e-9
+    worst = window_maxima(t_now, prof, t_td - m.lead_s, t_td + criteria.securing_time_s + m.lag_s)
+    ok = np.all(worst <= np.array([m.scale, m.scale, vz_scale]), axis=1)
     return ok if batched else bool(ok[0])

@@ -29,7 +29,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from agents.envinfo import EnvFacts, env_facts
-from agents.rest_forecast import rest_channel_profiles
+from agents.rest_forecast import rest_channel_profiles, window_maxima
 from agents.scripted import LandingFlight, landing_command, landing_touchdown_in_s
 from ship_landing_env.obs import unpack_observation
 
@@ -81,20 +81,16 @@ def rest_window_features(
 def _row_features(
     t: NDArray[np.float64], prof: NDArray[np.float64], facts: EnvFacts, features: str
 ) -> NDArray[np.float32]:
-    dt, secure = facts.forecast_dt_s, facts.criteria.securing_time_s
+    """Entry k: :func:`window_maxima` over row k's securing window (widened by the
+    feature set's tolerance; its start held at the first forecast sample)."""
     if FEATURE_SETS[features] == 1:
         prof = np.max(prof, axis=0, keepdims=True)
-    prof = np.minimum(prof, FEATURE_CLIP)
-    h = facts.layout.horizon
-    tol = FEATURE_TOLERANCE_S[features]
-    out = np.full((prof.shape[0], h), FEATURE_CLIP, dtype=np.float32)
-    for k in range(h):
-        start = (k + 1) * dt
-        if start + secure + tol > t[-1] + 1e-9:
-            break
-        sel = (t >= start - tol - 1e-9) & (t <= start + secure + tol + 1e-9)
-        out[:, k] = np.max(prof[:, sel], axis=1)
-    return out.reshape(-1)
+    h, tol = facts.layout.horizon, FEATURE_TOLERANCE_S[features]
+    start = (np.arange(h) + 1) * facts.forecast_dt_s
+    worst = window_maxima(
+        t, prof, np.maximum(start - tol, t[0]), start + facts.criteria.securing_time_s + tol
+    )  # (h, C); +inf where the window runs past the horizon
+    return np.minimum(worst.T, FEATURE_CLIP).astype(np.float32).reshape(-1)
 
 
 def touchdown_in_s(o: Any, facts: EnvFacts) -> float:
@@ -120,13 +116,12 @@ def touchdown_window_features(
     t, prof = profiles or rest_channel_profiles(
         o.forecast, facts.forecast_dt_s, facts.criteria, facts.lever_arm
     )
-    t_now = t - float(o.forecast_age_s)
     td = touchdown_in_s(o, facts)
-    lo, hi = td - tolerance_s, td + facts.criteria.securing_time_s + tolerance_s
-    if lo < t_now[0] - 1e-9 or hi > t_now[-1] + 1e-9:
-        return np.full(3, FEATURE_CLIP, dtype=np.float32)
-    sel = (t_now >= lo - 1e-9) & (t_now <= hi + 1e-9)
-    return np.minimum(np.max(prof[:, sel], axis=1), FEATURE_CLIP).astype(np.float32)
+    secure = facts.criteria.securing_time_s
+    worst = window_maxima(
+        t - float(o.forecast_age_s), prof, td - tolerance_s, td + secure + tolerance_s
+    )[0]
+    return np.minimum(worst, FEATURE_CLIP).astype(np.float32)
 
 
 def feature_observation(

@@ -66,3 +66,14 @@ def test_vz_scale_tightens_only_the_vertical_speed_limit() -> None:
     assert loose is True and tight is False
     with pytest.raises(ValueError, match="vz_scale"):
         RestMargins(vz_scale=0.0)
+
+
+def test_window_maxima_per_channel_and_outside_the_samples() -> None:
+    from agents.rest_forecast import window_maxima
+
+    t = np.arange(10) * 0.5 + 0.5
+    prof = np.stack([t, 10 - t])  # (2, 10)
+    got = window_maxima(t, prof, [1.0, 0.4, 2.0], [2.0, 2.0, 5.5])
+    assert got.shape == (3, 2)
+    assert np.allclose(got[0], [2.0, 9.0])  # samples 1.0, 1.5, 2.0
+    assert np.all(np.isinf(got[1:]))  # starts before the first / ends past the last sample

@@ -19,7 +19,7 @@ from __future__ import annotations
 import copy
 import math
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
@@ -71,6 +71,13 @@ class TrainConfig:
     threads: int = 2
     progress: bool = True
     extra: dict[str, Any] = field(default_factory=dict)
+
+    @classmethod
+    def from_args(cls, args: Any, **overrides: Any) -> TrainConfig:
+        """The fields of ``args`` (a script's argument dataclass) that name
+        settings here, then ``overrides``; every other setting keeps its default."""
+        names = {f.name for f in fields(cls)} - {"extra"}
+        return cls(**{n: getattr(args, n) for n in names if hasattr(args, n)} | overrides)
 
     def model_config(self) -> dict[str, Any]:
         keys = ("dt", "window", "horizon", "hidden", "layers", "chunk", "scale_window", "skip")

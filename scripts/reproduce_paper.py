@@ -103,24 +103,7 @@ def main(args: Args) -> dict[str, Any]:
     n_train = int(round(args.train_fraction * args.n_samples))
     n_fit = int(round((1.0 - args.val_fraction) * n_train))
     w = args.window
-    cfg = TrainConfig(
-        dt=args.dt,
-        window=w,
-        horizon=1,
-        hidden=args.hidden,
-        layers=1,
-        chunk=1,
-        lr=args.lr,
-        batch_size=args.batch_size,
-        steps_per_epoch=args.steps_per_epoch,
-        max_epochs=args.max_epochs,
-        patience=args.patience,
-        one_step_weight=1.0,
-        max_minutes=args.max_minutes,
-        seed=args.seed,
-        threads=args.threads,
-        progress=args.progress,
-    )
+    cfg = TrainConfig.from_args(args, horizon=1, layers=1, chunk=1, one_step_weight=1.0)
     train_part, val_part = knox[None, :n_fit], knox[None, n_fit - w : n_train]
     net, info = train_lstm(train_part, train_part, val_part, val_part, cfg)
     lstm = to_numpy_forecaster(net, info["mean"], info["std"], info["config"], dtype=np.float64)

@@ -117,27 +117,7 @@ def main(args: Args) -> dict[str, Any]:
     from predictors.lstm_train import TrainConfig, export_numpy, save_checkpoint, train_lstm
 
     data = make_data(args)
-    cfg = TrainConfig(
-        dt=args.dt,
-        window=args.window,
-        horizon=args.horizon,
-        hidden=args.hidden,
-        layers=args.layers,
-        chunk=args.chunk,
-        scale_window=args.scale_window,
-        skip=args.skip,
-        lr=args.lr,
-        schedule=args.schedule,
-        batch_size=args.batch_size,
-        steps_per_epoch=args.steps_per_epoch,
-        max_epochs=args.max_epochs,
-        patience=args.patience,
-        input_noise_std=tuple(data["noise"]),
-        max_minutes=args.max_minutes,
-        seed=args.seed,
-        threads=args.threads,
-        progress=args.progress,
-    )
+    cfg = TrainConfig.from_args(args, input_noise_std=tuple(data["noise"]))
     net, info = train_lstm(
         data["train_inputs"], data["train_targets"], data["val_inputs"], data["val_targets"], cfg
     )

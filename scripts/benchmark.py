@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import importlib.util
 import json
 import os
 import platform
@@ -52,28 +53,18 @@ def make(env_id: str, forecaster: Any) -> gym.Env:
     return gym.make(env_id, forecaster=forecaster)
 
 
-def step_rate(env: gym.Env, steps: int, seed: int, block: int = 2000) -> dict[str, float]:
-    """Env steps per second with random actions, timed in blocks (resets off the
-    clock); the median block is the headline, the best block shows the
-    uncontended speed on a shared machine."""
-    env.action_space.seed(seed)
-    actions = [env.action_space.sample() for _ in range(1000)]
-    env.reset(seed=seed)
-    for i in range(500):
-        if any(env.step(actions[i % 1000])[2:4]):
-            env.reset()
-    rates = []
-    for _ in range(max(1, steps // block)):
-        elapsed, t = 0.0, time.perf_counter()
-        for i in range(block):
-            _, _, term, trunc, _ = env.step(actions[i % 1000])
-            if term or trunc:
-                elapsed += time.perf_counter() - t
-                env.reset()
-                t = time.perf_counter()
-        elapsed += time.perf_counter() - t
-        rates.append(block / elapsed)
-    return {"median": float(np.median(rates)), "best": float(np.max(rates))}
+def _load_step_rate() -> Any:
+    """``reference_benchmark.step_rate``, loaded by path: the PyFlyt run executes
+    that file in its own venv, and both rates must come from the same loop."""
+    path = Path(__file__).resolve().with_name("reference_benchmark.py")
+    spec = importlib.util.spec_from_file_location("reference_benchmark", path)
+    assert spec is not None and spec.loader is not None
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod.step_rate
+
+
+step_rate = _load_step_rate()
 
 
 def reset_ms(env: gym.Env, resets: int, seed: int) -> float:

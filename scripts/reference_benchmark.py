@@ -16,15 +16,19 @@ import sys
 import time
 
 
-def measure(env_id: str, steps: int, resets: int, block: int = 2000, seed: int = 0) -> dict:
-    import gymnasium as gym
+def step_rate(env, steps: int, seed: int, block: int = 2000, warmup: int = 500) -> dict:
+    """Env steps per second with random actions, timed in blocks (resets off the
+    clock) after ``warmup`` untimed steps; the median block is the headline, the
+    best block shows the uncontended speed on a shared machine. The one timing
+    loop: ``scripts/benchmark.py`` times our envs with it too."""
     import numpy as np
-    import PyFlyt.gym_envs  # noqa: F401  (registers the PyFlyt ids)
 
-    env = gym.make(env_id)
     env.action_space.seed(seed)
     actions = [env.action_space.sample() for _ in range(1000)]
     env.reset(seed=seed)
+    for i in range(warmup):
+        if any(env.step(actions[i % 1000])[2:4]):
+            env.reset()
     rates = []
     for _ in range(max(1, steps // block)):
         elapsed, t = 0.0, time.perf_counter()
@@ -36,6 +40,15 @@ def measure(env_id: str, steps: int, resets: int, block: int = 2000, seed: int =
                 t = time.perf_counter()
         elapsed += time.perf_counter() - t
         rates.append(block / elapsed)
+    return {"median": float(np.median(rates)), "best": float(np.max(rates))}
+
+
+def measure(env_id: str, steps: int, resets: int, block: int = 2000, seed: int = 0) -> dict:
+    import gymnasium as gym
+    import PyFlyt.gym_envs  # noqa: F401  (registers the PyFlyt ids)
+
+    env = gym.make(env_id)
+    rates = step_rate(env, steps, seed, block)
     t = time.perf_counter()
     for _ in range(resets):
         env.reset()
@@ -46,7 +59,7 @@ def measure(env_id: str, steps: int, resets: int, block: int = 2000, seed: int =
     return {
         "env_id": env_id,
         "package": f"PyFlyt {getattr(PyFlyt, '__version__', '0.29')}",
-        "steps_per_s": {"median": float(np.median(rates)), "best": float(np.max(rates))},
+        "steps_per_s": rates,
         "reset_ms": reset_ms,
     }
 

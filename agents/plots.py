@@ -16,6 +16,16 @@ from ship_landing_env.rest import model_rest_periods
 __all__ = ["plot_episode", "plot_summary"]
 
 
+def _save(plt: Any, fig: Any, path: Path | str) -> Path:
+    """Lay out, write (creating the folder) and close one figure."""
+    fig.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return path
+
+
 def _pyplot() -> Any:
     import matplotlib
 
@@ -72,12 +82,7 @@ def plot_episode(trace: EpisodeTrace, title: str, path: Path) -> Path:
     td = "" if trace.touchdown_time_s is None else f", touchdown at {trace.touchdown_time_s:.1f} s"
     axes[0].set_title(f"{title}: {trace.outcome}{td} (green: deck at rest)")
     ax.set_xlim(0.0, span)
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
-    return path
+    return _save(plt, fig, path)
 
 
 def plot_summary(summaries: Sequence[PolicySummary], path: Path) -> Path:
@@ -108,9 +113,4 @@ def plot_summary(summaries: Sequence[PolicySummary], path: Path) -> Path:
     a2.set_title("outcomes")
     a2.set_ylim(0, 125)
     a2.legend(fontsize=7, loc="upper center", ncol=4)
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
-    return path
+    return _save(plt, fig, path)

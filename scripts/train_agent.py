@@ -156,37 +156,27 @@ def _vec_env(args: Args, n: int, seed: int) -> Any:
 def _make_model(args: Args, venv: Any, out: Path) -> Any:
     from stable_baselines3 import PPO, SAC
 
-    tb = str(out / "tb") if args.tensorboard else None
-    policy_kwargs = {"net_arch": list(args.net_arch)}
+    common = {
+        "learning_rate": args.learning_rate,
+        "gamma": args.gamma,
+        "policy_kwargs": {"net_arch": list(args.net_arch)},
+        "tensorboard_log": str(out / "tb") if args.tensorboard else None,
+        "seed": args.seed,
+        "verbose": args.verbose,
+        "device": "cpu",
+    }
     if args.algo == "ppo":
         return PPO(
             "MlpPolicy",
             venv,
-            learning_rate=args.learning_rate,
             n_steps=args.n_steps,
             batch_size=args.batch_size,
             n_epochs=args.n_epochs,
-            gamma=args.gamma,
             ent_coef=args.ent_coef,
-            policy_kwargs=policy_kwargs,
-            tensorboard_log=tb,
-            seed=args.seed,
-            verbose=args.verbose,
-            device="cpu",
+            **common,
         )
     if args.algo == "sac":
-        return SAC(
-            "MlpPolicy",
-            venv,
-            learning_rate=args.learning_rate,
-            batch_size=max(args.batch_size, 256),
-            gamma=args.gamma,
-            policy_kwargs=policy_kwargs,
-            tensorboard_log=tb,
-            seed=args.seed,
-            verbose=args.verbose,
-            device="cpu",
-        )
+        return SAC("MlpPolicy", venv, batch_size=max(args.batch_size, 256), **common)
     raise ValueError(f"algo: unknown {args.algo!r}; allowed: ppo, sac")
 
 

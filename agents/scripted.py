@@ -41,6 +41,7 @@ __all__ = [
     "RULES",
     "LandingFlight",
     "ScriptedPolicy",
+    "descent_touchdown_in_s",
     "landing_command",
     "landing_centred",
     "landing_touchdown_in_s",
@@ -137,20 +138,24 @@ class ScriptedPolicy:
     def _act(self, row: NDArray[np.float64]) -> NDArray[Any]:
         o = unpack_observation(row, self.facts.layout)
         if self.facts.timing:
-            if o.committed:
-                return np.asarray(1, dtype=np.int64)
-            ok = self.allows_landing(o, self.facts.descent_duration_s)
-            return np.asarray(int(ok), dtype=np.int64)
-        return self._fly(o)
+            return np.asarray(self._decision(o), dtype=np.int64)
+        return landing_command(o, self.facts, self.flight, self._decision(o) == 1)
 
     def decide(self, row: NDArray[np.floating]) -> int:
         """The rule's decision on one raw observation: 1 commit/descend, 0 hold
         (the action of the decision wrappers in :mod:`agents.wrappers`)."""
         o = unpack_observation(np.asarray(row, dtype=np.float64), self.facts.layout)
+        return self._decision(o)
+
+    def _decision(self, o: Any) -> int:
         if self.facts.timing:
-            return int(bool(o.committed) or self.allows_landing(o, self.facts.descent_duration_s))
-        t_td = landing_touchdown_in_s(o, self.facts, self.flight)
-        return int(landing_centred(o, self.flight) and self.allows_landing(o, t_td))
+            if o.committed:
+                return 1
+            return int(self.allows_landing(o, descent_touchdown_in_s(o, self.facts, self.flight)))
+        return int(
+            landing_centred(o, self.flight)
+            and self.allows_landing(o, descent_touchdown_in_s(o, self.facts, self.flight))
+        )
 
     def allows_landing(self, o: Any, touchdown_in_s: float) -> bool:
         """Whether the rule lets a touchdown happen ``touchdown_in_s`` from now."""
@@ -189,12 +194,14 @@ class ScriptedPolicy:
             and abs(vz) <= s * c.max_pad_vertical_speed_mps
         )
 
-    def _fly(self, o: Any) -> NDArray[np.float32]:
-        """Velocity command for Landing-v0: descend when the rule allows."""
-        fl, f = self.flight, self.facts
-        t_td = landing_touchdown_in_s(o, f, fl)
-        wants = landing_centred(o, fl) and self.allows_landing(o, t_td)
-        return landing_command(o, f, fl, wants)
+
+def descent_touchdown_in_s(o: Any, facts: EnvFacts, flight: LandingFlight | None = None) -> float:
+    """Seconds to touchdown of a descent commanded now: the env's fixed descent on
+    Timing-v0, :func:`landing_touchdown_in_s` (with ``flight``, default
+    :class:`LandingFlight`) on Landing-v0."""
+    if facts.timing:
+        return facts.descent_duration_s
+    return landing_touchdown_in_s(o, facts, flight or LandingFlight())
 
 
 def landing_touchdown_in_s(o: Any, facts: EnvFacts, flight: LandingFlight) -> float:

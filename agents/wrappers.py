@@ -30,7 +30,7 @@ from numpy.typing import NDArray
 
 from agents.envinfo import EnvFacts, env_facts
 from agents.rest_forecast import rest_channel_profiles, window_maxima
-from agents.scripted import LandingFlight, landing_command, landing_touchdown_in_s
+from agents.scripted import LandingFlight, descent_touchdown_in_s, landing_command
 from ship_landing_env.obs import unpack_observation
 
 __all__ = [
@@ -41,7 +41,6 @@ __all__ = [
     "feature_size",
     "resolve_wrapper",
     "rest_window_features",
-    "touchdown_in_s",
     "touchdown_window_features",
 ]
 
@@ -93,14 +92,6 @@ def _row_features(
     return np.minimum(worst.T, FEATURE_CLIP).astype(np.float32).reshape(-1)
 
 
-def touchdown_in_s(o: Any, facts: EnvFacts) -> float:
-    """Seconds to touchdown of a descent commanded now: the env's fixed descent on
-    Timing-v0, the scripted flight's touchdown-time model on Landing-v0."""
-    if facts.timing:
-        return facts.descent_duration_s
-    return landing_touchdown_in_s(o, facts, LandingFlight())
-
-
 def touchdown_window_features(
     o: Any,
     facts: EnvFacts,
@@ -109,14 +100,15 @@ def touchdown_window_features(
 ) -> NDArray[np.float32]:
     """Worst normalised roll, pitch and pad-vertical-speed margins (3 values) along
     the forecast spline over ``[td − tol, td + securing + tol]`` seconds from now,
-    where ``td`` = :func:`touchdown_in_s` and the forecast's age is accounted for:
+    where ``td`` = :func:`agents.scripted.descent_touchdown_in_s` (default flight)
+    and the forecast's age is accounted for:
     the window the ``forecast`` scripted rule checks before it commits. A window
     reaching outside the forecast gives :data:`FEATURE_CLIP`; clipped to
     ``[0, FEATURE_CLIP]``. ``o`` is an unpacked observation."""
     t, prof = profiles or rest_channel_profiles(
         o.forecast, facts.forecast_dt_s, facts.criteria, facts.lever_arm
     )
-    td = touchdown_in_s(o, facts)
+    td = descent_touchdown_in_s(o, facts)
     secure = facts.criteria.securing_time_s
     worst = window_maxima(
         t - float(o.forecast_age_s), prof, td - tolerance_s, td + secure + tolerance_s

@@ -75,7 +75,7 @@ def test_touchdown_features_reproduce_the_forecast_rule(env_id: str) -> None:
     margins (lead/lag = the feature window's tolerance) gives exactly that rule's
     rest decision, step by step."""
     from agents.scripted import ScriptedPolicy
-    from agents.wrappers import touchdown_in_s
+    from agents.scripted import descent_touchdown_in_s as touchdown_in_s
     from ship_landing_env.obs import unpack_observation
 
     wrap = TimingDecisions if "Timing" in env_id else LandingDecisions

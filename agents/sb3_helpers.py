@@ -55,7 +55,7 @@ def collect_expert(
         acts = np.array([expert.decide(r) for r in env_obs], dtype=np.int64)
         obs_list.append(raw.copy())
         act_list.append(acts)
-        taken = acts * (rng.random(len(acts)) < commit_prob) if commit_prob < 1 else acts
+        taken = acts * (rng.random(len(acts)) < commit_prob)  # all of them at commit_prob 1
         _, _, dones, _ = venv.step(taken)
         rew_list.append(venv.get_original_reward().copy())
         done_list.append(dones.copy())

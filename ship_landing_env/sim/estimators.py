@@ -198,12 +198,13 @@ class PadVerticalKalman(_DelayedFilter):
         self._p = (p00, p01, p02, p11 - k1 * c1, p12 - k1 * c2, p22 - k2 * c2)
 
     def _q(self, dt: float) -> tuple[float, ...]:
-        key = round(dt, 9)
-        if key not in self._cache:
+        # Keyed by the exact interval: a rounded key served one episode's Q to the next
+        # episode's slightly different interval, so a reused env drifted from a fresh one.
+        if dt not in self._cache:
             if len(self._cache) > 256:
                 self._cache.clear()
-            self._cache[key] = _process_noise(dt, self.params.omega_radps, self.params.jerk_psd)
-        return self._cache[key]
+            self._cache[dt] = _process_noise(dt, self.params.omega_radps, self.params.jerk_psd)
+        return self._cache[dt]
 
 
 def _transition(dt: float, omega: float) -> tuple[float, float, float, float]:

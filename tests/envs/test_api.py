@@ -65,6 +65,30 @@ def test_seeded_resets_of_one_env_repeat(env_id: str) -> None:
     env.close()
 
 
+def _episode(env: gym.Env, seed: int, n: int) -> np.ndarray:
+    env.action_space.seed(seed)
+    out = [env.reset(seed=seed)[0]]
+    for _ in range(n):
+        obs, _, term, trunc, _ = env.step(env.action_space.sample())
+        out.append(obs)
+        if term or trunc:
+            break
+    return np.array(out)
+
+
+def test_a_reused_env_matches_a_fresh_one(env_id: str) -> None:
+    """Nothing of an episode leaks into the next: a seeded episode on an env that has
+    already run one is bit-identical to the same episode on a new env (evaluation
+    reuses envs, so results must not depend on which worker ran what before)."""
+    reused, fresh = gym.make(env_id), gym.make(env_id)
+    try:
+        _episode(reused, 101, 300)
+        np.testing.assert_array_equal(_episode(reused, 102, 300), _episode(fresh, 102, 300))
+    finally:
+        reused.close()
+        fresh.close()
+
+
 def test_pickle_roundtrip(env_id: str) -> None:
     env = gym.make(env_id, sensor_noise="none", episode_seconds=60.0)
     clone = pickle.loads(pickle.dumps(env))

@@ -276,7 +276,21 @@ def run_evaluate(args: argparse.Namespace) -> int:
             lambda: Path(args.markdown).write_text(table + "\n\n" + seas + note + "\n"),
         )
     if args.json:
-        path = _write("--json", lambda: write_json(summaries, Path(args.json), complete=complete))
+        from agents.evaluation.provenance import provenance
+
+        prov = {
+            **provenance(args.policy),
+            "arguments": {
+                k: v if isinstance(v, (bool, int, float, str, list, type(None))) else str(v)
+                for k, v in vars(args).items()
+                if not callable(v)
+            },
+            "wall_s": round(wall, 1),
+        }
+        path = _write(
+            "--json",
+            lambda: write_json(summaries, Path(args.json), complete=complete, provenance=prov),
+        )
         print(f"json written: {path}" + ("" if complete else ' ("complete": false)'))
     if args.plot and complete:
         _write_plots(Path(args.plot), specs, runs, summaries)

@@ -42,6 +42,7 @@ from typing import Any
 
 import numpy as np
 
+from agents.evaluation.provenance import provenance
 from agents.evaluation.run import EvalSpec, episode_seed, run_episode
 from agents.evaluation.scoring import EpisodeResult, summarize
 
@@ -382,6 +383,7 @@ class Envelope:
             "grid": cfg.grid.to_json(),
             "table": self.table_rows(),
             "cells": cells,
+            "provenance": provenance(cfg.policies),
         }
 
     def write_json(self, path: Path | str) -> Path:

@@ -10,7 +10,7 @@ from __future__ import annotations
 import json
 import math
 import os
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
@@ -213,8 +213,15 @@ def format_seas(summaries: Sequence[PolicySummary]) -> str:
     )
 
 
-def write_json(summaries: Sequence[PolicySummary], path: Path, complete: bool = True) -> Path:
-    """Write ``{"complete": ..., "results": [...], "seas_without_usable_rest": [...]}``.
+def write_json(
+    summaries: Sequence[PolicySummary],
+    path: Path,
+    complete: bool = True,
+    provenance: Mapping[str, Any] | None = None,
+) -> Path:
+    """Write ``{"complete": ..., "results": [...], "seas_without_usable_rest": [...]}``,
+    and ``"provenance"`` (:func:`agents.evaluation.provenance.provenance`: commit and
+    weight hashes) when given.
 
     ``complete`` is false when the run was interrupted: each result then counts
     only the episodes that finished (``episodes`` says how many). The file is
@@ -226,6 +233,8 @@ def write_json(summaries: Sequence[PolicySummary], path: Path, complete: bool = 
         "results": [s.to_json() for s in summaries],
         "seas_without_usable_rest": seas_report(summaries),
     }
+    if provenance is not None:
+        doc["provenance"] = dict(provenance)
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     try:
         tmp.write_text(json.dumps(doc, indent=2) + "\n")

@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
+import re
+from importlib import resources
 from pathlib import Path
 from typing import Any
 
@@ -53,6 +56,21 @@ def test_json_matches_the_printed_table(tmp_path: Path, capsys: pytest.CaptureFi
             assert cells[6] == f"{sink['median']:.2f} / {sink['p95']:.2f}"
     assert (tmp_path / "summary.png").stat().st_size > 0
     assert len(list(tmp_path.glob("Timing-v0_*_ep*.png"))) == 4
+    prov = doc["provenance"]
+    assert re.fullmatch(r"[0-9a-f]{40}", prov["commit"])
+    assert prov["arguments"]["policy"] == ["naive", "oracle"] and prov["arguments"]["episodes"] == 4
+    lstm = resources.files("assets.forecaster").joinpath("lstm_ss5.npz").read_bytes()
+    assert prov["weights_sha256"]["forecaster/lstm_ss5.npz"] == hashlib.sha256(lstm).hexdigest()
+
+
+def test_json_records_the_hash_of_a_saved_agent(tmp_path: Path) -> None:
+    path = tmp_path / "scores.json"
+    argv = ["evaluate", "--policy", "ppo_timing", "--episodes", "1", "--workers", "1"]
+    assert main([*argv, "--json", str(path), *SHORT]) == 0
+    weights = json.loads(path.read_text())["provenance"]["weights_sha256"]
+    for name in ("ppo_timing.zip", "ppo_timing_vecnormalize.pkl"):
+        data = resources.files("assets.policies").joinpath(name).read_bytes()
+        assert weights[f"policies/{name}"] == hashlib.sha256(data).hexdigest()
 
 
 def test_two_workers_give_the_same_results_as_one() -> None:
@@ -221,7 +239,9 @@ def test_sea_in_env_kwargs_is_the_sea_recorded(tmp_path: Path) -> None:
     assert (
         doc["results"][0]["sea"] == "knox" and doc["seas_without_usable_rest"][0]["sea"] == "knox"
     )
-    assert via_kwargs.read_text() == via_flag.read_text()  # the same episodes ran
+    flag = json.loads(via_flag.read_text())
+    assert doc.pop("provenance")["commit"] == flag.pop("provenance")["commit"]
+    assert doc == flag  # the same episodes ran
 
 
 def test_conflicting_seas_are_refused(capsys: pytest.CaptureFixture, no_episodes: None) -> None:

@@ -1,0 +1,95 @@
+"""What a results file was produced with: the code commit and the weight hashes.
+
+Every results JSON of ``ship-landing evaluate`` and ``ship-landing envelope`` carries
+:func:`provenance` under ``"provenance"``, so a table can be traced to the exact code
+and to the exact forecaster and policy weights behind it."""
+
+from __future__ import annotations
+
+import hashlib
+import subprocess
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Any
+
+from assets import ASSETS_DIR
+
+__all__ = ["file_sha256", "git_commit", "provenance"]
+
+_REPO = Path(__file__).resolve().parents[2]
+
+
+def file_sha256(path: Path) -> str:
+    """The sha256 hex digest of a file's bytes."""
+    h = hashlib.sha256()
+    with Path(path).open("rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def git_commit() -> tuple[str | None, bool | None]:
+    """``(commit, dirty)`` of the checkout the package runs from; ``(None, None)``
+    for an installed wheel or without git. ``dirty`` means tracked files differ
+    from the commit."""
+
+    def git(*args: str) -> str | None:
+        try:
+            out = subprocess.run(
+                ["git", "-C", str(_REPO), *args], capture_output=True, text=True, timeout=10
+            )
+        except (OSError, subprocess.SubprocessError):
+            return None
+        return out.stdout.strip() if out.returncode == 0 else None
+
+    commit = git("rev-parse", "HEAD")
+    if commit is None:
+        return None, None
+    status = git("status", "--porcelain", "--untracked-files=no")
+    return commit, bool(status)
+
+
+def _policy_files(policies: Iterable[str]) -> list[Path]:
+    from agents.policies.registry import resolve_policy_path
+
+    files: list[Path] = []
+    for name in policies:
+        zip_path = resolve_policy_path(name)
+        if zip_path is None:
+            continue
+        files.append(zip_path)
+        files.extend(
+            p
+            for p in (
+                zip_path.with_name(zip_path.stem + "_vecnormalize.pkl"),
+                zip_path.with_name("vecnormalize.pkl"),
+            )
+            if p.is_file()
+        )
+    return files
+
+
+def provenance(policies: Iterable[str] = ()) -> dict[str, Any]:
+    """``commit``, ``uncommitted_changes``, the package ``version``, and the sha256 of
+    every shipped forecaster weight file and of the saved agents among ``policies``
+    (scripted rules have none)."""
+    from ship_landing_env import __version__
+
+    commit, dirty = git_commit()
+    weights = {
+        f"forecaster/{p.name}": file_sha256(p)
+        for p in sorted((ASSETS_DIR / "forecaster").iterdir())
+        if p.suffix in (".npz", ".json")
+    }
+    for p in _policy_files(policies):
+        try:
+            key = str(p.resolve().relative_to(ASSETS_DIR))
+        except ValueError:
+            key = str(p)
+        weights[key] = file_sha256(p)
+    return {
+        "commit": commit,
+        "uncommitted_changes": dirty,
+        "version": __version__,
+        "weights_sha256": weights,
+    }

@@ -14,7 +14,10 @@ allows; above ``decision_height_m`` it keeps checking and climbs back to station
 
 Rules:
 
-* ``naive`` — descend at once;
+* ``naive`` — descend at once; on the ``-v1`` Landing ids at a constant rate over
+  the sea, as a plain autoland does (PX4's LAND mode sinks at ``MPC_LAND_SPEED``
+  whatever is below): it neither waits for the deck nor follows its heave, so the
+  deck rising into it makes hard landings (:attr:`LandingFlight.follow_deck`);
 * ``reactive`` — descend when the measured deck is at rest *now*;
 * ``forecast`` — descend when the forecast has the deck at rest at the predicted
   touchdown time and for the securing time after it (with safety margins);
@@ -165,6 +168,12 @@ class LandingFlight:
     """Time constant of the sink-rate response to a descent command (s)."""
     touchdown_offset_s: float = -0.06
     """Constant term of the touchdown-time model (s)."""
+    follow_deck: bool = True
+    """Descend at ``descent_speed_mps`` relative to the pad (deck-motion compensation,
+    every rule on v0 and all but ``naive`` on v1). False: relative to the sea, by
+    subtracting the pad's vertical speed computed from the measured ship motion
+    (obs 12–17) from the command, so the sink rate relative to the deck is
+    ``descent_speed_mps`` plus the pad's rise."""
 
 
 class ScriptedPolicy:
@@ -182,7 +191,10 @@ class ScriptedPolicy:
         self.rule = rule
         self.facts = facts
         self.margins = margins or margins_for(rule, facts)
-        self.flight = flight or LandingFlight()
+        if flight is None:
+            plain = rule == "naive" and env_version(facts.env_id) >= 1
+            flight = LandingFlight(follow_deck=not plain)
+        self.flight = flight
 
     def __repr__(self) -> str:
         return f"ScriptedPolicy({self.rule!r}, env={self.facts.env_id!r})"
@@ -307,6 +319,10 @@ def landing_command(
     committed = height <= fl.decision_height_m and landing_centred(o, fl)
     if descend or committed:
         vz = -fl.descent_speed_mps
+        if not fl.follow_deck:
+            vz -= pad_vertical_velocity_from_motion(
+                o.deck_measured, o.deck_rates_measured, facts.lever_arm
+            )
     else:
         vz = fl.height_gain * (fl.station_height_m - height)
     yaw_rate = -fl.yaw_gain * o.attitude_rad[2]

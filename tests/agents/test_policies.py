@@ -144,3 +144,43 @@ def test_v0_margins_are_the_first_release_ones_and_v1_forecast_margins_differ() 
         12,
         0,
     ]
+
+
+def test_naive_follows_the_deck_on_v0_and_descends_over_the_sea_on_v1() -> None:
+    """On v1 the naive descent is a plain autoland: its vertical command relative to
+    the pad is the descent rate minus the pad's measured vertical speed, so the deck
+    rising into it adds to the sink rate (and makes hard landings)."""
+    from agents.policies.scripted import LandingFlight, landing_command
+    from ship_landing_env.obs import unpack_observation
+    from ship_landing_env.rest import pad_vertical_velocity_from_motion
+
+    for env_id, plain in [("ShipLanding/Landing-v0", False), ("ShipLanding/Landing-v1", True)]:
+        env = gym.make(env_id)
+        try:
+            assert make_policy("naive", env).flight.follow_deck is not plain
+            assert make_policy("reactive", env).flight.follow_deck
+        finally:
+            env.close()
+    env = gym.make("ShipLanding/Landing-v1")
+    try:
+        facts = make_policy("naive", env).facts
+        obs, _ = env.reset(seed=4)
+        pad, diff = [], []
+        for _ in range(90):
+            o = unpack_observation(obs.astype(np.float64), facts.layout)
+            follow = landing_command(o, facts, LandingFlight(), True)
+            over_sea = landing_command(o, facts, LandingFlight(follow_deck=False), True)
+            pad.append(
+                pad_vertical_velocity_from_motion(
+                    o.deck_measured, o.deck_rates_measured, facts.lever_arm
+                )
+            )
+            diff.append(over_sea[2] - follow[2])
+            assert np.array_equal(over_sea[[0, 1, 3]], follow[[0, 1, 3]])
+            obs, *_ = env.step(np.zeros(4, dtype=np.float32))
+        assert np.ptp(pad) > 0.2  # the pad does move
+        scale = facts.velocity_scale[2]
+        expected = np.clip((-1.0 - np.array(pad)) / scale, -1.0, 1.0) + 1.0 / scale
+        np.testing.assert_allclose(diff, expected, atol=1e-5)  # within the command's range
+    finally:
+        env.close()

@@ -11,12 +11,22 @@ Examples (from the repository root; ``--help`` lists every flag)::
 
     python -m scripts.train_agent --env-id ShipLanding/Timing-v0 --timesteps 200000
     python -m scripts.train_agent --env-id ShipLanding/Landing-v0 --wrapper landing_decisions
+    python -m scripts.train_agent --env-id ShipLanding/Landing-v1 --wrapper end_to_end \
+        --decision-hz 5 --features obs_row_margins --vec-env dummy --n-envs 4
+
+With ``--wrapper end_to_end`` (:class:`agents.features.end_to_end.EndToEnd`) the agent
+flies the Landing ids itself: its action is the env's 4-D velocity command, held for
+one decision (``--decision-hz``), and ``--features`` is ``obs`` or ``obs_row_margins``.
+``--curve-episodes N`` evaluates the policy every ``--curve-freq`` agent steps on the
+same N seas (seeds ``--curve-seed`` …, full-length episodes of the env id) and writes
+the learning curve to ``curve.jsonl`` (:mod:`agents.training.curves`).
 
 This script imports nothing from ``scripts/``, so the commands recorded with the
 shipped policies (``python scripts/train_agent.py ...``) still run as written.
 
 Outputs in ``out``: ``model.zip``, ``vecnormalize.pkl``, ``train.json`` (the exact
-command, seed, wrapper and wall time), ``best/``, ``checkpoints/``, ``tb/``, and
+command, seed, wrapper and wall time), ``best/``, ``checkpoints/``, ``tb/``,
+``curve.jsonl`` (with ``--curve-episodes``), and
 with a warm start ``bc_model.zip`` + ``bc_model_vecnormalize.pkl`` (the cloned
 policy before any PPO update).
 """
@@ -74,15 +84,21 @@ class Args:
     algo: str = "ppo"
     """ppo or sac (SAC needs a continuous action space)."""
     wrapper: str = "auto"
-    """Decision wrapper: timing_decisions, landing_decisions, none, or auto (made for env_id)."""
+    """Decision wrapper: timing_decisions, landing_decisions, end_to_end, none, or auto
+    (made for env_id)."""
     decision_interval_s: float = 0.5
-    """Simulated seconds per agent decision (wrappers only)."""
+    """Simulated seconds per agent decision (the decision wrappers)."""
+    decision_hz: float = 5.0
+    """Agent decisions per simulated second (end_to_end; must divide the control rate)."""
     features: str = "touchdown_margins"
-    """Rest features the wrappers give: channels, combined, compact or touchdown."""
+    """Rest features the wrappers give: channels, combined, compact or touchdown; with
+    end_to_end: obs or obs_row_margins."""
     timesteps: int = 200_000
     """Total agent steps to train for."""
     n_envs: int = 2
-    """Parallel training environments (SubprocVecEnv when > 1)."""
+    """Parallel training environments."""
+    vec_env: str = "subproc"
+    """subproc (SubprocVecEnv when n_envs > 1) or dummy (all envs in this process)."""
     seed: int = 0
     """Seed of the agent, the training envs (seed + i) and the eval env (seed + 10_000)."""
     episode_seconds: float | None = None
@@ -99,6 +115,12 @@ class Args:
     """PPO epochs per rollout."""
     gamma: float = 0.99
     """Discount factor (per agent decision)."""
+    gae_lambda: float = 0.95
+    """PPO GAE lambda."""
+    clip_range: float = 0.2
+    """PPO clip range."""
+    log_std_init: float = 0.0
+    """Initial log standard deviation of the Gaussian policy (continuous actions)."""
     ent_coef: float = 0.01
     """PPO entropy bonus."""
     net_arch: tuple[int, ...] = (64, 64)
@@ -115,6 +137,12 @@ class Args:
     """Agent steps (summed over envs) between evaluations; 0 disables."""
     eval_episodes: int = 20
     """Episodes per evaluation."""
+    curve_episodes: int = 0
+    """Episodes on fixed seas per learning-curve point (0: no curve)."""
+    curve_freq: int = 20_000
+    """Agent steps (summed over envs) between learning-curve points."""
+    curve_seed: int = 10_000
+    """First seed of the learning-curve seas (seeds curve_seed … + curve_episodes − 1)."""
     checkpoint_freq: int = 50_000
     """Agent steps (summed over envs) between checkpoints; 0 disables."""
     out: str = "runs/train"
@@ -127,8 +155,9 @@ class Args:
     """SB3 verbosity (0, 1 or 2)."""
 
 
-def make_env(args: Args, rank: int, seed: int) -> Callable[[], Any]:
-    """Thunk building one monitored, wrapped env (importable in a subprocess)."""
+def make_env(args: Args, rank: int, seed: int, full_episodes: bool = False) -> Callable[[], Any]:
+    """Thunk building one monitored, wrapped env (importable in a subprocess);
+    ``full_episodes``: the env id's own episode length (the learning curve's seas)."""
 
     def thunk() -> Any:
         import gymnasium as gym
@@ -136,14 +165,20 @@ def make_env(args: Args, rank: int, seed: int) -> Callable[[], Any]:
 
         import ship_landing_env  # noqa: F401
         from agents.features.decisions import resolve_wrapper
+        from agents.features.end_to_end import EndToEnd
 
         kwargs = dict(args.env_kwargs)
-        if args.episode_seconds is not None:
+        if args.episode_seconds is not None and not full_episodes:
             kwargs["episode_seconds"] = args.episode_seconds
         env = gym.make(args.env_id, **kwargs)
-        wrap = resolve_wrapper(args.wrapper, args.env_id)
-        if wrap is not None:
-            env = wrap(env, decision_interval_s=args.decision_interval_s, features=args.features)
+        if args.wrapper == "end_to_end":
+            env = EndToEnd(env, decision_hz=args.decision_hz, features=args.features)
+        else:
+            wrap = resolve_wrapper(args.wrapper, args.env_id)
+            if wrap is not None:
+                env = wrap(
+                    env, decision_interval_s=args.decision_interval_s, features=args.features
+                )
         env = Monitor(env, info_keywords=("is_success",))
         env.reset(seed=seed + rank)
         env.action_space.seed(seed + rank)
@@ -156,7 +191,9 @@ def _vec_env(args: Args, n: int, seed: int) -> Any:
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
     thunks = [make_env(args, i, seed) for i in range(n)]
-    return SubprocVecEnv(thunks, start_method="spawn") if n > 1 else DummyVecEnv(thunks)
+    if n > 1 and args.vec_env == "subproc":
+        return SubprocVecEnv(thunks, start_method="spawn")
+    return DummyVecEnv(thunks)
 
 
 def _make_model(args: Args, venv: Any, out: Path) -> Any:
@@ -165,7 +202,7 @@ def _make_model(args: Args, venv: Any, out: Path) -> Any:
     common: dict[str, Any] = {
         "learning_rate": args.learning_rate,
         "gamma": args.gamma,
-        "policy_kwargs": {"net_arch": list(args.net_arch)},
+        "policy_kwargs": {"net_arch": list(args.net_arch), "log_std_init": args.log_std_init},
         "tensorboard_log": str(out / "tb") if args.tensorboard else None,
         "seed": args.seed,
         "verbose": args.verbose,
@@ -179,6 +216,8 @@ def _make_model(args: Args, venv: Any, out: Path) -> Any:
             batch_size=args.batch_size,
             n_epochs=args.n_epochs,
             ent_coef=args.ent_coef,
+            gae_lambda=args.gae_lambda,
+            clip_range=args.clip_range,
             **common,
         )
     if args.algo == "sac":
@@ -196,6 +235,8 @@ def main(args: Args) -> Path:
         raise ValueError(f"algo: unknown {args.algo!r}; allowed: ppo, sac")
     if args.timesteps < 1 or args.n_envs < 1:
         raise ValueError("timesteps and n_envs: must be >= 1")
+    if args.vec_env not in ("subproc", "dummy"):
+        raise ValueError(f"vec_env: unknown {args.vec_env!r}; allowed: subproc, dummy")
     torch.set_num_threads(1)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -227,6 +268,8 @@ def main(args: Args) -> Path:
                 save_vecnormalize=True,
             )
         )
+    if args.curve_episodes > 0:
+        callbacks.append(_curve_callback(args, out, t0))
     model = _make_model(args, venv, out)
     bc: dict[str, float] = {}
     if args.bc_steps > 0:
@@ -244,19 +287,52 @@ def main(args: Args) -> Path:
         "env_id": args.env_id,
         "algo": args.algo,
         "wrapper": _wrapper_name(args),
-        "decision_interval_s": args.decision_interval_s,
+        **_decision_rate(args),
         "features": args.features,
         "env_kwargs": args.env_kwargs,
         "episode_seconds": args.episode_seconds,
         "timesteps": args.timesteps,
         "behaviour_cloning": bc,
         "wall_time_s": round(time.time() - t0, 1),
+        "code_commit": _git_commit(),
     }
     (out / "train.json").write_text(json.dumps(meta, indent=2) + "\n")
     venv.close()
     if eval_env is not None:
         eval_env.close()
     return out
+
+
+def _curve_callback(args: Args, out: Path, t0: float) -> Any:
+    from agents.training.curves import FixedSeedEvaluation
+
+    thunk = make_env(args, 0, args.curve_seed, full_episodes=True)
+    probe = thunk()
+    per_decision = int(getattr(probe.unwrapped, "control_hz", 1) / args.decision_hz)
+    per_decision = per_decision if args.wrapper == "end_to_end" else 1
+    probe.close()
+    seeds = range(args.curve_seed, args.curve_seed + args.curve_episodes)
+    return FixedSeedEvaluation(
+        thunk, seeds, max(1, args.curve_freq), out / "curve.jsonl", per_decision, t0
+    )
+
+
+def _git_commit() -> str | None:
+    import subprocess
+
+    try:
+        out = subprocess.run(
+            ["git", "rev-parse", "HEAD"], capture_output=True, text=True, check=True, timeout=10
+        )
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return out.stdout.strip() or None
+
+
+def _decision_rate(args: Args) -> dict[str, float]:
+    if args.wrapper == "end_to_end":
+        return {"decision_hz": args.decision_hz, "decision_interval_s": 1.0 / args.decision_hz}
+    return {"decision_interval_s": args.decision_interval_s}
 
 
 def _warm_start(args: Args, model: Any, venv: Any) -> dict[str, float]:
@@ -281,6 +357,8 @@ def _warm_start(args: Args, model: Any, venv: Any) -> dict[str, float]:
 def _wrapper_name(args: Args) -> str:
     from agents.features.decisions import WRAPPERS, resolve_wrapper
 
+    if args.wrapper == "end_to_end":
+        return "end_to_end"
     cls = resolve_wrapper(args.wrapper, args.env_id)
     return next(k for k, v in WRAPPERS.items() if v is cls)
 

@@ -38,6 +38,18 @@ V1_KWARGS: dict[str, Any] = {
 }
 """What the ``-v1`` ids change against ``-v0`` (see CHANGELOG.md)."""
 
+V1_LANDING_KWARGS: dict[str, Any] = {**V1_KWARGS, "reward": "shaped"}
+"""The Landing ``-v1`` ids also get the potential-shaped reward (``reward="shaped"``,
+documented in :class:`ship_landing_env.envs.landing.LandingEnv`) instead of v0's."""
+
+LANDING_V1_REWARD_THRESHOLD = 85.0
+"""``reward_threshold`` of the Landing ``-v1`` specs: the mean episode return (shaped
+reward, 300-s episodes) of a solved agent. An episode returns +100 on success and
+−50 otherwise, plus the shaping's Φ(end) − Φ(start) (about +8 to +20 for a
+touchdown on the pad), so a mean of 85 needs about 80 % success (at +14 of
+shaping: (85 + 50 − 14) / 150 = 81 %). The ``forecast`` scripted rule's mean
+return on Landing-v1 is in ``docs/rl/README.md``."""
+
 IRREGULAR_KWARGS: dict[str, Any] = {
     "sea": "irregular",
     "sea_options": {"sea_state": 5},
@@ -61,9 +73,9 @@ _TIMING = "ship_landing_env.envs.timing:TimingEnv"
 _SPECS: tuple[tuple[str, str, dict[str, Any]], ...] = (
     ("ShipLanding/Landing-v0", _LANDING, {}),
     ("ShipLanding/Timing-v0", _TIMING, {}),
-    ("ShipLanding/Landing-v1", _LANDING, V1_KWARGS),
+    ("ShipLanding/Landing-v1", _LANDING, V1_LANDING_KWARGS),
     ("ShipLanding/Timing-v1", _TIMING, V1_KWARGS),
-    ("ShipLanding/LandingIrregular-v1", _LANDING, {**V1_KWARGS, **IRREGULAR_KWARGS}),
+    ("ShipLanding/LandingIrregular-v1", _LANDING, {**V1_LANDING_KWARGS, **IRREGULAR_KWARGS}),
     ("ShipLanding/TimingIrregular-v1", _TIMING, {**V1_KWARGS, **IRREGULAR_KWARGS}),
 )
 
@@ -71,6 +83,9 @@ ENV_IDS: tuple[str, ...] = tuple(s[0] for s in _SPECS)
 
 # The environments count their own time limit (``episode_seconds``) so that the
 # final step carries outcome "timeout"; no TimeLimit wrapper is registered.
+# The Landing -v1 ids carry a reward_threshold (LANDING_V1_REWARD_THRESHOLD).
 for _id, _entry, _kwargs in _SPECS:
     if _id not in registry:
-        register(id=_id, entry_point=_entry, kwargs=dict(_kwargs))
+        solved = _kwargs.get("reward") == "shaped"
+        threshold = LANDING_V1_REWARD_THRESHOLD if solved else None
+        register(id=_id, entry_point=_entry, kwargs=dict(_kwargs), reward_threshold=threshold)

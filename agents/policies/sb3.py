@@ -32,6 +32,12 @@ from agents.features.decisions import (
     feature_size,
     resolve_wrapper,
 )
+from agents.features.end_to_end import (
+    DEFAULT_DECISION_HZ,
+    end_to_end_observation,
+    end_to_end_size,
+    steps_per_decision,
+)
 from agents.policies.scripted import LandingFlight, landing_command
 from ship_landing_env.obs import unpack_observation
 
@@ -228,10 +234,15 @@ class SB3Policy:
     * ``wrapper``: the decision wrapper it was trained through,
       ``"timing_decisions"`` (:class:`~agents.features.decisions.TimingDecisions`),
       ``"landing_decisions"`` (:class:`~agents.features.decisions.LandingDecisions`),
-      ``"auto"`` (either, by env id) or ``"none"`` (default: the raw observation,
-      one action per control step);
+      ``"auto"`` (either, by env id), ``"end_to_end"``
+      (:class:`~agents.features.end_to_end.EndToEnd`: the agent's action is the
+      Landing env's velocity command, held for one decision) or ``"none"``
+      (default: the raw observation, one action per control step);
     * ``decision_interval_s``: seconds per decision with a wrapper (default 0.5);
-    * ``features``: the wrapper's feature set, a key of
+    * ``decision_hz``: decisions per second with ``"end_to_end"`` (default 5);
+    * ``features``: with ``"end_to_end"`` one of
+      :data:`~agents.features.end_to_end.E2E_FEATURES` (default ``"obs"``); else the
+      wrapper's feature set, a key of
       :data:`~agents.features.decisions.FEATURE_SETS` or an old name of
       :data:`~agents.features.decisions.FEATURE_ALIASES` (default ``"combined"``,
       the oldest set; ``scripts/train_agent.py`` always writes it);
@@ -276,16 +287,12 @@ class SB3Policy:
             with open(norm, "rb") as fh:
                 self.vecnorm = pickle.load(fh)
             self.vecnorm.training = False
-        wrapper = resolve_wrapper(str(meta.get("wrapper", "none")), facts.env_id)
-        self.decisions = wrapper is not None
-        interval = float(meta.get("decision_interval_s", 0.5))
-        self.steps_per_decision = max(1, round(interval / facts.control_dt_s))
-        self.flight = LandingFlight(**meta.get("flight", {}))
-        try:  # the first release's names are mapped to the current ones
-            self.features = feature_set(str(meta.get("features", "combined")))
-        except ValueError as err:
-            raise ValueError(f"policy {path.name}: {err}") from None
-        expected = feature_size(facts, self.features) if self.decisions else facts.layout.size
+        self.end_to_end = str(meta.get("wrapper", "none")) == "end_to_end"
+        self._held: NDArray[np.float32] = np.zeros((0, 4), dtype=np.float32)
+        if self.end_to_end:
+            expected = self._init_end_to_end(path, facts, meta)
+        else:
+            expected = self._init_decisions(path, facts, meta)
         got = self.model.observation_space.shape
         if got != (expected,):
             raise ValueError(
@@ -295,6 +302,31 @@ class SB3Policy:
         self._count: NDArray[np.int64] = np.zeros(0, dtype=np.int64)
         self._decision: NDArray[np.int64] = np.zeros(0, dtype=np.int64)
 
+    def _init_end_to_end(self, path: Path, facts: EnvFacts, meta: dict[str, Any]) -> int:
+        if facts.timing:
+            raise ValueError(f"policy {path.name}: an end_to_end agent flies the Landing ids only")
+        self.decisions = False
+        self.flight = LandingFlight()
+        self.features = str(meta.get("features", "obs"))
+        try:
+            hz = float(meta.get("decision_hz", DEFAULT_DECISION_HZ))
+            self.steps_per_decision = steps_per_decision(1.0 / facts.control_dt_s, hz)
+            return end_to_end_size(facts, self.features)
+        except ValueError as err:
+            raise ValueError(f"policy {path.name}: {err}") from None
+
+    def _init_decisions(self, path: Path, facts: EnvFacts, meta: dict[str, Any]) -> int:
+        wrapper = resolve_wrapper(str(meta.get("wrapper", "none")), facts.env_id)
+        self.decisions = wrapper is not None
+        interval = float(meta.get("decision_interval_s", 0.5))
+        self.steps_per_decision = max(1, round(interval / facts.control_dt_s))
+        self.flight = LandingFlight(**meta.get("flight", {}))
+        try:  # the first release's names are mapped to the current ones
+            self.features = feature_set(str(meta.get("features", "combined")))
+        except ValueError as err:
+            raise ValueError(f"policy {path.name}: {err}") from None
+        return feature_size(facts, self.features) if self.decisions else facts.layout.size
+
     def __repr__(self) -> str:
         return f"SB3Policy({self.path.name!r}, env={self.facts.env_id!r})"
 
@@ -303,7 +335,9 @@ class SB3Policy:
 
     def _model_action(self, rows: NDArray[np.float64]) -> NDArray[Any]:
         x: NDArray[Any]
-        if self.decisions:
+        if self.end_to_end:
+            x = np.stack([end_to_end_observation(r, self.facts, self.features) for r in rows])
+        elif self.decisions:
             x = np.stack([feature_observation(r, self.facts, self.features) for r in rows])
         else:
             x = rows
@@ -323,6 +357,9 @@ class SB3Policy:
         batched = obs.ndim == 2
         rows = obs if batched else obs[None]
         n = rows.shape[0]
+        if self.end_to_end:
+            act = self._end_to_end_action(rows, episode_start)
+            return (act if batched else act[0]), state
         if not self.decisions:
             act = self._model_action(rows)
             return (act if batched else act[0]), state
@@ -337,6 +374,24 @@ class SB3Policy:
         self._count += 1
         acts = np.stack([self._act(r, int(d)) for r, d in zip(rows, self._decision)])
         return (acts if batched else acts[0]), state
+
+    def _end_to_end_action(
+        self, rows: NDArray[np.float64], episode_start: NDArray[np.bool_] | None
+    ) -> NDArray[np.float32]:
+        """The agent's velocity command, queried every ``steps_per_decision`` control
+        steps and held in between (as :class:`~agents.features.end_to_end.EndToEnd`)."""
+        n = rows.shape[0]
+        if self._count.shape[0] != n:
+            self._count = np.zeros(n, dtype=np.int64)
+            self._held = np.zeros((n, 4), dtype=np.float32)
+        if episode_start is not None:
+            self._count[np.asarray(episode_start, dtype=bool).reshape(n)] = 0
+        due = self._count % self.steps_per_decision == 0
+        if np.any(due):
+            act = self._model_action(rows[due]).reshape(-1, 4)
+            self._held[due] = np.clip(act, -1.0, 1.0)
+        self._count += 1
+        return self._held.copy()
 
     def _act(self, row: NDArray[np.float64], decision: int) -> NDArray[Any]:
         if self.facts.timing:

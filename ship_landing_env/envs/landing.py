@@ -67,12 +67,29 @@ class LandingEnv(ShipLandingBase):
 
     ## Rewards
 
-    ``reward = distance + speed + terminal`` with
+    Two reward functions, chosen by ``reward``; every term is in ``info`` as
+    ``reward_<term>``, and the terms add up to the reward.
+
+    ``reward="v0"`` (the ``-v0`` ids): ``reward = distance + speed + terminal`` with
     ``distance = −distance_weight · |pos_rel_pad| · dt``,
     ``speed = −speed_weight · |vel_rel_pad| · dt`` (dt = 1/control_hz) and
     ``terminal = +success_bonus`` on success, ``−failure_penalty`` on any other
-    episode end (timeout included), 0 otherwise. Each term is in ``info`` as
-    ``reward_<term>``.
+    episode end (timeout included), 0 otherwise.
+
+    ``reward="shaped"`` (the ``-v1`` ids; LunarLander-style, for RL from scratch):
+    ``reward = horizontal + height + speed + terminal``, where the first three are
+    the step's change of a potential (potential-based shaping, Ng et al. 1999, with
+    γ = 1: over an episode they add up to Φ(end) − Φ(start), so they change how
+    fast an agent learns, not which landing is best),
+    ``Φ = −(horizontal_weight · |xy_rel_pad| + height_weight · max(z_rel_pad −
+    gear_height, 0) + approach_speed_weight · |vel_rel_pad|)``, each term the change
+    of its own part: ``horizontal`` (pad offset, level; weight 2.0 per m),
+    ``height`` (gear height above the pad; 1.0 per m), ``speed`` (speed relative
+    to the pad; 1.0 per m/s). ``terminal`` as for ``"v0"``. The terms use the
+    simulator's truth (the reward is the designer's, not the agent's), at the end
+    of the step (after the securing time when one was flown). Starting 8–12 m
+    above the pad and up to 4.2 m off it, a landing on the pad collects about
+    +8 to +20 of shaping in all; success is +100, any other end −50.
 
     ## Starting State
 
@@ -116,8 +133,10 @@ class LandingEnv(ShipLandingBase):
       m, x in [−70, 70], y in [−7, 7]; default (0, 0).
     - ``control_hz``: a divisor of 240 from 10 to 240 (default 30).
     - ``episode_seconds`` (default 300), ``render_mode`` (``None``, ``"rgb_array"``, ``"human"``).
-    - ``distance_weight`` (0.05), ``speed_weight`` (0.02), ``success_bonus`` (100),
-      ``failure_penalty`` (50).
+    - ``reward``: ``"v0"`` (default, the ``-v0`` ids) or ``"shaped"`` (the ``-v1`` ids).
+    - ``distance_weight`` (0.05), ``speed_weight`` (0.02) (``"v0"`` only),
+      ``horizontal_weight`` (2.0), ``height_weight`` (1.0), ``approach_speed_weight``
+      (1.0) (``"shaped"`` only), ``success_bonus`` (100), ``failure_penalty`` (50).
 
     Read-only attributes for policies and evaluators (on ``env.unwrapped``):
     ``layout`` (:class:`~ship_landing_env.obs.ObservationLayout`), ``forecast_dt``,
@@ -144,18 +163,55 @@ class LandingEnv(ShipLandingBase):
     {version_history}
     """
 
-    reward_terms = ("distance", "speed", "terminal")
+    reward_terms: tuple[str, ...] = ("distance", "speed", "terminal")
+    REWARDS = ("v0", "shaped")
+    SHAPED_TERMS = ("horizontal", "height", "speed", "terminal")
 
     def __init__(
-        self, *, distance_weight: float = 0.05, speed_weight: float = 0.02, **kwargs: Any
+        self,
+        *,
+        distance_weight: float = 0.05,
+        speed_weight: float = 0.02,
+        reward: str = "v0",
+        horizontal_weight: float = 2.0,
+        height_weight: float = 1.0,
+        approach_speed_weight: float = 1.0,
+        **kwargs: Any,
     ) -> None:
         self.distance_weight = cfg.check_range("distance_weight", distance_weight, 0.0, 1e3, False)
         self.speed_weight = cfg.check_range("speed_weight", speed_weight, 0.0, 1e3, False)
+        self.reward = cfg.check_choice("reward", reward, list(self.REWARDS))
+        self.potential_weights = tuple(
+            cfg.check_range(name, value, 0.0, 1e3, False)
+            for name, value in (
+                ("horizontal_weight", horizontal_weight),
+                ("height_weight", height_weight),
+                ("approach_speed_weight", approach_speed_weight),
+            )
+        )
+        if self.reward == "shaped":
+            self.reward_terms = self.SHAPED_TERMS
         super().__init__(**kwargs)
+        extra: dict[str, Any] = {}
+        if reward != "v0":  # the -v0 ids keep their pickled keywords exactly
+            extra = dict(
+                reward=reward,
+                horizontal_weight=horizontal_weight,
+                height_weight=height_weight,
+                approach_speed_weight=approach_speed_weight,
+            )
         EzPickle.__init__(
-            self, distance_weight=distance_weight, speed_weight=speed_weight, **kwargs
+            self, distance_weight=distance_weight, speed_weight=speed_weight, **extra, **kwargs
         )
         self.action_space = gym.spaces.Box(-1.0, 1.0, (4,), np.float32)
+        self._potential_parts = (0.0, 0.0, 0.0)
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[Any, dict[str, Any]]:
+        obs, info = super().reset(seed=seed, options=options)
+        self._potential_parts = self._potential()
+        return obs, info
 
     def _start_offset(self, rng: np.random.Generator) -> tuple[tuple[float, float, float], float]:
         x, y = rng.uniform(-3.0, 3.0, size=2)
@@ -171,12 +227,28 @@ class LandingEnv(ShipLandingBase):
         return (vx * h, vy * h, vz * v), wz * MAX_YAW_RATE_RADPS
 
     def _shaped_terms(self) -> dict[str, float]:
+        if self.reward == "shaped":
+            return self._potential_terms()
         dist = math.sqrt(sum(v * v for v in self._rel))
         speed = math.sqrt(sum(v * v for v in self._vel_rel))
         return {
             "distance": -self.distance_weight * dist * self.control_dt,
             "speed": -self.speed_weight * speed * self.control_dt,
         }
+
+    def _potential(self) -> tuple[float, float, float]:
+        """The three parts of Φ (horizontal, height, speed) at the current truth."""
+        (dx, dy, dz), v = self._rel, self._vel_rel
+        wh, wz, wv = self.potential_weights
+        height = max(dz - self.params.gear_height_m, 0.0)
+        speed = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+        return -wh * math.hypot(dx, dy), -wz * height, -wv * speed
+
+    def _potential_terms(self) -> dict[str, float]:
+        """Potential-based shaping: each term is the step's change of its part of Φ."""
+        now, before = self._potential(), self._potential_parts
+        self._potential_parts = now
+        return {k: now[i] - before[i] for i, k in enumerate(("horizontal", "height", "speed"))}
 
 
 fill_docstring(LandingEnv, ObservationLayout(20, wind=True))

@@ -1,0 +1,136 @@
+"""End-to-end control of the Landing ids at a decision rate: no scripted flight.
+
+:class:`EndToEnd` wraps ``ShipLanding/Landing-v1`` (any Landing id): the agent's
+action *is* the env's 4-D velocity command (vx, vy, vz, yaw rate in [-1, 1],
+scaled by the env), held for ``control_hz / decision_hz`` control steps
+(default 5 Hz: 6 steps at 30 Hz). The rewards of those steps are summed (and so
+are their ``info["reward_<term>"]``, so the terms still add up to the reward);
+the episode ends inside a decision as soon as the env's does.
+
+The observation is a fixed function of the env's own observation, chosen by
+``features`` (:data:`E2E_FEATURES`):
+
+* ``"obs"``: the raw observation (forecast block included) as it is;
+* ``"obs_row_margins"``: the raw observation followed by, per forecast row, the
+  roll, pitch and pad-vertical-speed margins over the securing window that starts
+  there (:func:`agents.features.decisions.rest_window_features`: ``≤ 1`` means the
+  forecast has that quantity inside its rest limit). These are computed from the
+  forecast block only; nothing of the scripted rules' flight or decisions enters.
+
+Named in an rl-zoo3 ``env_wrapper`` as ``agents.features.end_to_end.EndToEnd``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from numpy.typing import NDArray
+
+from agents.envinfo import EnvFacts, env_facts
+from agents.features.decisions import rest_window_features
+from ship_landing_env.obs import unpack_observation
+
+__all__ = [
+    "DEFAULT_DECISION_HZ",
+    "E2E_FEATURES",
+    "EndToEnd",
+    "end_to_end_observation",
+    "end_to_end_size",
+    "steps_per_decision",
+]
+
+DEFAULT_DECISION_HZ = 5.0
+"""Agent decisions per simulated second (5 Hz: the action is held 0.2 s)."""
+E2E_FEATURES: tuple[str, ...] = ("obs", "obs_row_margins")
+"""Observation sets of :class:`EndToEnd` (see the module docstring)."""
+
+
+def _check_features(features: str) -> str:
+    if features not in E2E_FEATURES:
+        raise ValueError(f"features: unknown {features!r}; allowed: {', '.join(E2E_FEATURES)}")
+    return features
+
+
+def steps_per_decision(control_hz: float, decision_hz: float) -> int:
+    """Control steps per decision; ``ValueError`` unless ``decision_hz`` divides
+    ``control_hz`` (so every decision lasts exactly the same time)."""
+    if not (decision_hz > 0 and math.isfinite(decision_hz)) or decision_hz > control_hz:
+        raise ValueError(
+            f"decision_hz: must be in (0, {control_hz:g}] Hz (the control rate), "
+            f"got {decision_hz!r}"
+        )
+    n = round(control_hz / decision_hz)
+    if abs(n * decision_hz - control_hz) > 1e-9 * control_hz:
+        raise ValueError(
+            f"decision_hz: must divide the control rate {control_hz:g} Hz, got {decision_hz!r}"
+        )
+    return int(n)
+
+
+def end_to_end_size(facts: EnvFacts, features: str) -> int:
+    """Length of :func:`end_to_end_observation` for an env and a feature set."""
+    extra = 3 * facts.layout.horizon if _check_features(features) == "obs_row_margins" else 0
+    return facts.layout.size + extra
+
+
+def end_to_end_observation(
+    obs: NDArray[np.floating], facts: EnvFacts, features: str = "obs"
+) -> NDArray[np.float32]:
+    """The agent's observation for one raw env observation."""
+    raw = np.asarray(obs, np.float32)
+    if _check_features(features) == "obs":
+        return raw.copy()
+    o = unpack_observation(np.asarray(obs), facts.layout)
+    margins = rest_window_features(o.forecast, facts, "obs_row_margins")
+    return np.concatenate([raw, margins]).astype(np.float32)
+
+
+class EndToEnd(gym.Wrapper):
+    """A Landing env flown by the agent's own velocity commands at ``decision_hz``."""
+
+    def __init__(
+        self, env: gym.Env, decision_hz: float = DEFAULT_DECISION_HZ, features: str = "obs"
+    ) -> None:
+        super().__init__(env)
+        self.facts = env_facts(env)
+        if self.facts.timing:
+            raise ValueError("EndToEnd: wraps the Landing ids only (Timing has no velocity action)")
+        self.features = _check_features(features)
+        if features != "obs" and self.facts.layout.horizon == 0:
+            raise ValueError(f"features={features!r}: needs a forecast (forecaster not None)")
+        self.decision_hz = float(decision_hz)
+        self.steps_per_decision = steps_per_decision(1.0 / self.facts.control_dt_s, decision_hz)
+        n = end_to_end_size(self.facts, self.features)
+        self.observation_space = gym.spaces.Box(-np.inf, np.inf, (n,), np.float32)
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (4,), np.float32)
+
+    def reset(self, **kwargs: Any) -> tuple[NDArray[np.float32], dict[str, Any]]:
+        obs, info = self.env.reset(**kwargs)
+        return end_to_end_observation(obs, self.facts, self.features), info
+
+    def step(self, action: Any) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
+        act = np.asarray(action, dtype=np.float32)
+        total = 0.0
+        terms: dict[str, float] = {}
+        obs: Any = None
+        terminated = truncated = False
+        info: dict[str, Any] = {}
+        for _ in range(self.steps_per_decision):
+            obs, r, terminated, truncated, info = self.env.step(act)
+            total += float(r)
+            for k, v in info.items():
+                if k.startswith("reward_"):
+                    terms[k] = terms.get(k, 0.0) + float(v)
+            if terminated or truncated:
+                break
+        info = {**info, **terms}
+        return (
+            end_to_end_observation(obs, self.facts, self.features),
+            total,
+            terminated,
+            truncated,
+            info,
+        )

@@ -1,0 +1,168 @@
+"""End-to-end agents: the shaped Landing-v1 reward, the EndToEnd wrapper, the
+learning-curve callback, training a tiny agent and loading it by path."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import ship_landing_env
+from agents.envinfo import env_facts
+from agents.features.end_to_end import (
+    EndToEnd,
+    end_to_end_observation,
+    end_to_end_size,
+    steps_per_decision,
+)
+
+DOWN = np.array([0.0, 0.0, -0.5, 0.0], dtype=np.float32)
+
+
+def test_landing_v1_has_the_shaped_reward_and_a_threshold() -> None:
+    spec = gym.spec("ShipLanding/Landing-v1")
+    assert spec.kwargs["reward"] == "shaped"
+    assert spec.reward_threshold == ship_landing_env.LANDING_V1_REWARD_THRESHOLD
+    assert gym.spec("ShipLanding/LandingIrregular-v1").kwargs["reward"] == "shaped"
+    assert "reward" not in gym.spec("ShipLanding/Landing-v0").kwargs
+    assert gym.spec("ShipLanding/Landing-v0").reward_threshold is None
+    assert "reward" not in gym.spec("ShipLanding/Timing-v1").kwargs
+
+
+def test_unknown_reward_is_refused() -> None:
+    with pytest.raises(ValueError, match="reward"):
+        gym.make("ShipLanding/Landing-v1", reward="sparse")
+
+
+def test_shaped_terms_add_up_and_telescope_to_the_potential_change() -> None:
+    env = gym.make("ShipLanding/Landing-v1", episode_seconds=20.0)
+    env.reset(seed=3)
+    u = env.unwrapped
+    phi0 = sum(u._potential())
+    sums = {k: 0.0 for k in ("horizontal", "height", "speed")}
+    for _ in range(300):
+        _, r, term, trunc, info = env.step(DOWN)
+        terms = {k[7:]: v for k, v in info.items() if k.startswith("reward_")}
+        assert set(terms) == {"horizontal", "height", "speed", "terminal"}
+        assert r == pytest.approx(sum(terms.values()), abs=1e-12)
+        for k in sums:
+            sums[k] += terms[k]
+        if term or trunc:
+            break
+    assert sum(sums.values()) == pytest.approx(sum(u._potential()) - phi0, abs=1e-9)
+    # descending towards the pad: the height term paid more than 1 per 1 m lost
+    assert sums["height"] > 1.0
+
+
+def test_shaped_height_term_is_its_weight_times_the_height_lost() -> None:
+    env = gym.make("ShipLanding/Landing-v1", height_weight=3.0, episode_seconds=5.0)
+    env.reset(seed=1)
+    u = env.unwrapped
+    z0 = u.true_relative_state()[0][2]
+    _, _, _, _, info = env.step(DOWN)
+    z1 = u.true_relative_state()[0][2]
+    assert info["reward_height"] == pytest.approx(3.0 * (z0 - z1), rel=1e-9)
+
+
+def test_the_wrapper_holds_the_action_and_sums_rewards() -> None:
+    raw = gym.make("ShipLanding/Landing-v1", episode_seconds=10.0)
+    env = EndToEnd(raw, decision_hz=5.0)
+    assert env.steps_per_decision == 6
+    obs, _ = env.reset(seed=5)
+    assert obs.shape == env.observation_space.shape == (raw.observation_space.shape[0],)
+    t0 = raw.unwrapped.t
+    _, r, _, _, info = env.step(DOWN)
+    assert raw.unwrapped.t - t0 == pytest.approx(0.2)
+    terms = sum(v for k, v in info.items() if k.startswith("reward_"))
+    assert r == pytest.approx(terms, abs=1e-12)
+    # the same six raw steps give the same summed reward
+    ref = gym.make("ShipLanding/Landing-v1", episode_seconds=10.0)
+    ref.reset(seed=5)
+    assert r == pytest.approx(sum(ref.step(DOWN)[1] for _ in range(6)), abs=1e-12)
+
+
+def test_the_episode_ends_inside_a_decision() -> None:
+    env = EndToEnd(gym.make("ShipLanding/Landing-v1", episode_seconds=1.1), decision_hz=1.0)
+    env.reset(seed=0)
+    _, _, term, trunc, _ = env.step(np.zeros(4))
+    assert not (term or trunc)
+    _, _, term, trunc, info = env.step(np.zeros(4))
+    assert trunc and info["outcome"] == "timeout"
+    assert env.unwrapped.steps == 33
+
+
+def test_margin_features_follow_the_raw_observation() -> None:
+    env = EndToEnd(gym.make("ShipLanding/Landing-v1"), features="obs_row_margins")
+    obs, _ = env.reset(seed=2)
+    facts = env_facts(env)
+    n = facts.layout.size
+    assert obs.shape == (end_to_end_size(facts, "obs_row_margins"),) == (n + 3 * 20,)
+    np.testing.assert_array_equal(obs[:n], env.unwrapped._obs)
+    assert np.all((obs[n:] >= 0) & (obs[n:] <= 5))
+    np.testing.assert_array_equal(
+        end_to_end_observation(env.unwrapped._obs, facts, "obs_row_margins"), obs
+    )
+
+
+@pytest.mark.parametrize("hz", [0.0, 7.0, 60.0, math.nan])
+def test_a_decision_rate_must_divide_the_control_rate(hz: float) -> None:
+    with pytest.raises(ValueError, match="decision_hz"):
+        steps_per_decision(30.0, hz)
+
+
+def test_the_wrapper_refuses_timing_and_unknown_features() -> None:
+    with pytest.raises(ValueError, match="Landing"):
+        EndToEnd(gym.make("ShipLanding/Timing-v1"))
+    with pytest.raises(ValueError, match="features"):
+        EndToEnd(gym.make("ShipLanding/Landing-v1"), features="touchdown")
+
+
+def test_train_tiny_agent_write_curve_and_load_it(tmp_path: Path) -> None:
+    from agents.evaluation.run import run_episode
+    from agents.policies.registry import make_policy
+    from scripts.train_agent import Args, main
+
+    args = Args(
+        env_id="ShipLanding/Landing-v1",
+        wrapper="end_to_end",
+        features="obs_row_margins",
+        decision_hz=5.0,
+        vec_env="dummy",
+        n_envs=2,
+        timesteps=128,
+        n_steps=32,
+        batch_size=32,
+        n_epochs=1,
+        episode_seconds=4.0,
+        env_kwargs={"episode_seconds": 4.0},
+        eval_freq=0,
+        checkpoint_freq=0,
+        curve_episodes=2,
+        curve_freq=64,
+        tensorboard=False,
+        progress=False,
+        out=str(tmp_path / "run"),
+    )
+    out = main(args)
+    meta = json.loads((out / "train.json").read_text())
+    assert meta["wrapper"] == "end_to_end" and meta["decision_hz"] == 5.0
+    rows = [json.loads(line) for line in (out / "curve.jsonl").read_text().splitlines()]
+    assert [r["agent_steps"] for r in rows] == [0, 64, 128]
+    assert all(r["episodes"] == 2 and r["control_steps"] == 6 * r["agent_steps"] for r in rows)
+    env = gym.make("ShipLanding/Landing-v1", episode_seconds=4.0)
+    policy = make_policy(str(out), env)
+    res = run_episode(env, policy, 0, 7)
+    assert res.steps == 120 and res.outcome == "timeout"
+    # the command is held for six control steps
+    obs, _ = env.reset(seed=1)
+    policy.reset()
+    acts = []
+    for i in range(7):
+        a, _ = policy.predict(obs, episode_start=np.array([i == 0]))
+        acts.append(a)
+        obs = env.step(a)[0]
+    assert all(np.array_equal(acts[0], a) for a in acts[:6]) and acts[0].shape == (4,)

@@ -161,8 +161,8 @@ def test_wheel_metadata_is_single_sourced_and_light(wheel: Path) -> None:
     }
     assert core == CORE_REQUIREMENTS
     extras = {line.split(": ", 1)[1] for line in meta.splitlines() if "Provides-Extra" in line}
-    assert extras == {"agents", "train", "seakeeping", "ray", "dev"}
-    assert 'Requires-Dist: ship-landing-env[agents,ray,train]; extra == "dev"' in meta
+    assert extras == {"agents", "train", "seakeeping", "ray", "rllib", "dev"}
+    assert 'Requires-Dist: ship-landing-env[agents,ray,rllib,train]; extra == "dev"' in meta
     assert re.search(r'Requires-Dist: torch<2\.15,>=[0-9.]+; extra == "train"', meta)
     assert re.search(r'Requires-Dist: stable-baselines3[^;]*; extra == "agents"', meta)
     assert "ship-landing = agents._entry:main" in entry_points

@@ -320,8 +320,10 @@ def landing_command(
     if descend or committed:
         vz = -fl.descent_speed_mps
         if not fl.follow_deck:
-            vz -= pad_vertical_velocity_from_motion(
-                o.deck_measured, o.deck_rates_measured, facts.lever_arm
+            vz -= float(
+                pad_vertical_velocity_from_motion(
+                    o.deck_measured, o.deck_rates_measured, facts.lever_arm
+                )
             )
     else:
         vz = fl.height_gain * (fl.station_height_m - height)

@@ -133,7 +133,8 @@ def test_local_and_ray_give_identical_episodes(
     one = evaluate_policy_episodes(specs, 3, seed=2, progress=False)
     two = evaluate_policy_episodes(specs, 3, seed=2, progress=False, backend=RayBackend())
     assert one[0][0] == two[0][0]
-    # the commands: the same JSON, byte for byte
+    # the commands: the same JSON, byte for byte but for the provenance (evaluate's
+    # records its arguments, --backend and --json included, and its wall time)
     for command, extra in (
         ("evaluate", ["--env", "ShipLanding/Timing-v0"]),
         ("envelope", ["--sea-states", "4", "--policy", "forecast"]),
@@ -145,6 +146,8 @@ def test_local_and_ray_give_identical_episodes(
             path = tmp_path / f"{command}_{backend}.json"
             assert main([*argv, "--backend", backend, "--json", str(path)]) == 0
             paths.append(path)
-        assert paths[0].read_bytes() == paths[1].read_bytes()
-        assert json.loads(paths[0].read_text())["complete"] is True
+        local, ray = (json.loads(p.read_text()) for p in paths)
+        assert local.pop("provenance")["commit"] == ray.pop("provenance")["commit"]
+        assert json.dumps(local) == json.dumps(ray)
+        assert local["complete"] is True
     capsys.readouterr()

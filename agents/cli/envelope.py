@@ -190,10 +190,19 @@ def _config(args: argparse.Namespace) -> Any:
 def _check_policies(cfg: Any) -> None:
     """Build every policy on the envs of the first and the last cell (the lowest and
     the highest values of every axis): a bad policy or a value the env rejects
-    fails here, in one line, not in a worker."""
+    fails here, in one line, not in a worker. A saved agent runs on the id it was
+    trained on only, as in ``ship-landing evaluate``."""
+    from agents.cli.evaluate import _trained_env
     from agents.evaluation.envelope import cell_spec, make_cell_env
     from agents.policies.registry import make_policy
 
+    for policy in cfg.policies:
+        trained = _trained_env(policy)
+        if trained is not None and trained != cfg.env_id:
+            raise ValueError(
+                f"--policy {policy}: trained on {trained}, not on --env {cfg.env_id}; a saved "
+                "agent's envelope runs on the id it was trained on"
+            )
     cells = cfg.grid.cells()
     for cell in dict.fromkeys([cells[0], cells[-1]]):
         for policy in cfg.policies:

@@ -34,6 +34,7 @@ from agents.features.decisions import (
 )
 from agents.features.end_to_end import (
     DEFAULT_DECISION_HZ,
+    EndToEnd,
     end_to_end_observation,
     end_to_end_size,
     steps_per_decision,
@@ -49,6 +50,7 @@ ALGOS: tuple[str, ...] = ("a2c", "ddpg", "dqn", "ppo", "sac", "td3")
 _ZOO_WRAPPERS: dict[str, str] = {
     f"{cls.__module__}.{cls.__qualname__}": name for name, cls in WRAPPERS.items() if cls
 }
+_ZOO_WRAPPERS[f"{EndToEnd.__module__}.{EndToEnd.__qualname__}"] = "end_to_end"
 """rl-zoo3 ``env_wrapper`` entries that :class:`SB3Policy` can replay, by wrapper name."""
 
 
@@ -138,7 +140,7 @@ def _zoo_wrapper(entry: Any, where: Path) -> dict[str, Any]:
             f"allowed: {allowed}"
         )
     wrapper = _ZOO_WRAPPERS[name]
-    cls: Any = WRAPPERS[wrapper]
+    cls: Any = EndToEnd if wrapper == "end_to_end" else WRAPPERS[wrapper]
     params = {k: v for k, v in inspect.signature(cls).parameters.items() if k != "env"}
     kwargs = dict(kwargs or {})
     unknown = sorted(set(kwargs) - set(params))

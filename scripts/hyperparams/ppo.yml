@@ -43,3 +43,51 @@ ShipLanding/Landing-v0:
   learning_rate: !!float 3e-4
   clip_range: 0.2
   policy_kwargs: "dict(net_arch=[64, 64])"
+
+# End-to-end (issue 15): the agent flies Landing-v1 itself. One agent step is one
+# velocity command held for 0.5 s (decision_hz 2: 15 control steps at 30 Hz); the
+# observation is the raw one plus per-row rest margins of the forecast
+# (agents/features/end_to_end.py). Training episodes last 40 s (env_kwargs); the
+# learning curves in docs/rl/ are measured on the full 300-s episodes. The same
+# recipe as `python -m scripts.train_agent --wrapper end_to_end ...` in docs/rl/README.md.
+ShipLanding/Landing-v1:
+  env_wrapper:
+    - agents.features.end_to_end.EndToEnd:
+        decision_hz: 2.0
+        features: obs_row_margins
+  env_kwargs:
+    episode_seconds: 40.0
+  normalize: "dict(norm_obs=True, norm_reward=True, gamma=0.995)"
+  n_envs: 4
+  n_timesteps: !!float 2e5
+  policy: "MlpPolicy"
+  n_steps: 256
+  batch_size: 128
+  n_epochs: 10
+  gamma: 0.995
+  gae_lambda: 0.95
+  ent_coef: 0.0
+  learning_rate: !!float 3e-4
+  clip_range: 0.2
+  policy_kwargs: "dict(net_arch=[128, 128], log_std_init=-0.5)"
+
+ShipLanding/LandingIrregular-v1:
+  env_wrapper:
+    - agents.features.end_to_end.EndToEnd:
+        decision_hz: 2.0
+        features: obs_row_margins
+  env_kwargs:
+    episode_seconds: 40.0
+  normalize: "dict(norm_obs=True, norm_reward=True, gamma=0.995)"
+  n_envs: 4
+  n_timesteps: !!float 2e5
+  policy: "MlpPolicy"
+  n_steps: 256
+  batch_size: 128
+  n_epochs: 10
+  gamma: 0.995
+  gae_lambda: 0.95
+  ent_coef: 0.0
+  learning_rate: !!float 3e-4
+  clip_range: 0.2
+  policy_kwargs: "dict(net_arch=[128, 128], log_std_init=-0.5)"

@@ -13,6 +13,7 @@ from ship_landing_env.envs import config as cfg
 from ship_landing_env.envs.base import ShipLandingBase
 from ship_landing_env.envs.docs import fill_docstring
 from ship_landing_env.obs import ObservationLayout
+from ship_landing_env.rest import rest_ratios
 
 __all__ = ["LandingEnv"]
 
@@ -85,7 +86,14 @@ class LandingEnv(ShipLandingBase):
     gear_height, 0) + approach_speed_weight · |vel_rel_pad|)``, each term the change
     of its own part: ``horizontal`` (pad offset, level; weight 2.0 per m),
     ``height`` (gear height above the pad; 1.0 per m), ``speed`` (speed relative
-    to the pad; 1.0 per m/s). ``terminal`` as for ``"v0"``. The terms use the
+    to the pad; 1.0 per m/s). ``terminal`` as for ``"v0"``, except that a clean
+    touchdown at the wrong time (outcome ``outside_rest_period``) is penalised by how
+    far the deck was from rest: ``−failure_penalty · clip(excess / rest_excess_scale,
+    0.1, 1)``, where ``excess`` is the largest rest ratio (|roll|, |pitch| and |pad
+    vertical speed| as fractions of their limits) over the touchdown and securing
+    time, minus 1 (``rest_excess_scale`` 1.0: a touchdown at twice a limit is a
+    full failure). A near miss thus costs less than a hard landing or a timeout,
+    which gives an agent a gradient towards the rest periods. The terms use the
     simulator's truth (the reward is the designer's, not the agent's), at the end
     of the step (after the securing time when one was flown). Starting 8–12 m
     above the pad and up to 4.2 m off it, a landing on the pad collects about
@@ -136,7 +144,8 @@ class LandingEnv(ShipLandingBase):
     - ``reward``: ``"v0"`` (default, the ``-v0`` ids) or ``"shaped"`` (the ``-v1`` ids).
     - ``distance_weight`` (0.05), ``speed_weight`` (0.02) (``"v0"`` only),
       ``horizontal_weight`` (2.0), ``height_weight`` (1.0), ``approach_speed_weight``
-      (1.0) (``"shaped"`` only), ``success_bonus`` (100), ``failure_penalty`` (50).
+      (1.0), ``rest_excess_scale`` (1.0) (``"shaped"`` only), ``success_bonus`` (100),
+      ``failure_penalty`` (50).
 
     Read-only attributes for policies and evaluators (on ``env.unwrapped``):
     ``layout`` (:class:`~ship_landing_env.obs.ObservationLayout`), ``forecast_dt``,
@@ -176,6 +185,7 @@ class LandingEnv(ShipLandingBase):
         horizontal_weight: float = 2.0,
         height_weight: float = 1.0,
         approach_speed_weight: float = 1.0,
+        rest_excess_scale: float = 1.0,
         **kwargs: Any,
     ) -> None:
         self.distance_weight = cfg.check_range("distance_weight", distance_weight, 0.0, 1e3, False)
@@ -189,6 +199,8 @@ class LandingEnv(ShipLandingBase):
                 ("approach_speed_weight", approach_speed_weight),
             )
         )
+        self.rest_excess_scale = cfg.check_range("rest_excess_scale", rest_excess_scale, 0.01, 1e3)
+        self._rest_excess: float | None = None
         if self.reward == "shaped":
             self.reward_terms = self.SHAPED_TERMS
         super().__init__(**kwargs)
@@ -199,6 +211,7 @@ class LandingEnv(ShipLandingBase):
                 horizontal_weight=horizontal_weight,
                 height_weight=height_weight,
                 approach_speed_weight=approach_speed_weight,
+                rest_excess_scale=rest_excess_scale,
             )
         EzPickle.__init__(
             self, distance_weight=distance_weight, speed_weight=speed_weight, **extra, **kwargs
@@ -235,6 +248,27 @@ class LandingEnv(ShipLandingBase):
             "distance": -self.distance_weight * dist * self.control_dt,
             "speed": -self.speed_weight * speed * self.control_dt,
         }
+
+    def _episode_end(self, s: Any, event: Any) -> tuple[str | None, Any]:
+        outcome, rec = super()._episode_end(s, event)
+        self._rest_excess = None
+        if self.reward == "shaped" and outcome == "outside_rest_period" and rec is not None:
+            self._rest_excess = self._touchdown_rest_excess(float(rec["time_s"]))
+        return outcome, rec
+
+    def _touchdown_rest_excess(self, time_s: float) -> float:
+        """Largest rest ratio over the touchdown and securing time, minus 1 (true model)."""
+        ts = self.t0 + time_s + np.linspace(0.0, self.rest.securing_time_s, 101)
+        motion = np.asarray(self.model.motion(ts))
+        vz = self.model.pad_vertical_velocity(ts, self.lever_arm)
+        ratios = rest_ratios(motion[:, 2], motion[:, 1], vz, self.rest)
+        return float(max(np.max(r) for r in ratios)) - 1.0
+
+    def _terminal_reward(self, outcome: str | None) -> float:
+        if self._rest_excess is not None and outcome == "outside_rest_period":
+            graded = min(max(self._rest_excess / self.rest_excess_scale, 0.1), 1.0)
+            return -self.failure_penalty * graded
+        return super()._terminal_reward(outcome)
 
     def _potential(self) -> tuple[float, float, float]:
         """The three parts of Φ (horizontal, height, speed) at the current truth."""

@@ -1,0 +1,158 @@
+"""Learning curves of training runs: success rate against environment steps.
+
+Reads the ``curve.jsonl`` of ``scripts/train_agent.py --curve-episodes N`` runs
+(one per training seed, all on the same fixed evaluation seas), writes their
+points to one JSON and one CSV, and draws the mean over runs with a min–max band.
+Optionally runs the ``forecast`` scripted rule on the same seas as a reference
+line (``--reference-rule forecast``).
+
+Example (from the repository root)::
+
+    python -m scripts.learning_curves --runs runs/e2e_s0 runs/e2e_s1 runs/e2e_s2 \\
+        --out docs/rl/learning_curves_landing_v1 --reference-rule forecast
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import tyro
+
+__all__ = ["Args", "main", "read_curve"]
+
+
+@dataclass
+class Args:
+    """Collect the learning curves of training runs into a figure, a JSON and a CSV."""
+
+    runs: list[str] = field(default_factory=list)
+    """Run folders of scripts/train_agent.py (each with curve.jsonl and train.json)."""
+    out: str = "docs/rl/learning_curves_landing_v1"
+    """Output stem: writes STEM.png, STEM.json and STEM.csv."""
+    title: str = "PPO from scratch, end-to-end, ShipLanding/Landing-v1"
+    """Figure title."""
+    reference_rule: str | None = None
+    """Scripted rule to run on the same seas as a reference line (e.g. forecast)."""
+    reference_json: str | None = None
+    """Read the reference from this JSON (written by an earlier --reference-rule run)."""
+
+
+def read_curve(run: Path) -> dict[str, Any]:
+    """One run's curve rows and its training record."""
+    rows = [json.loads(line) for line in (run / "curve.jsonl").read_text().splitlines() if line]
+    if not rows:
+        raise ValueError(f"{run}: curve.jsonl has no rows")
+    meta = json.loads((run / "train.json").read_text()) if (run / "train.json").is_file() else {}
+    return {"run": str(run), "seed": meta.get("seed"), "train": meta, "rows": rows}
+
+
+def _curve_seeds(curves: list[dict[str, Any]]) -> tuple[str, int, int]:
+    """Env id, first seed and episodes of the curves' seas (the same for all runs)."""
+    facts = set()
+    for c in curves:
+        cmd = c["train"].get("command", "")
+        parts = cmd.split()
+        seed = int(parts[parts.index("--curve-seed") + 1]) if "--curve-seed" in parts else 10_000
+        facts.add((c["train"].get("env_id", ""), seed, int(c["rows"][0]["episodes"])))
+    if len(facts) != 1:
+        raise ValueError(f"runs: evaluated on different seas {sorted(facts)}")
+    return facts.pop()
+
+
+def reference(rule: str, env_id: str, first_seed: int, episodes: int) -> dict[str, Any]:
+    """The scripted rule on the curves' seas: success rate and mean return."""
+    import gymnasium as gym
+
+    import ship_landing_env  # noqa: F401
+    from agents.policies.registry import make_policy
+    from agents.training.curves import evaluate_fixed_seeds
+
+    env = gym.make(env_id)
+    policy = make_policy(rule, env)
+
+    class _Model:  # evaluate_fixed_seeds calls predict on a batch of one
+        def predict(self, x: Any, deterministic: bool = True) -> Any:
+            return policy.predict(x, deterministic=deterministic)
+
+    res = evaluate_fixed_seeds(_Model(), env, range(first_seed, first_seed + episodes))
+    return {"rule": rule, "env_id": env_id, "first_seed": first_seed, **res}
+
+
+def _aligned(curves: list[dict[str, Any]], key: str) -> tuple[np.ndarray, np.ndarray]:
+    n = min(len(c["rows"]) for c in curves)
+    steps = np.array([r["control_steps"] for r in curves[0]["rows"][:n]])
+    vals = np.array([[r[key] for r in c["rows"][:n]] for c in curves])
+    return steps, vals
+
+
+def plot(curves: list[dict[str, Any]], ref: dict[str, Any] | None, args: Args, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    steps, succ = _aligned(curves, "success_rate")
+    _, wall = _aligned(curves, "train_wall_s")
+    fig, ax = plt.subplots(figsize=(7.0, 4.2))
+    x = steps / 1e6
+    ax.fill_between(x, succ.min(0) * 100, succ.max(0) * 100, alpha=0.25, label="min–max")
+    ax.plot(x, succ.mean(0) * 100, lw=2, label=f"mean of {len(curves)} seeds")
+    for c, s in zip(curves, succ):
+        ax.plot(x, s * 100, lw=0.7, alpha=0.6, label=f"seed {c['seed']}")
+    if ref is not None:
+        ax.axhline(ref["success_rate"] * 100, color="k", ls="--", lw=1,
+                   label=f"{ref['rule']} rule, same seas")  # fmt: skip
+    ax.axhline(80, color="grey", ls=":", lw=1, label="80 % target")
+    ax.set_xlabel("environment control steps (30 Hz), millions")
+    ax.set_ylabel(f"success rate on {curves[0]['rows'][0]['episodes']} fixed seas, %")
+    ax.set_ylim(-2, 102)
+    ax.set_title(f"{args.title}\n(wall clock, 1 core: {wall.mean(0)[-1] / 60:.0f} min mean)",
+                 fontsize=10)  # fmt: skip
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="upper left")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def main(args: Args) -> Path:
+    """Write STEM.json, STEM.csv and STEM.png; return the figure's path."""
+    if not args.runs:
+        raise ValueError("runs: give at least one run folder")
+    curves = [read_curve(Path(r)) for r in args.runs]
+    env_id, first, episodes = _curve_seeds(curves)
+    ref = None
+    if args.reference_json:
+        ref = json.loads(Path(args.reference_json).read_text())
+    elif args.reference_rule:
+        ref = reference(args.reference_rule, env_id, first, episodes)
+    stem = Path(args.out)
+    stem.parent.mkdir(parents=True, exist_ok=True)
+    doc = {
+        "env_id": env_id,
+        "curve_seeds": [first, first + episodes - 1],
+        "reference": ref,
+        "runs": [{k: c[k] for k in ("run", "seed", "rows")} | {"command": c["train"].get(
+            "command"), "wall_time_s": c["train"].get("wall_time_s")} for c in curves],
+    }  # fmt: skip
+    stem.with_suffix(".json").write_text(json.dumps(doc, indent=1) + "\n")
+    with stem.with_suffix(".csv").open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["seed", "agent_steps", "control_steps", "train_wall_s", "success_rate",
+                    "mean_return"])  # fmt: skip
+        for c in curves:
+            for r in c["rows"]:
+                w.writerow([c["seed"], r["agent_steps"], r["control_steps"], r["train_wall_s"],
+                            r["success_rate"], round(r["mean_return"], 3)])  # fmt: skip
+    png = stem.with_suffix(".png")
+    plot(curves, ref, args, png)
+    return png
+
+
+if __name__ == "__main__":
+    print(main(tyro.cli(Args)))

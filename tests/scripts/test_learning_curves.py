@@ -1,0 +1,47 @@
+"""scripts/learning_curves.py: curves of several runs into one figure, JSON and CSV."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import pytest
+
+from scripts.learning_curves import Args, main
+
+
+def _run(root: Path, seed: int, rates: list[float], curve_seed: int = 10_000) -> Path:
+    run = root / f"s{seed}"
+    run.mkdir()
+    rows = [
+        {"agent_steps": i * 100, "control_steps": i * 1500, "wall_s": 10.0 * i,
+         "train_wall_s": 8.0 * i, "eval_s": 2.0, "success_rate": r, "mean_return": 100 * r - 50,
+         "episodes": 4, "outcomes": {"success": int(4 * r)}}
+        for i, r in enumerate(rates)
+    ]  # fmt: skip
+    (run / "curve.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
+    cmd = f"python -m scripts.train_agent --curve-seed {curve_seed} --seed {seed}"
+    meta = {"command": cmd, "seed": seed, "env_id": "ShipLanding/Landing-v1", "wall_time_s": 9.0}
+    (run / "train.json").write_text(json.dumps(meta))
+    return run
+
+
+def test_curves_are_collected_and_drawn(tmp_path: Path) -> None:
+    runs = [_run(tmp_path, s, [0.0, 0.25 * s, 0.5]) for s in range(3)]
+    ref = tmp_path / "ref.json"
+    ref.write_text(json.dumps({"rule": "forecast", "success_rate": 0.75}))
+    png = main(Args(runs=[str(r) for r in runs], out=str(tmp_path / "out" / "c"),
+                    reference_json=str(ref)))  # fmt: skip
+    assert png.is_file() and png.stat().st_size > 1000
+    doc = json.loads((tmp_path / "out" / "c.json").read_text())
+    assert doc["curve_seeds"] == [10_000, 10_003] and doc["reference"]["success_rate"] == 0.75
+    assert [r["seed"] for r in doc["runs"]] == [0, 1, 2]
+    rows = list(csv.DictReader((tmp_path / "out" / "c.csv").open()))
+    assert len(rows) == 9 and rows[4]["success_rate"] == "0.25"
+
+
+def test_runs_on_different_seas_are_refused(tmp_path: Path) -> None:
+    runs = [_run(tmp_path, 0, [0.0]), _run(tmp_path, 1, [0.0], curve_seed=5)]
+    with pytest.raises(ValueError, match="different seas"):
+        main(Args(runs=[str(r) for r in runs], out=str(tmp_path / "c")))

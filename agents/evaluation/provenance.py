@@ -14,9 +14,11 @@ from typing import Any
 
 from assets import ASSETS_DIR
 
-__all__ = ["file_sha256", "git_commit", "provenance"]
+__all__ = ["CODE_PATHS", "file_sha256", "git_commit", "provenance"]
 
 _REPO = Path(__file__).resolve().parents[2]
+CODE_PATHS = ("ship_landing_env", "predictors", "agents", "assets", "pyproject.toml")
+"""What a result depends on: an edit here, not yet committed, marks it ``uncommitted_changes``."""
 
 
 def file_sha256(path: Path) -> str:
@@ -30,8 +32,9 @@ def file_sha256(path: Path) -> str:
 
 def git_commit() -> tuple[str | None, bool | None]:
     """``(commit, dirty)`` of the checkout the package runs from; ``(None, None)``
-    for an installed wheel or without git. ``dirty`` means tracked files differ
-    from the commit."""
+    for an installed wheel or without git. ``dirty`` means tracked code or asset
+    files (:data:`CODE_PATHS`) differ from the commit; results written into
+    ``docs/`` do not count."""
 
     def git(*args: str) -> str | None:
         try:
@@ -45,7 +48,7 @@ def git_commit() -> tuple[str | None, bool | None]:
     commit = git("rev-parse", "HEAD")
     if commit is None:
         return None, None
-    status = git("status", "--porcelain", "--untracked-files=no")
+    status = git("status", "--porcelain", "--untracked-files=no", "--", *CODE_PATHS)
     return commit, bool(status)
 
 

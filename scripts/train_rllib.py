@@ -33,30 +33,13 @@ import sys
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Any
 
 import tyro
 
+from scripts.train_agent import JsonObject
+
 __all__ = ["Args", "build_config", "main"]
-
-JsonObject = Annotated[
-    dict[str, Any],
-    tyro.constructors.PrimitiveConstructorSpec(
-        nargs=1,
-        metavar="JSON",
-        instance_from_str=lambda strings: _json_object(strings[0]),
-        is_instance=lambda value: isinstance(value, dict),
-        str_from_instance=lambda value: [json.dumps(value)],
-    ),
-]
-"""A ``dict`` given on the command line as one JSON object (``'{"sea": "knox"}'``)."""
-
-
-def _json_object(text: str) -> dict[str, Any]:
-    value = json.loads(text)
-    if not isinstance(value, dict):
-        raise ValueError(f"env_kwargs: expected a JSON object, got {text!r}")
-    return value
 
 
 @dataclass

@@ -111,7 +111,8 @@ def plot(curves: list[dict[str, Any]], ref: dict[str, Any] | None, args: Args, p
     ax.set_xlabel("environment control steps (30 Hz), millions")
     ax.set_ylabel(f"success rate on {curves[0]['rows'][0]['episodes']} fixed seas, %")
     ax.set_ylim(-2, 102)
-    ax.set_title(f"{args.title}\n(wall clock, 1 core: {wall.mean(0)[-1] / 60:.0f} min mean)",
+    ax.set_title(f"{args.title}\n(training wall clock per run to the last point: "
+                 f"{wall.mean(0)[-1] / 60:.0f} min; see docs/rl/README.md)",
                  fontsize=10)  # fmt: skip
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="upper left")

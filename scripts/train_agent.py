@@ -278,10 +278,22 @@ def main(args: Args) -> Path:
         # the warm-started policy before any PPO update, loadable like the final one
         model.save(out / "bc_model.zip")
         venv.save(str(out / "bc_model_vecnormalize.pkl"))
+    # the record is written before training too, so a run stopped early still has it
+    (out / "train.json").write_text(json.dumps(_meta(args, bc, None), indent=2) + "\n")
     model.learn(args.timesteps, callback=callbacks, progress_bar=args.progress)
     model.save(out / "model.zip")
     venv.save(str(out / "vecnormalize.pkl"))
-    meta = {
+    meta = _meta(args, bc, round(time.time() - t0, 1))
+    (out / "train.json").write_text(json.dumps(meta, indent=2) + "\n")
+    venv.close()
+    if eval_env is not None:
+        eval_env.close()
+    return out
+
+
+def _meta(args: Args, bc: dict[str, float], wall_time_s: float | None) -> dict[str, Any]:
+    """The training record (``train.json``); ``wall_time_s`` None while training."""
+    return {
         "command": "python -m scripts.train_agent " + shlex.join(_argv_of(args)),
         "seed": args.seed,
         "env_id": args.env_id,
@@ -293,14 +305,9 @@ def main(args: Args) -> Path:
         "episode_seconds": args.episode_seconds,
         "timesteps": args.timesteps,
         "behaviour_cloning": bc,
-        "wall_time_s": round(time.time() - t0, 1),
+        "wall_time_s": wall_time_s,
         "code_commit": _git_commit(),
     }
-    (out / "train.json").write_text(json.dumps(meta, indent=2) + "\n")
-    venv.close()
-    if eval_env is not None:
-        eval_env.close()
-    return out
 
 
 def _curve_callback(args: Args, out: Path, t0: float) -> Any:

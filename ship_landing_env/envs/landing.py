@@ -86,14 +86,17 @@ class LandingEnv(ShipLandingBase):
     gear_height, 0) + approach_speed_weight · |vel_rel_pad|)``, each term the change
     of its own part: ``horizontal`` (pad offset, level; weight 2.0 per m),
     ``height`` (gear height above the pad; 1.0 per m), ``speed`` (speed relative
-    to the pad; 1.0 per m/s). ``terminal`` as for ``"v0"``, except that a clean
-    touchdown at the wrong time (outcome ``outside_rest_period``) is penalised by how
-    far the deck was from rest: ``−failure_penalty · clip(excess / rest_excess_scale,
-    0.1, 1)``, where ``excess`` is the largest rest ratio (|roll|, |pitch| and |pad
-    vertical speed| as fractions of their limits) over the touchdown and securing
-    time, minus 1 (``rest_excess_scale`` 1.0: a touchdown at twice a limit is a
-    full failure). A near miss thus costs less than a hard landing or a timeout,
-    which gives an agent a gradient towards the rest periods. The terms use the
+    to the pad; 1.0 per m/s). ``terminal`` as for ``"v0"``, except that a touchdown
+    on the gear that fails a landing limit (outcomes ``hard_landing``, ``tipped``,
+    ``off_pad``, ``outside_rest_period``) is penalised by how far outside the
+    limits it was: ``−failure_penalty · clip(excess / rest_excess_scale, 0.1, 1)``,
+    where ``excess`` is the largest of the touchdown's ratios to its limits, minus 1:
+    sink rate / ``max_sink_rate_mps``, miss distance / ``max_miss_distance_m``, tilt /
+    ``max_tilt_rad``, and the rest ratios (|roll|, |pitch| and |pad vertical speed|
+    as fractions of their limits) over the touchdown and securing time
+    (``rest_excess_scale`` 1.0: a touchdown at twice a limit is a full failure).
+    A near miss thus costs less than a crash, a bounce or a timeout, which gives an
+    agent a gradient towards soft, centred landings in the rest periods. The terms use the
     simulator's truth (the reward is the designer's, not the agent's), at the end
     of the step (after the securing time when one was flown). Starting 8–12 m
     above the pad and up to 4.2 m off it, a landing on the pad collects about
@@ -175,6 +178,8 @@ class LandingEnv(ShipLandingBase):
     reward_terms: tuple[str, ...] = ("distance", "speed", "terminal")
     REWARDS = ("v0", "shaped")
     SHAPED_TERMS = ("horizontal", "height", "speed", "terminal")
+    GRADED = ("hard_landing", "tipped", "off_pad", "outside_rest_period")
+    """Touchdown outcomes whose shaped terminal penalty is graded by the excess."""
 
     def __init__(
         self,
@@ -252,8 +257,14 @@ class LandingEnv(ShipLandingBase):
     def _episode_end(self, s: Any, event: Any) -> tuple[str | None, Any]:
         outcome, rec = super()._episode_end(s, event)
         self._rest_excess = None
-        if self.reward == "shaped" and outcome == "outside_rest_period" and rec is not None:
-            self._rest_excess = self._touchdown_rest_excess(float(rec["time_s"]))
+        if self.reward == "shaped" and outcome in self.GRADED and rec is not None:
+            lim = self.limits
+            self._rest_excess = max(
+                max(float(rec["sink_rate_mps"]), 0.0) / lim.max_sink_rate_mps - 1.0,
+                float(rec["miss_distance_m"]) / lim.max_miss_distance_m - 1.0,
+                math.radians(float(rec["tilt_rel_deck_deg"])) / lim.max_tilt_rad - 1.0,
+                self._touchdown_rest_excess(float(rec["time_s"])),
+            )
         return outcome, rec
 
     def _touchdown_rest_excess(self, time_s: float) -> float:
@@ -265,7 +276,7 @@ class LandingEnv(ShipLandingBase):
         return float(max(np.max(r) for r in ratios)) - 1.0
 
     def _terminal_reward(self, outcome: str | None) -> float:
-        if self._rest_excess is not None and outcome == "outside_rest_period":
+        if self._rest_excess is not None and outcome in self.GRADED:
             graded = min(max(self._rest_excess / self.rest_excess_scale, 0.1), 1.0)
             return -self.failure_penalty * graded
         return super()._terminal_reward(outcome)

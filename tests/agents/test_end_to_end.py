@@ -168,12 +168,12 @@ def test_train_tiny_agent_write_curve_and_load_it(tmp_path: Path) -> None:
     assert all(np.array_equal(acts[0], a) for a in acts[:6]) and acts[0].shape == (4,)
 
 
-def _descend_to_touchdown(env: gym.Env, seed: int) -> dict:
+def _descend_to_touchdown(env: gym.Env, seed: int, sink: float = 0.5) -> dict:
     env.reset(seed=seed)
     u = env.unwrapped
     while True:
         (x, y, _), _ = u.true_relative_state()
-        down = -0.5 if math.hypot(x, y) < 0.5 else 0.0
+        down = -sink if math.hypot(x, y) < 0.5 else 0.0
         a = np.clip(np.array([-x / 3, -y / 3, down, 0.0], dtype=np.float32), -1, 1)
         _, _, term, trunc, info = env.step(a)
         if term or trunc:
@@ -195,3 +195,14 @@ def test_a_touchdown_outside_rest_costs_by_how_far_the_deck_was_from_rest() -> N
     v0 = gym.make("ShipLanding/Landing-v1", reward="v0", episode_seconds=60.0)
     info = _descend_to_touchdown(EndToEnd(v0), 3)
     assert info["outcome"] == "outside_rest_period" and info["reward_terminal"] == -50.0
+
+
+def test_a_hard_landing_costs_by_its_sink_rate_excess() -> None:
+    env = EndToEnd(gym.make("ShipLanding/Landing-v1", episode_seconds=60.0))
+    info = _descend_to_touchdown(env, 2, sink=0.9)  # 1.8 m/s commanded
+    assert info["outcome"] == "hard_landing"
+    sink_excess = info["touchdown"]["sink_rate_mps"] / 1.5 - 1.0
+    excess = env.unwrapped._rest_excess
+    assert excess >= sink_excess > 0
+    assert info["reward_terminal"] == pytest.approx(-50.0 * min(max(excess, 0.1), 1.0))
+    assert info["reward_terminal"] > -50.0

@@ -32,9 +32,15 @@ class Args:
 
     runs: list[str] = field(default_factory=list)
     """Run folders of scripts/train_agent.py (each with curve.jsonl and train.json)."""
+    label: str = "PPO"
+    """Legend label of the runs' recipe."""
+    other_runs: list[str] = field(default_factory=list)
+    """Run folders of a second recipe, drawn beside the first (optional)."""
+    other_label: str = "PPO, other recipe"
+    """Legend label of the second recipe."""
     out: str = "docs/rl/learning_curves_landing_v1"
     """Output stem: writes STEM.png, STEM.json and STEM.csv."""
-    title: str = "PPO from scratch, end-to-end, ShipLanding/Landing-v1"
+    title: str = "PPO from scratch, end-to-end, ShipLanding/Landing-v1 (300-s episodes)"
     """Figure title."""
     reference_rule: str | None = None
     """Scripted rule to run on the same seas as a reference line (e.g. forecast)."""
@@ -90,32 +96,45 @@ def _aligned(curves: list[dict[str, Any]], key: str) -> tuple[np.ndarray, np.nda
     return steps, vals
 
 
-def plot(curves: list[dict[str, Any]], ref: dict[str, Any] | None, args: Args, path: Path) -> None:
+def _group_plot(ax: Any, curves: list[dict[str, Any]], label: str, color: str) -> None:
+    steps, succ = _aligned(curves, "success_rate")
+    _, wall = _aligned(curves, "train_wall_s")
+    x = steps / 1e6
+    n = len(curves)
+    minutes = wall.mean(0)[-1] / 60
+    if n > 1:
+        ax.fill_between(x, succ.min(0) * 100, succ.max(0) * 100, color=color, alpha=0.2)
+    ax.plot(x, succ.mean(0) * 100, lw=2, color=color,
+            label=f"{label}: {'mean, min–max of ' if n > 1 else ''}{n} seed{'s' * (n > 1)}, "
+                  f"{minutes:.0f} min/run")  # fmt: skip
+    if n > 1:
+        for s in succ:
+            ax.plot(x, s * 100, lw=0.6, alpha=0.5, color=color)
+
+
+def plot(
+    groups: list[tuple[str, list[dict[str, Any]]]], ref: dict[str, Any] | None, args: Args,
+    path: Path,
+) -> None:  # fmt: skip
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    steps, succ = _aligned(curves, "success_rate")
-    _, wall = _aligned(curves, "train_wall_s")
-    fig, ax = plt.subplots(figsize=(7.0, 4.2))
-    x = steps / 1e6
-    ax.fill_between(x, succ.min(0) * 100, succ.max(0) * 100, alpha=0.25, label="min–max")
-    ax.plot(x, succ.mean(0) * 100, lw=2, label=f"mean of {len(curves)} seeds")
-    for c, s in zip(curves, succ):
-        ax.plot(x, s * 100, lw=0.7, alpha=0.6, label=f"seed {c['seed']}")
+    fig, ax = plt.subplots(figsize=(7.5, 4.4))
+    for (label, curves), color in zip(groups, ("tab:blue", "tab:orange", "tab:green")):
+        _group_plot(ax, curves, label, color)
     if ref is not None:
         ax.axhline(ref["success_rate"] * 100, color="k", ls="--", lw=1,
-                   label=f"{ref['rule']} rule, same seas")  # fmt: skip
+                   label=f"{ref['rule']} rule on the same seas")  # fmt: skip
     ax.axhline(80, color="grey", ls=":", lw=1, label="80 % target")
     ax.set_xlabel("environment control steps (30 Hz), millions")
-    ax.set_ylabel(f"success rate on {curves[0]['rows'][0]['episodes']} fixed seas, %")
+    episodes = groups[0][1][0]["rows"][0]["episodes"]
+    ax.set_ylabel(f"success rate on {episodes} fixed seas, %")
     ax.set_ylim(-2, 102)
-    ax.set_title(f"{args.title}\n(training wall clock per run to the last point: "
-                 f"{wall.mean(0)[-1] / 60:.0f} min; see docs/rl/README.md)",
-                 fontsize=10)  # fmt: skip
+    ax.set_title(args.title, fontsize=10)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="upper left")
+    ax.legend(fontsize=7.5, loc="center right")
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
@@ -125,8 +144,10 @@ def main(args: Args) -> Path:
     """Write STEM.json, STEM.csv and STEM.png; return the figure's path."""
     if not args.runs:
         raise ValueError("runs: give at least one run folder")
-    curves = [read_curve(Path(r)) for r in args.runs]
-    env_id, first, episodes = _curve_seeds(curves)
+    groups = [(args.label, [read_curve(Path(r)) for r in args.runs])]
+    if args.other_runs:
+        groups.append((args.other_label, [read_curve(Path(r)) for r in args.other_runs]))
+    env_id, first, episodes = _curve_seeds([c for _, cs in groups for c in cs])
     ref = None
     if args.reference_json:
         ref = json.loads(Path(args.reference_json).read_text())
@@ -138,20 +159,23 @@ def main(args: Args) -> Path:
         "env_id": env_id,
         "curve_seeds": [first, first + episodes - 1],
         "reference": ref,
-        "runs": [{k: c[k] for k in ("run", "seed", "rows")} | {"command": c["train"].get(
-            "command"), "wall_time_s": c["train"].get("wall_time_s")} for c in curves],
+        "recipes": [{"label": label, "runs": [{k: c[k] for k in ("run", "seed", "rows")} | {
+            "command": c["train"].get("command"), "wall_time_s": c["train"].get("wall_time_s"),
+            "notes": c["train"].get("notes")} for c in cs]} for label, cs in groups],
     }  # fmt: skip
     stem.with_suffix(".json").write_text(json.dumps(doc, indent=1) + "\n")
     with stem.with_suffix(".csv").open("w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["seed", "agent_steps", "control_steps", "train_wall_s", "success_rate",
-                    "mean_return"])  # fmt: skip
-        for c in curves:
-            for r in c["rows"]:
-                w.writerow([c["seed"], r["agent_steps"], r["control_steps"], r["train_wall_s"],
-                            r["success_rate"], round(r["mean_return"], 3)])  # fmt: skip
+        w.writerow(["recipe", "seed", "agent_steps", "control_steps", "train_wall_s",
+                    "success_rate", "mean_return"])  # fmt: skip
+        for label, cs in groups:
+            for c in cs:
+                for r in c["rows"]:
+                    w.writerow([label, c["seed"], r["agent_steps"], r["control_steps"],
+                                r["train_wall_s"], r["success_rate"],
+                                round(r["mean_return"], 3)])  # fmt: skip
     png = stem.with_suffix(".png")
-    plot(curves, ref, args, png)
+    plot(groups, ref, args, png)
     return png
 
 

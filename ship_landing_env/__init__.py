@@ -45,10 +45,12 @@ documented in :class:`ship_landing_env.envs.landing.LandingEnv`) instead of v0's
 LANDING_V1_REWARD_THRESHOLD = 85.0
 """``reward_threshold`` of the Landing ``-v1`` specs: the mean episode return (shaped
 reward, 300-s episodes) of a solved agent. An episode returns +100 on success and
-−50 otherwise, plus the shaping's Φ(end) − Φ(start) (about +8 to +20 for a
-touchdown on the pad), so a mean of 85 needs about 80 % success (at +14 of
-shaping: (85 + 50 − 14) / 150 = 81 %). The ``forecast`` scripted rule's mean
-return on Landing-v1 is in ``docs/rl/README.md``."""
+−5 to −50 otherwise (−50 for a timeout, crash or bounce; a touchdown that misses a
+limit by less costs less), plus the shaping's Φ(end) − Φ(start) (about +8 to +20
+for a touchdown on the pad), so a mean of 85 needs about 80 % success (at +14 of
+shaping and −50 per failure: (85 + 50 − 14) / 150 = 81 %). The ``forecast``
+scripted rule scores a mean return of 92.0 at 85 % success on the 20 learning-curve
+seas of ``docs/rl/`` (``docs/rl/reference_forecast_landing_v1.json``)."""
 
 IRREGULAR_KWARGS: dict[str, Any] = {
     "sea": "irregular",

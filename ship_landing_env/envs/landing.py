@@ -90,11 +90,13 @@ class LandingEnv(ShipLandingBase):
     on the gear that fails a landing limit (outcomes ``hard_landing``, ``tipped``,
     ``off_pad``, ``outside_rest_period``) is penalised by how far outside the
     limits it was: ``−failure_penalty · clip(excess / rest_excess_scale, 0.1, 1)``,
-    where ``excess`` is the largest of the touchdown's ratios to its limits, minus 1:
-    sink rate / ``max_sink_rate_mps``, miss distance / ``max_miss_distance_m``, tilt /
-    ``max_tilt_rad``, and the rest ratios (|roll|, |pitch| and |pad vertical speed|
-    as fractions of their limits) over the touchdown and securing time
-    (``rest_excess_scale`` 1.0: a touchdown at twice a limit is a full failure).
+    where ``excess`` is the sum, over the touchdown's ratios to their limits, of
+    ``max(ratio − 1, 0)``: sink rate / ``max_sink_rate_mps``, miss distance /
+    ``max_miss_distance_m``, tilt / ``max_tilt_rad``, and the largest rest ratio
+    (|roll|, |pitch| and |pad vertical speed| as fractions of their limits) over the
+    touchdown and securing time (``rest_excess_scale`` 1.0: a touchdown at twice a
+    limit is a full failure). Every limit missed adds to it, so getting any one of
+    them right pays.
     A near miss thus costs less than a crash, a bounce or a timeout, which gives an
     agent a gradient towards soft, centred landings in the rest periods. The terms use the
     simulator's truth (the reward is the designer's, not the agent's), at the end
@@ -259,12 +261,13 @@ class LandingEnv(ShipLandingBase):
         self._rest_excess = None
         if self.reward == "shaped" and outcome in self.GRADED and rec is not None:
             lim = self.limits
-            self._rest_excess = max(
-                max(float(rec["sink_rate_mps"]), 0.0) / lim.max_sink_rate_mps - 1.0,
-                float(rec["miss_distance_m"]) / lim.max_miss_distance_m - 1.0,
-                math.radians(float(rec["tilt_rel_deck_deg"])) / lim.max_tilt_rad - 1.0,
-                self._touchdown_rest_excess(float(rec["time_s"])),
+            ratios = (
+                max(float(rec["sink_rate_mps"]), 0.0) / lim.max_sink_rate_mps,
+                float(rec["miss_distance_m"]) / lim.max_miss_distance_m,
+                math.radians(float(rec["tilt_rel_deck_deg"])) / lim.max_tilt_rad,
+                self._touchdown_rest_excess(float(rec["time_s"])) + 1.0,
             )
+            self._rest_excess = sum(max(r - 1.0, 0.0) for r in ratios)
         return outcome, rec
 
     def _touchdown_rest_excess(self, time_s: float) -> float:

@@ -36,9 +36,20 @@ def test_curves_are_collected_and_drawn(tmp_path: Path) -> None:
     assert png.is_file() and png.stat().st_size > 1000
     doc = json.loads((tmp_path / "out" / "c.json").read_text())
     assert doc["curve_seeds"] == [10_000, 10_003] and doc["reference"]["success_rate"] == 0.75
-    assert [r["seed"] for r in doc["runs"]] == [0, 1, 2]
+    assert [r["seed"] for r in doc["recipes"][0]["runs"]] == [0, 1, 2]
     rows = list(csv.DictReader((tmp_path / "out" / "c.csv").open()))
     assert len(rows) == 9 and rows[4]["success_rate"] == "0.25"
+
+
+def test_a_second_recipe_is_drawn_beside_the_first(tmp_path: Path) -> None:
+    a = [_run(tmp_path, s, [0.0, 0.1]) for s in range(2)]
+    (tmp_path / "b").mkdir()
+    b = _run(tmp_path / "b", 0, [0.0, 0.5, 0.9])
+    main(Args(runs=[str(r) for r in a], other_runs=[str(b)], label="A", other_label="B",
+              out=str(tmp_path / "c")))  # fmt: skip
+    doc = json.loads((tmp_path / "c.json").read_text())
+    assert [g["label"] for g in doc["recipes"]] == ["A", "B"]
+    assert len(doc["recipes"][1]["runs"][0]["rows"]) == 3
 
 
 def test_runs_on_different_seas_are_refused(tmp_path: Path) -> None:

@@ -84,10 +84,14 @@ class Args:
     """Short episodes per task in the batching run."""
     backends: tuple[str, ...] = BACKEND_CHOICES
     """Backends to measure, of local1, local2, ray2."""
+    rounds: int = 2
+    """Times every backend is measured, in turn (local1, local2, ray2, local1, ...)."""
     out_json: Path = field(default_factory=lambda: ROOT / "docs" / "envelope" / "scaling.json")
     """JSON record to write."""
     out_md: Path = field(default_factory=lambda: ROOT / "docs" / "envelope" / "scaling.md")
     """Markdown table to write."""
+    md_only: bool = False
+    """Measure nothing: rewrite ``out_md`` from the record in ``out_json``."""
 
 
 def timed_chunk(spec: Any, episodes: Sequence[int], seed: int) -> tuple[list[Any], float, int]:
@@ -204,12 +208,34 @@ def _same(a: dict, b: dict) -> bool:
     return strip(a) == strip(b)
 
 
-def measure(args: Args, name: str) -> dict[str, Any]:
+def other_processes(limit: int = 5) -> list[str]:
+    """The busiest other processes (``ps``: %CPU over each one's lifetime, elapsed
+    time, command line cut to 100 characters); ended ones (``<defunct>``, such as
+    the just-stopped workers of this script's Ray instance) left out."""
+    import subprocess
+
+    try:
+        ps = subprocess.run(
+            ["ps", "-eo", "pid,pcpu,etime,args", "--sort=-pcpu", "--no-headers"],
+            capture_output=True, text=True, timeout=10, check=True,
+        ).stdout  # fmt: skip
+    except (OSError, subprocess.SubprocessError):
+        return []
+    out = []
+    for line in ps.splitlines():
+        pid, pcpu, etime, cmd = (line.split(None, 3) + ["", "", "", ""])[:4]
+        mine = not pid.isdigit() or int(pid) == os.getpid()
+        if not mine and "<defunct>" not in cmd and float(pcpu or 0) >= 5.0:
+            out.append(f"{pcpu} %CPU, up {etime}: {cmd[:100]}")
+    return out[:limit]
+
+
+def measure(args: Args, name: str, round_: int = 1) -> dict[str, Any]:
     """Every measurement on one backend (one Ray instance for all of Ray's)."""
     from agents.evaluation.backends import LocalBackend, RayBackend
 
     workers = 1 if name == "local1" else 2
-    out: dict[str, Any] = {"backend": name, "workers": workers}
+    out: dict[str, Any] = {"backend": name, "round": round_, "workers": workers}
     t0 = time.perf_counter()
     backend: Any = RayBackend(None, num_cpus=2) if name == "ray2" else LocalBackend(workers)
     if name == "ray2":
@@ -218,7 +244,7 @@ def measure(args: Args, name: str) -> dict[str, Any]:
     out["start_s"] = time.perf_counter() - t0
     try:
         full = workload_jobs(args, args.episodes, 1, None)
-        print(f"{name}: throughput, {len(full)} episodes ...", flush=True)
+        print(f"round {round_}, {name}: throughput, {len(full)} episodes ...", flush=True)
         out["throughput"] = run_jobs(backend, full, workers)
         short = args.overhead_episode_seconds
         cells = len(_cells(args))
@@ -249,6 +275,17 @@ def _ms(x: float | None) -> str:
     return "–" if x is None else f"{1000 * x:.0f}"
 
 
+def _processes(doc: dict[str, Any]) -> list[str]:
+    out = []
+    for when in ("before", "after"):
+        procs = doc.get(f"other_processes_{when}")
+        if procs is not None:
+            out += [f"The busiest other processes {when} the measurement (`ps`):", ""]
+            out += [f"- {p}" for p in procs] or ["- none above 5 % CPU"]
+            out.append("")
+    return out
+
+
 def format_md(doc: dict[str, Any]) -> str:
     """The Markdown record of :func:`main`'s JSON."""
     a = doc["args"]
@@ -266,31 +303,34 @@ def format_md(doc: dict[str, Any]) -> str:
         f"{doc['cpu_count']} CPUs, {doc['started_utc']} UTC. Command: `{doc['command']}`.",
         "",
         f"**The machine was shared.** Other jobs ran on the same {doc['cpu_count']} cores "
-        "throughout (an evaluation on 2 worker processes and an RL training on one core, "
-        f"among others): the load average was {doc['load_before'][0]:.2f} before the "
+        f"during the measurement: the load average was {doc['load_before'][0]:.2f} before the "
         f"measurement and {doc['load_after'][0]:.2f} after it (1-minute averages; each "
         "step's load is in the table). Every figure below is contended: two workers cannot "
         "double the rate of one when the cores are already busy, and the rates move with "
         "the other jobs from one step to the next.",
         "",
+        *_processes(doc),
         f"**Throughput**: {wl['episodes']} full-length episodes of `{a['policy']}` on "
         f"`{a['env_id']}` (sea state {a['sea_state']}, true wind "
         f"{'/'.join(f'{v:g}' for v in a['wind_speeds_kn'])} kn from "
         f"{'/'.join(f'{d:g}' for d in a['wind_directions_deg'])}°, {a['episodes']} episodes "
         f"per cell, seed {a['seed']}), one episode per task, as `ship-landing envelope` "
         "sends them. Run: first submit to last result; a local pool's process start-up is "
-        "inside it, Ray's start is timed apart.",
+        "inside it (its first result waits for the worker processes to start and import "
+        "torch), Ray's start is timed apart.",
         "",
-        "| backend | run | episodes/s | mean episode (in worker) | Ray start / stop "
-        "| load before → after |",
-        "|---|---:|---:|---:|---:|---|",
+        "| round | backend | run | episodes/s | mean episode (in worker) | first result "
+        "| Ray start / stop | load before → after |",
+        "|---:|---|---:|---:|---:|---:|---:|---|",
     ]
     for r in rows:
         t = r["throughput"]
         ray = f"{r['start_s']:.1f} s / {r['stop_s']:.1f} s" if r["backend"] == "ray2" else "–"
         lines.append(
-            f"| {names[r['backend']]} | {t['wall_s']:.1f} s | {t['episodes_per_s']:.2f} "
-            f"| {t['mean_episode_s']:.2f} s | {ray} | {t['load_before'][0]:.2f} → "
+            f"| {r.get('round', 1)} | {names[r['backend']]} | {t['wall_s']:.1f} s "
+            f"| {t['episodes_per_s']:.2f} | {t['mean_episode_s']:.2f} s "
+            f"| {t['first_result_s']:.1f} s "
+            f"| {ray} | {t['load_before'][0]:.2f} → "
             f"{t['load_after'][0]:.2f} |"
         )
     ov = rows[0]["overhead"]
@@ -308,14 +348,16 @@ def format_md(doc: dict[str, Any]) -> str:
         "In-task: the env's construction and the policy lookup, timed inside the task; "
         "dispatch: the rest (pickling, queueing, the result's way back). In ms:",
         "",
-        "| backend | worker time per task | episode | overhead per task | of which in-task "
-        "| of which dispatch | batched: worker time per episode | load before → after |",
-        "|---|---:|---:|---:|---:|---:|---:|---|",
+        "| round | backend | worker time per task | episode | overhead per task "
+        "| of which in-task | of which dispatch | batched: worker time per episode "
+        "| load before → after |",
+        "|---:|---|---:|---:|---:|---:|---:|---:|---|",
     ]
     for r in rows:
         o, b = r["overhead"], r["batched"]
         lines.append(
-            f"| {names[r['backend']]} | {_ms(o.get('steady_worker_s_per_task'))} "
+            f"| {r.get('round', 1)} | {names[r['backend']]} "
+            f"| {_ms(o.get('steady_worker_s_per_task'))} "
             f"| {_ms(o.get('mean_episode_s_per_task'))} | {_ms(o.get('overhead_per_task_s'))} "
             f"| {_ms(o.get('in_task_overhead_s'))} | {_ms(o.get('dispatch_overhead_s'))} "
             f"| {_ms(b.get('steady_worker_s_per_episode'))} ({b['tasks']} tasks of {a['batch']}) "
@@ -339,11 +381,16 @@ def main(args: Args) -> dict[str, Any]:
     unknown = [b for b in args.backends if b not in BACKEND_CHOICES]
     if unknown:
         raise SystemExit(f"--backends: unknown {unknown}; allowed: {', '.join(BACKEND_CHOICES)}")
+    if args.md_only:
+        record: dict[str, Any] = json.loads(args.out_json.read_text())
+        args.out_md.write_text(format_md(record))
+        print(f"written: {args.out_md} (from {args.out_json})")
+        return record
     commit, dirty = git_commit()
     started = time.strftime("%Y-%m-%d %H:%M", time.gmtime())
     doc: dict[str, Any] = {
         "kind": "ship-landing envelope scaling",
-        "command": "python -m scripts.envelope_scaling " + " ".join(sys.argv[1:]),
+        "command": " ".join(["python -m scripts.envelope_scaling", *sys.argv[1:]]),
         "commit": commit,
         "dirty": dirty,
         "started_utc": started,
@@ -355,8 +402,10 @@ def main(args: Args) -> dict[str, Any]:
         "shared_machine": "other jobs ran on the same cores during the measurement",
     }
     t0 = time.perf_counter()
-    rows = [measure(args, name) for name in args.backends]
+    doc["other_processes_before"] = other_processes()
+    rows = [measure(args, name, k + 1) for k in range(args.rounds) for name in args.backends]
     doc["load_after"] = _load()
+    doc["other_processes_after"] = other_processes()
     doc["total_s"] = time.perf_counter() - t0
     first = rows[0]["throughput"]["_results"]
     doc["identical_episodes"] = all(_same(first, r["throughput"]["_results"]) for r in rows)

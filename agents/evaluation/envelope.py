@@ -259,11 +259,11 @@ POLICY_CACHE_SIZE = 16
 def _fresh_env_and_policy(spec: EvalSpec) -> tuple[Any, Any]:
     """A new env for ``spec`` and its (cached) policy.
 
-    Every episode gets an env of its own: the ``-v1`` envs carry state from one
-    episode into the next (an episode run on a fresh env and the same episode
-    after another differ in the 11th digit), so reusing envs would make the
-    results depend on which worker ran which episode before. Building an env
-    costs a few hundredths of a second against seconds per episode."""
+    Every episode gets an env of its own, so a cell's episodes never depend on
+    which worker ran what before, whatever state a future env version might keep
+    between episodes (a reused env is bit-identical to a fresh one today:
+    ``tests/envs/test_api.py::test_a_reused_env_matches_a_fresh_one``). Building an
+    env costs about 11 ms against seconds per episode."""
     from agents.policies.registry import make_policy
 
     env = make_cell_env(spec)

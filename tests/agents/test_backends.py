@@ -128,7 +128,7 @@ def test_local_and_ray_give_identical_episodes(
     outcomes = {r.outcome for results in local.values() for r in results}
     assert len(outcomes) > 1  # not only timeouts: touchdowns and their statistics compared
     # the evaluate routing, on Timing-v0: evaluate's workers reuse their envs, and a
-    # -v1 env carries state from one episode into the next (see envelope.py)
+    # reused env matches a fresh one (tests/envs/test_api.py)
     specs = [EvalSpec("naive", "ShipLanding/Timing-v0", env_kwargs={"episode_seconds": SECONDS})]
     one = evaluate_policy_episodes(specs, 3, seed=2, progress=False)
     two = evaluate_policy_episodes(specs, 3, seed=2, progress=False, backend=RayBackend())

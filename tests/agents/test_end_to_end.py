@@ -206,3 +206,25 @@ def test_a_hard_landing_costs_by_its_sink_rate_excess() -> None:
     assert excess >= sink_excess > 0
     assert info["reward_terminal"] == pytest.approx(-50.0 * min(max(excess, 0.1), 1.0))
     assert info["reward_terminal"] > -50.0
+
+
+def test_the_shipped_end_to_end_agent_loads_by_name_and_holds_its_command() -> None:
+    from agents.policies.registry import make_policy, shipped_policy_names
+
+    assert "e2e_landing_v1" in shipped_policy_names()
+    env = gym.make("ShipLanding/Landing-v1", episode_seconds=2.0)
+    policy = make_policy("e2e_landing_v1", env)
+    meta = policy.meta  # type: ignore[attr-defined]
+    assert meta["wrapper"] == "end_to_end" and meta["env_id"] == "ShipLanding/Landing-v1"
+    assert policy.steps_per_decision == round(30 / meta["decision_hz"])  # type: ignore[attr-defined]
+    obs, _ = env.reset(seed=0)
+    policy.reset()
+    acts = []
+    for i in range(policy.steps_per_decision + 1):  # type: ignore[attr-defined]
+        a, _ = policy.predict(obs, episode_start=np.array([i == 0]))
+        assert a.shape == (4,) and np.all(np.abs(a) <= 1)
+        acts.append(a)
+        obs = env.step(a)[0]
+    assert all(np.array_equal(acts[0], a) for a in acts[:-1])
+    with pytest.raises(ValueError, match="Landing"):
+        make_policy("e2e_landing_v1", gym.make("ShipLanding/Timing-v1"))

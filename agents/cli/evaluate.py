@@ -322,13 +322,20 @@ def _write_plots(out: Path, specs: list[Any], runs: list[Any], summaries: list[A
 
 
 def demo_evaluate(args: argparse.Namespace) -> int:
-    """The main job's evaluation: every scripted and shipped policy on both envs."""
+    """The main job's evaluation: every scripted policy, and every shipped policy
+    trained on one of them, on both ``-v0`` envs (a shipped agent of another id is
+    named, with the command that evaluates it)."""
     from agents.policies.registry import policy_names
 
+    envs = ["ShipLanding/Landing-v0", "ShipLanding/Timing-v0"]
+    policies, elsewhere = [], []
+    for name in policy_names():
+        trained = _trained_env(name)
+        (policies if trained in (None, *envs) else elsewhere).append((name, trained))
     ns = argparse.Namespace(
-        policy=list(policy_names()),
+        policy=[name for name, _ in policies],
         sea=DEFAULT_SEA,
-        env=["ShipLanding/Landing-v0", "ShipLanding/Timing-v0"],
+        env=envs,
         episodes=args.episodes,
         seed=args.seed,
         workers=args.workers,
@@ -341,4 +348,9 @@ def demo_evaluate(args: argparse.Namespace) -> int:
         quiet=args.quiet,
     )
     print(f"Landing evaluation on random sea_state_5 seas, {args.episodes} episodes per policy:\n")
+    for name, trained in elsewhere:
+        print(
+            f"{name} was trained on {trained}, not evaluated here: "
+            f"ship-landing evaluate --policy {name} --env {trained}"
+        )
     return run_evaluate(ns)

@@ -317,5 +317,9 @@ def test_an_interrupted_run_writes_partial_results_and_exits_130(
 def test_demo_ends_with_the_policy_table(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
     argv = ["demo", "--seas", "2", "--episodes", "1", "--workers", "1", "--quiet"]
     assert main([*argv, "--plot", str(tmp_path / "deck.png")]) == 0
-    rows = _rows(capsys.readouterr().out)
+    out = capsys.readouterr().out
+    rows = _rows(out)
     assert {"naive", "reactive", "forecast", "oracle", "ppo_timing", "ppo_landing"} <= set(rows)
+    # a shipped agent of a v1 id is named with its own command, not run on v0
+    assert "e2e_landing_v1" not in rows
+    assert "ship-landing evaluate --policy e2e_landing_v1 --env ShipLanding/Landing-v1" in out

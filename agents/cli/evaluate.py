@@ -328,7 +328,8 @@ def demo_evaluate(args: argparse.Namespace) -> int:
     from agents.policies.registry import policy_names
 
     envs = ["ShipLanding/Landing-v0", "ShipLanding/Timing-v0"]
-    policies, elsewhere = [], []
+    policies: list[tuple[str, str | None]] = []
+    elsewhere: list[tuple[str, str | None]] = []
     for name in policy_names():
         trained = _trained_env(name)
         (policies if trained in (None, *envs) else elsewhere).append((name, trained))

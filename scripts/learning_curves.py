@@ -176,8 +176,9 @@ def main(args: Args) -> Path:
                                 round(r["mean_return"], 3)])  # fmt: skip
     png = stem.with_suffix(".png")
     plot(groups, ref, args, png)
+    print(f"figure: {png}")
     return png
 
 
 if __name__ == "__main__":
-    print(main(tyro.cli(Args)))
+    main(tyro.cli(Args))

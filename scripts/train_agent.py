@@ -84,15 +84,13 @@ class Args:
     algo: str = "ppo"
     """ppo or sac (SAC needs a continuous action space)."""
     wrapper: str = "auto"
-    """Decision wrapper: timing_decisions, landing_decisions, end_to_end, none, or auto
-    (made for env_id)."""
+    """Decision wrapper: timing_decisions, landing_decisions, end_to_end, none or auto."""
     decision_interval_s: float = 0.5
     """Simulated seconds per agent decision (the decision wrappers)."""
     decision_hz: float = 5.0
     """Agent decisions per simulated second (end_to_end; must divide the control rate)."""
     features: str = "touchdown_margins"
-    """Rest features the wrappers give: channels, combined, compact or touchdown; with
-    end_to_end: obs or obs_row_margins."""
+    """Rest features of the wrapper (decisions: touchdown_margins…; end_to_end: obs…)."""
     timesteps: int = 200_000
     """Total agent steps to train for."""
     n_envs: int = 2

@@ -5,10 +5,7 @@ give one-line errors before any episode."""
 from __future__ import annotations
 
 import json
-import logging
-import os
 import socket
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -88,19 +85,6 @@ def test_a_missing_ray_names_the_extra(
         assert main(argv) == 2
         err = capsys.readouterr().err.strip()
         assert "[ray] extra" in err and "\n" not in err
-
-
-@pytest.fixture(scope="module")
-def local_ray() -> Iterator[Any]:
-    """A private 2-CPU Ray instance for this module (the backends use it as it is)."""
-    ray = pytest.importorskip("ray")
-    os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
-    ray.init(address="local", num_cpus=2, include_dashboard=False,
-             logging_level=logging.WARNING, log_to_driver=False)  # fmt: skip
-    try:
-        yield ray
-    finally:
-        ray.shutdown()
 
 
 @pytest.mark.slow

@@ -6,9 +6,6 @@ cluster), and its on_episode_end callback logs the success rate of every episode
 from __future__ import annotations
 
 import json
-import logging
-import os
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -66,20 +63,6 @@ def test_env_ids_are_made_by_the_module_prefix() -> None:
     env = make_env({"env_id": ENV, "wrapper": "auto", "episode_seconds": 6.0})
     assert env.action_space.n == 2 and type(env).__name__ == "TimingDecisions"
     env.close()
-
-
-@pytest.fixture(scope="module")
-def local_ray() -> Iterator[Any]:
-    """A private 2-CPU Ray instance for this module (main uses it as it is)."""
-    import ray
-
-    os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
-    ray.init(address="local", num_cpus=2, include_dashboard=False,
-             logging_level=logging.WARNING, log_to_driver=False)  # fmt: skip
-    try:
-        yield ray
-    finally:
-        ray.shutdown()
 
 
 @pytest.mark.slow

@@ -39,6 +39,7 @@ _NAMES = (
     "kalman",
     "linear_direct",
     "linear_irregular",
+    "lstm_sea",
 )
 
 
@@ -83,7 +84,10 @@ def load_forecaster(name: str, **kwargs: Any) -> Forecaster:
       resonant modes per channel (``assets/forecaster/kalman.json``);
     * ``"linear_direct"``: :class:`LinearDirect` fitted by least squares on the
       shipped LSTM's training data (window 40; ``path=`` loads another file);
-    * ``"linear_irregular"``: the same fitted on irregular sea-state-5 seas.
+    * ``"linear_irregular"``: the same fitted on irregular sea-state-5 seas;
+    * ``"lstm_sea"``: the composite LSTM trained for real seas (irregular seas of
+      sea states 3–7 and the sine seas, the data link's noise; window and history
+      in ``assets/forecaster/lstm_sea.json``) with a calibrated spread head.
 
     An unknown name or keyword raises ``ValueError``; the classes check the
     values (numbers must be numbers: no bools, no strings).
@@ -97,6 +101,10 @@ def load_forecaster(name: str, **kwargs: Any) -> Forecaster:
         from predictors.lstm import load_lstm
 
         build = load_lstm
+    elif name == "lstm_sea":
+        from predictors.lstm import load_lstm_sea
+
+        build = load_lstm_sea
     else:
         build = _BASELINES[name]
     allowed = list(inspect.signature(build).parameters)

@@ -15,6 +15,11 @@ time the weights are *fused* for a fast forward:
 * the input projection of every time step is one matmul before the loop; each
   recurrent step is one ``(B, H) @ (H, 4H)`` matmul plus a few in-place ops.
 
+With ``gaussian`` a third head gives the log standard deviation of every
+forecast row (in the same per-window units as the mean), so
+:meth:`LSTMForecaster.predict_distribution` returns ``(mean, std)``; its bias
+holds the calibration factor fitted on validation seas.
+
 ``chunk`` consecutive samples form one LSTM input vector (``3·chunk``
 features), so a 40-sample window is ``40 / chunk`` recurrent steps; every
 sample is still seen. The shipped landing model uses ``chunk = 4``
@@ -41,14 +46,22 @@ __all__ = [
     "default_lstm_path",
     "load_export",
     "load_lstm",
+    "load_lstm_sea",
     "save_export",
 ]
 
 EXPORT_FORMAT_VERSION = 1
 _KIND = "ship_landing_env.lstm_forecaster"
 CONFIG_KEYS = ("dt", "window", "horizon", "hidden", "layers", "chunk")
-OPTIONAL_KEYS = {"scale_window": False, "skip": False}
+OPTIONAL_KEYS = {"scale_window": False, "skip": False, "gaussian": False}
 _SCALE_EPS = 1e-4  # added to the per-window mean square (normalised units)
+
+
+def lstm_sea_path() -> Path:
+    """The LSTM for real seas (``assets/forecaster/lstm_sea.npz``, with a spread head)."""
+    import assets
+
+    return assets.asset_path("forecaster", "lstm_sea.npz")
 
 
 def default_lstm_path() -> Path:
@@ -74,6 +87,9 @@ def _expected_shapes(cfg: dict[str, Any]) -> dict[str, tuple[int, ...]]:
     shapes["head_one_b"] = (3,)
     if cfg.get("skip"):
         shapes["head_skip_w"] = (3 * cfg["horizon"], 3 * cfg["window"])
+    if cfg.get("gaussian"):
+        shapes["head_logstd_w"] = (3 * cfg["horizon"], h)
+        shapes["head_logstd_b"] = (3 * cfg["horizon"],)
     return shapes
 
 
@@ -194,6 +210,10 @@ class LSTMForecaster:
         self._skip_w = np.ascontiguousarray(a["head_skip_w"].T).astype(dt_) if self.skip else None
         self._one_w = np.ascontiguousarray(a["head_one_w"].T).astype(dt_)
         self._one_b = a["head_one_b"].astype(dt_)
+        self.gaussian = cfg["gaussian"]
+        if self.gaussian:
+            self._ls_w = np.ascontiguousarray(a["head_logstd_w"].T).astype(dt_)
+            self._ls_b = a["head_logstd_b"].astype(dt_)
 
     @classmethod
     def from_file(cls, path: str | Path, dtype: Any = np.float32) -> LSTMForecaster:
@@ -259,21 +279,50 @@ class LSTMForecaster:
                 seq = outs
         return hid
 
-    def predict(self, history: ArrayLike) -> NDArray[np.float64]:
-        """``(window, 3)`` → ``(horizon, 3)``; ``(B, window, 3)`` → ``(B, horizon, 3)``."""
+    def _heads(
+        self, history: ArrayLike, spread: bool
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64] | None, bool]:
         x, batched = check_history(history, self.window)
         b = x.shape[0]
         xn, r = self._normalise(x)
-        out = self._last_hidden(xn) @ self._head_w
+        last = self._last_hidden(xn)
+        out = last @ self._head_w
         out += self._head_b
         if self._skip_w is not None:
             out += xn.reshape(b, -1) @ self._skip_w
         out = out.reshape(b, self.horizon, 3)
+        sd = None
+        if spread:
+            sd = np.exp(np.clip(last @ self._ls_w + self._ls_b, -20.0, 20.0))
+            sd = sd.reshape(b, self.horizon, 3)
+            if r is not None:
+                sd *= r
+            sd = (sd.reshape(b, -1) * self._std_h).astype(np.float64).reshape(b, self.horizon, 3)
         if r is not None:
             out *= r
         out = out.reshape(b, -1) * self._std_h + self._mean_h
-        res = out.astype(np.float64).reshape(b, self.horizon, 3)
+        return out.astype(np.float64).reshape(b, self.horizon, 3), sd, batched
+
+    def predict(self, history: ArrayLike) -> NDArray[np.float64]:
+        """``(window, 3)`` → ``(horizon, 3)``; ``(B, window, 3)`` → ``(B, horizon, 3)``."""
+        res, _, batched = self._heads(history, spread=False)
         return res if batched else res[0]
+
+    def predict_distribution(
+        self, history: ArrayLike
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """``(mean, std)`` of a Gaussian forecast, each shaped as :meth:`predict`'s output.
+
+        Only exports trained with ``gaussian`` have a spread head; others raise
+        ``ValueError``."""
+        if not self.gaussian:
+            raise ValueError(
+                "predict_distribution: this export has no spread head (config.gaussian is "
+                "false); train with gaussian=True"
+            )
+        mean, sd, batched = self._heads(history, spread=True)
+        assert sd is not None
+        return (mean, sd) if batched else (mean[0], sd[0])
 
     def predict_one_step(self, history: ArrayLike) -> NDArray[np.float64]:
         """One-step head: the sample ``dt`` after the last row; ``(3,)`` or ``(B, 3)``."""
@@ -291,3 +340,12 @@ def load_lstm(path: str | Path | None = None) -> LSTMForecaster:
     if path is not None and not isinstance(path, (str, os.PathLike)):
         raise ArgumentTypeError(f"path: expected a file path or None, got {describe(path)}")
     return LSTMForecaster.from_file(default_lstm_path() if path is None else path)
+
+
+def load_lstm_sea(path: str | Path | None = None) -> LSTMForecaster:
+    """Load the LSTM trained for real seas (sine and irregular seas of sea states 3–7,
+    the data link's noise, a calibrated Gaussian spread head); ``path=`` loads another
+    export. Trained by ``python -m scripts.train_sea_forecaster``."""
+    if path is not None and not isinstance(path, (str, os.PathLike)):
+        raise ArgumentTypeError(f"path: expected a file path or None, got {describe(path)}")
+    return LSTMForecaster.from_file(lstm_sea_path() if path is None else path)

@@ -35,6 +35,7 @@ __all__ = [
     "CHECKPOINT_FORMAT_VERSION",
     "LSTMNet",
     "TrainConfig",
+    "calibrate_spread",
     "export_numpy",
     "fit_normalisation",
     "load_checkpoint",
@@ -58,6 +59,7 @@ class TrainConfig:
     chunk: int = 4
     scale_window: bool = False
     skip: bool = False
+    gaussian: bool = False
     lr: float = 3e-3
     batch_size: int = 256
     steps_per_epoch: int = 200
@@ -66,6 +68,7 @@ class TrainConfig:
     one_step_weight: float = 0.1
     schedule: str = "plateau"
     input_noise_std: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    input_noise_fraction: tuple[float, float, float] = (0.0, 0.0, 0.0)
     max_minutes: float = 14.0
     seed: int = 0
     threads: int = 2
@@ -80,7 +83,10 @@ class TrainConfig:
         return cls(**{n: getattr(args, n) for n in names if hasattr(args, n)} | overrides)
 
     def model_config(self) -> dict[str, Any]:
-        keys = ("dt", "window", "horizon", "hidden", "layers", "chunk", "scale_window", "skip")
+        keys = (
+            "dt", "window", "horizon", "hidden", "layers", "chunk", "scale_window", "skip",
+            "gaussian",
+        )  # fmt: skip
         return check_config({k: getattr(self, k) for k in keys})
 
 
@@ -96,6 +102,7 @@ class LSTMNet(nn.Module):
         chunk: int,
         scale_window: bool = False,
         skip: bool = False,
+        gaussian: bool = False,
     ) -> None:
         super().__init__()
         if window % chunk:
@@ -108,15 +115,27 @@ class LSTMNet(nn.Module):
         self.head_skip = nn.Linear(3 * window, 3 * horizon, bias=False) if skip else None
         if self.head_skip is not None:
             nn.init.zeros_(self.head_skip.weight)
+        self.head_logstd = nn.Linear(hidden, 3 * horizon) if gaussian else None
 
     @classmethod
     def from_config(cls, cfg: dict[str, Any]) -> LSTMNet:
         c = check_config(cfg)
-        keys = ("window", "horizon", "hidden", "layers", "chunk", "scale_window", "skip")
+        keys = (
+            "window", "horizon", "hidden", "layers", "chunk", "scale_window", "skip", "gaussian",
+        )  # fmt: skip
         return cls(*(c[k] for k in keys))
 
     def forward(self, x: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """Return ``(multi (B, horizon, 3), one_step (B, 3))``."""
+        multi, one, _, _ = self.forward_full(x)
+        return multi, one
+
+    def forward_full(
+        self, x: torch.Tensor
+    ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor | None, torch.Tensor]:
+        """``(multi, one_step, log_std or None, r)``: ``log_std`` (B, horizon, 3) in
+        per-window units (add ``log r`` for normalised units); ``r`` (B, 1, 3) is the
+        per-window RMS (ones without ``scale_window``)."""
         b = x.shape[0]
         r = None
         if self.scale_window:
@@ -129,9 +148,14 @@ class LSTMNet(nn.Module):
         if self.head_skip is not None:
             multi = multi + self.head_skip(x.reshape(b, -1))
         multi, one = multi.reshape(b, self.horizon, 3), self.head_one(last)
+        log_std = None
+        if self.head_logstd is not None:
+            log_std = self.head_logstd(last).reshape(b, self.horizon, 3)
         if r is not None:
             multi, one = multi * r, one * r[:, 0]
-        return multi, one
+        else:
+            r = torch.ones((b, 1, 3), dtype=x.dtype)
+        return multi, one, log_std, r
 
 
 def fit_normalisation(inputs: NDArray) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -167,10 +191,24 @@ def _windows(
 def _loss(
     net: LSTMNet, x: torch.Tensor, y: torch.Tensor, w1: float
 ) -> tuple[torch.Tensor, torch.Tensor]:
-    multi, one = net(x)
-    mse_multi = torch.mean((multi - y) ** 2)
-    mse_one = torch.mean((one - y[:, 0]) ** 2)
-    return mse_multi + w1 * mse_one, mse_multi
+    """Training loss and the multi-horizon MSE.
+
+    Without a spread head: MSE in normalised units (the first release's loss).
+    With one (``gaussian``): the errors are measured in per-window units (divided by
+    the window's RMS, so a calm sea weighs as much as a rough one), and the Gaussian
+    negative log-likelihood of the spread head is added with the mean *detached*: the
+    mean is trained by MSE alone and the spread learns how large its errors are."""
+    multi, one, log_std, r = net.forward_full(x)
+    if log_std is None:
+        mse_multi = torch.mean((multi - y) ** 2)
+        mse_one = torch.mean((one - y[:, 0]) ** 2)
+        return mse_multi + w1 * mse_one, mse_multi
+    err = (multi - y) / r
+    mse_multi = torch.mean(err**2)
+    mse_one = torch.mean(((one - y[:, 0]) / r[:, 0]) ** 2)
+    z = err.detach() * torch.exp(-log_std)
+    nll = torch.mean(log_std + 0.5 * z**2)
+    return mse_multi + w1 * mse_one + 0.1 * nll, mse_multi
 
 
 def train_lstm(
@@ -205,6 +243,7 @@ def train_lstm(
     rng = np.random.default_rng(cfg.seed)
     mean, std = fit_normalisation(xtr)
     noise = np.asarray(cfg.input_noise_std, dtype=np.float32)
+    noise_frac = np.asarray(cfg.input_noise_fraction, dtype=np.float32)
     norm = lambda a: ((a - mean) / std).astype(np.float32)  # noqa: E731
     vx, vy = _windows(xva, yva, cfg.window, cfg.horizon, stride=max(1, cfg.chunk))
     vx_t, vy_t = torch.from_numpy(norm(vx)), torch.from_numpy(norm(vy))
@@ -230,8 +269,9 @@ def train_lstm(
             st = rng.integers(0, n_start, cfg.batch_size)[:, None]
             xb = xtr[si[:, None], st + np.arange(cfg.window)]
             yb = ytr[si[:, None], st + cfg.window + np.arange(cfg.horizon)]
-            if np.any(noise):
-                xb = xb + rng.normal(size=xb.shape).astype(np.float32) * noise
+            if np.any(noise) or np.any(noise_frac):
+                sd = np.maximum(noise, noise_frac * np.abs(xb)) if np.any(noise_frac) else noise
+                xb = xb + rng.normal(size=xb.shape).astype(np.float32) * sd
             loss, _ = _loss(
                 net, torch.from_numpy(norm(xb)), torch.from_numpy(norm(yb)), cfg.one_step_weight
             )
@@ -274,8 +314,11 @@ def _evaluate(net: LSTMNet, x: torch.Tensor, y: torch.Tensor, batch: int = 4096)
     net.eval()
     total = 0.0
     for i in range(0, x.shape[0], batch):
-        multi, _ = net(x[i : i + batch])
-        total += float(torch.sum((multi - y[i : i + batch]) ** 2))
+        multi, _, log_std, r = net.forward_full(x[i : i + batch])
+        err = multi - y[i : i + batch]
+        if log_std is not None:  # the loss's own units (per-window)
+            err = err / r
+        total += float(torch.sum(err**2))
     return total / float(y.numel())
 
 
@@ -290,7 +333,37 @@ def _arrays(net: LSTMNet, mean: NDArray, std: NDArray) -> dict[str, NDArray]:
     out["head_one_w"], out["head_one_b"] = sd["head_one.weight"], sd["head_one.bias"]
     if net.head_skip is not None:
         out["head_skip_w"] = sd["head_skip.weight"]
+    if net.head_logstd is not None:
+        out["head_logstd_w"], out["head_logstd_b"] = (
+            sd["head_logstd.weight"],
+            sd["head_logstd.bias"],
+        )
     return out
+
+
+@torch.no_grad()
+def calibrate_spread(
+    net: LSTMNet, inputs: NDArray, targets: NDArray, mean: NDArray, std: NDArray
+) -> NDArray[np.float64]:
+    """Scale the spread head so that z = error / std has unit variance per lead and channel.
+
+    ``inputs`` ``(N, window, 3)`` and ``targets`` ``(N, horizon, 3)`` are held-out
+    windows in physical units (validation seas, never the reporting ones). The
+    factors ``(horizon, 3)`` are folded into the head's bias (log-space) and returned."""
+    if net.head_logstd is None:
+        raise ValueError("net: has no spread head (train with gaussian=True)")
+    net.eval()
+    xn = torch.from_numpy(((inputs - mean) / std).astype(np.float32))
+    yn = torch.from_numpy(((targets - mean) / std).astype(np.float32))
+    z2 = torch.zeros((net.horizon, 3), dtype=torch.float64)
+    for i in range(0, xn.shape[0], 4096):
+        multi, _, log_std, r = net.forward_full(xn[i : i + 4096])
+        assert log_std is not None
+        z = (multi - yn[i : i + 4096]) / (r * torch.exp(log_std))
+        z2 += torch.sum(z.double() ** 2, dim=0)
+    factor = torch.sqrt(z2 / xn.shape[0])
+    net.head_logstd.bias.add_(torch.log(factor).reshape(-1).float())
+    return factor.numpy()
 
 
 def export_numpy(

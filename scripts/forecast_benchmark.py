@@ -92,10 +92,13 @@ class Args:
     """show a tqdm progress bar"""
     suite: str = "sine"
     """"sine" (the first release's table) or "irregular" (irregular seas, own histories)"""
-    sea_states: tuple[int, ...] = (5, 4, 6)
+    sea_states: tuple[int, ...] = (5, 3, 4, 6, 7)
     """irregular suite: sea states scored, the headline first"""
-    irr_n_seas: tuple[int, ...] = (100, 50, 50)
+    irr_n_seas: tuple[int, ...] = (100, 50, 50, 50, 50)
     """irregular suite: seas per sea state (seeds IRR_BENCH_SEED0 + 10_000·state + i)"""
+    sine_n_seas: int = 100
+    """irregular suite: also score this many Table-1 sine seas (seeds BENCH_SEED0 + i) with the
+    same long histories and link noise (0 skips them)"""
     irr_series_s: float = 900.0
     """irregular suite: sampled length of each sea (s); origins start after irr_max_history_s"""
     irr_max_history_s: float = 300.0
@@ -111,6 +114,7 @@ class Args:
         "kalman",
         "linear_direct",
         "linear_irregular",
+        "lstm_sea",
         "persistence",
     )
     """irregular suite: registered forecasters scored (load_forecaster names)"""
@@ -314,6 +318,7 @@ _WEIGHT_FILES = {
     "kalman": ("kalman.json",),
     "linear_direct": ("linear_ss5.npz",),
     "linear_irregular": ("linear_irregular.npz",),
+    "lstm_sea": ("lstm_sea.npz",),
 }
 _DIST_SUMMARY_LEADS = ("1", "2", "5", "8")
 _CODE = (
@@ -324,6 +329,7 @@ _CODE = (
     "scripts/irregular_benchmark.py",
     "scripts/irregular_data.py",
     "scripts/train_linear_forecaster.py",
+    "scripts/train_sea_forecaster.py",
     "scripts/deck_data.py",
 )
 """The tracked files a result depends on; uncommitted edits to them are flagged."""
@@ -388,7 +394,10 @@ def irregular_main(args: Args) -> dict[str, Any]:
         raise ValueError(f"irr_max_history_s: a forecaster needs {need} rows, more than {max_w}")
     t0 = time.monotonic()
     states = []
-    for state, n in zip(args.sea_states, args.irr_n_seas):
+    sets: list[tuple[int | str, int]] = list(zip(args.sea_states, args.irr_n_seas))
+    if args.sine_n_seas > 0:
+        sets.append(("sine", args.sine_n_seas))
+    for state, n in sets:
         sea_set = make_set(
             args.split, state, n, args.irr_series_s, args.dt, max_w, args.irr_stride, args.horizon
         )
@@ -422,6 +431,7 @@ def irregular_main(args: Args) -> dict[str, Any]:
         "sea_states": states,
         "cost": costs,
     }
+    results["targets"] = real_sea_targets(results)
     if args.out_json_irregular:
         Path(args.out_json_irregular).parent.mkdir(parents=True, exist_ok=True)
         Path(args.out_json_irregular).write_text(json.dumps(results, indent=2) + "\n")
@@ -431,6 +441,104 @@ def irregular_main(args: Args) -> dict[str, Any]:
         Path(args.out_md_irregular).write_text(md)
     print(md)
     return results
+
+
+PRACTICAL = ("lstm", "ar", "ar_long", "kalman", "linear_direct", "linear_irregular", "persistence")
+"""The forecasters a ship could run (the LSTM for real seas is compared with these)."""
+LIMIT_20 = "per-sea linear limit, 20 s (unattainable)"
+TARGET_LEADS = ("2", "5", "8")
+
+
+def _set_label(row: dict[str, Any]) -> str:
+    return "sine seas" if row["sea_state"] == "sine" else f"sea state {row['sea_state']}"
+
+
+def real_sea_targets(res: dict[str, Any], model: str = "lstm_sea") -> dict[str, Any]:
+    """The issue's targets for ``model``, measured on these seas (``None`` where a row is missing):
+
+    * sea state 5: NRMSE within 1.2× the 20-s per-sea linear limit at 2, 5 and 8 s on every
+      channel, and below every practical forecaster at those leads on every channel;
+    * sine seas: below ``ar_long`` at 5 s on every channel;
+    * 90 % interval coverage in [0.85, 0.95] at every lead and channel, per set.
+    """
+    out: dict[str, Any] = {}
+    for row in res["sea_states"]:
+        fc = row["forecasters"]
+        if model not in fc:
+            continue
+        m = fc[model]
+        label = _set_label(row)
+        t: dict[str, Any] = {}
+        if LIMIT_20 in fc:
+            ratio = {k: (np.array(m["nrmse"][k]) / np.array(fc[LIMIT_20]["nrmse"][k])).round(3)
+                     for k in TARGET_LEADS}  # fmt: skip
+            t["over_limit_20s"] = {k: v.tolist() for k, v in ratio.items()}
+            t["within_1.2x_limit"] = bool(all(np.all(v <= 1.2) for v in ratio.values()))
+        beaten = {}
+        for other in PRACTICAL:
+            if other in fc and other != model:
+                mine, theirs = m["nrmse"], fc[other]["nrmse"]
+                beaten[other] = all(
+                    bool(np.all(np.array(mine[k]) < np.array(theirs[k]))) for k in TARGET_LEADS
+                )
+        t["beats_at_2_5_8s_every_channel"] = beaten
+        t["beats_every_practical"] = bool(beaten) and all(beaten.values())
+        if "ar_long" in fc:
+            t["beats_ar_long_at_5s"] = bool(
+                np.all(np.array(m["nrmse"]["5"]) < np.array(fc["ar_long"]["nrmse"]["5"]))
+            )
+        if "coverage_all_leads" in m:
+            cov = np.array(m["coverage_all_leads"]["1.64sigma"])
+            t["coverage90_range"] = [round(float(cov.min()), 3), round(float(cov.max()), 3)]
+            t["coverage90_in_85_95"] = bool(np.all((cov >= 0.85) & (cov <= 0.95)))
+        out[label] = t
+    return out
+
+
+def _best_practical(fc: dict[str, Any], lead: str) -> list[str]:
+    names = [n for n in (*PRACTICAL, "lstm_sea") if n in fc]
+    return [min(names, key=lambda n: fc[n]["nrmse"][lead][c]) for c in range(3)]
+
+
+def wins_markdown(res: dict[str, Any]) -> list[str]:
+    """Which practical forecaster is best, per set, lead and channel."""
+    lines = [
+        "## Where each forecaster wins",
+        "",
+        "Lowest NRMSE among the practical forecasters (the per-sea limits and the oracle left "
+        "out), heave / pitch / roll:",
+        "",
+        "| seas | 1 s | 2 s | 5 s | 8 s |",
+        "|---|---|---|---|---|",
+    ]
+    for row in res["sea_states"]:
+        fc = row["forecasters"]
+        cells = [" / ".join(_best_practical(fc, lead)) for lead in ("1", "2", "5", "8")
+                 if lead in next(iter(fc.values()))["nrmse"]]  # fmt: skip
+        lines.append(f"| {_set_label(row)} | " + " | ".join(cells) + " |")
+    tg = res.get("targets", {})
+    if tg:
+        lines += ["", "Targets of `lstm_sea` (issue 12), measured here:", ""]
+        for label, t in tg.items():
+            parts = []
+            if "over_limit_20s" in t:
+                parts.append("NRMSE / 20-s per-sea limit at 2/5/8 s: " + "; ".join(
+                    _triple(v, ".2f") for v in t["over_limit_20s"].values())
+                    + f" (within 1.2×: {'yes' if t['within_1.2x_limit'] else 'no'})")  # fmt: skip
+            lost = [k for k, v in t["beats_at_2_5_8s_every_channel"].items() if not v]
+            parts.append("beats every practical forecaster at 2, 5, 8 s on every channel: "
+                         + ("yes" if not lost else "no (not " + ", ".join(lost) + ")"))  # fmt: skip
+            if "beats_ar_long_at_5s" in t:
+                yes = "yes" if t["beats_ar_long_at_5s"] else "no"
+                parts.append(f"beats ar_long at 5 s: {yes}")
+            if "coverage90_range" in t:
+                lo, hi = t["coverage90_range"]
+                yes = "yes" if t["coverage90_in_85_95"] else "no"
+                parts.append(
+                    f"90 % coverage {lo:.2f}–{hi:.2f} over leads and channels (in 0.85–0.95: {yes})"
+                )
+            lines.append(f"- **{label}**: " + "; ".join(parts) + ".")
+    return lines
 
 
 def _triple(values: Any, fmt: str = ".3f") -> str:
@@ -515,10 +623,14 @@ def irregular_markdown(res: dict[str, Any]) -> str:
                     f"{_triple(r['crps_normalised'][lead])} |"
                 )
     for other in res["sea_states"][1:]:
+        title = (
+            "Sine seas (Table 1, link noise, same long histories)"
+            if other["sea_state"] == "sine"
+            else f"Sea state {other['sea_state']}"
+        )
         lines += [
             "",
-            f"## Sea state {other['sea_state']} ({other['n_seas']} seas, "
-            f"{other['windows']} origins)",
+            f"## {title} ({other['n_seas']} seas, {other['windows']} origins)",
             "",
             "| forecaster | 2 s | 5 s | 8 s | rest precision | rest recall "
             "| 90 % coverage at 5 s |",
@@ -531,6 +643,7 @@ def irregular_markdown(res: dict[str, Any]) -> str:
                 f"{_triple(r['nrmse']['8'])} | {r['rest_precision']:.3f} | "
                 f"{r['rest_recall']:.3f} | {cov} |"
             )
+    lines += ["", *wins_markdown(res)]
     lines += [
         "",
         "The oracle row scores the true samples at dt: its rest errors come only from sampling at "

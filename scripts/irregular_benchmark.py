@@ -32,7 +32,8 @@ from numpy.typing import NDArray
 from tqdm.auto import tqdm
 
 from predictors.linear_direct import LinearDirect, NormalEquations
-from scripts.irregular_data import link_noise_std, sea_seeds, sea_series
+from scripts.deck_data import BENCH_SEED0, TRAIN_SEED0, VAL_SEED0, random_seas
+from scripts.irregular_data import link_noise_std, measure, sea_seeds, sea_series
 from ship_landing_env import FLIGHT_DECK_LEVER_ARM
 from ship_landing_env.deck import CompositeSineDeck
 from ship_landing_env.rest import RestCriteria, at_rest, model_at_rest, pad_height_from_motion
@@ -47,7 +48,7 @@ NOMINAL: tuple[float, ...] = (0.6826894921370859, 0.9, 0.9544997361036416)
 class SeaSet:
     """Sampled seas of one sea state and split, and the shared forecast origins."""
 
-    sea_state: int
+    sea_state: int | str
     seeds: list[int]
     models: list[CompositeSineDeck]
     truth: NDArray[np.float64]
@@ -70,9 +71,21 @@ class SeaSet:
         return hist, fut
 
 
+SINE = "sine"
+"""The ``sea_state`` of a set of the paper's Table-1 sine seas (``sea_state_5`` presets)."""
+
+
+def sine_seeds(split: str, n: int) -> list[int]:
+    """Seeds of ``n`` sine seas of one split: :mod:`scripts.deck_data`'s ranges."""
+    base = {"train": TRAIN_SEED0, "val": VAL_SEED0, "bench": BENCH_SEED0}
+    if split not in base:
+        raise ValueError(f"split: expected 'train', 'val' or 'bench', got {split!r}")
+    return [base[split] + i for i in range(n)]
+
+
 def make_set(
     split: str,
-    sea_state: int,
+    sea_state: int | str,
     n_seas: int,
     series_s: float,
     dt: float,
@@ -80,15 +93,24 @@ def make_set(
     stride: int,
     horizon: int,
 ) -> SeaSet:
-    """The seas of ``split`` (``"train"``, ``"val"`` or ``"bench"``) for one sea state."""
+    """The seas of ``split`` (``"train"``, ``"val"`` or ``"bench"``) for one sea state,
+    or the Table-1 sine seas for ``sea_state="sine"`` (with the same data-link noise)."""
     n = int(round(series_s / dt))
     if n < max_window + horizon:
         raise ValueError(
             f"series_s: {series_s} s holds {n} samples, fewer than max window {max_window} "
             f"+ horizon {horizon}"
         )
-    seeds = sea_seeds(split, sea_state, n_seas)
-    models, truth, measured = sea_series(seeds, sea_state, n, dt)
+    models: list[CompositeSineDeck]
+    if sea_state == SINE:
+        seeds = sine_seeds(split, n_seas)
+        models = list(random_seas(seeds))
+        truth = np.stack([m.motion(np.arange(n) * dt) for m in models])
+        measured = np.stack([measure(x, s) for x, s in zip(truth, seeds)])
+    else:
+        seeds = sea_seeds(split, int(sea_state), n_seas)
+        irr, truth, measured = sea_series(seeds, int(sea_state), n, dt)
+        models = list(irr)
     origins = np.arange(max_window, n - horizon + 1, stride)
     return SeaSet(sea_state, seeds, list(models), truth, measured, origins, dt, horizon)
 
@@ -247,7 +269,7 @@ def evaluate(
     scores = {name: _Scores(hz) for name in [*forecasters, "oracle"]}
     pad_all = []
     n_pos = 0
-    desc = f"SS{sea_set.sea_state} seas"
+    desc = "sine seas" if sea_set.sea_state == SINE else f"SS{sea_set.sea_state} seas"
     for si in tqdm(range(len(sea_set.seeds)), desc=desc, disable=not progress):
         model = sea_set.models[si]
         t_last = np.asarray((sea_set.origins - 1) * dt, dtype=np.float64)

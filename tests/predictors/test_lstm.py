@@ -33,15 +33,16 @@ def make_net(
     chunk: int = 4,
     scale_window: bool = False,
     skip: bool = False,
+    gaussian: bool = False,
 ) -> tuple[LSTMNet, dict]:
     torch.manual_seed(1)
-    net = LSTMNet(window, horizon, hidden, layers, chunk, scale_window, skip)
+    net = LSTMNet(window, horizon, hidden, layers, chunk, scale_window, skip, gaussian)
     with torch.no_grad():  # make the weights large enough that every gate matters
         for p in net.parameters():
             p.mul_(3.0)
     net.eval()
     cfg = dict(dt=0.5, window=window, horizon=horizon, hidden=hidden, layers=layers, chunk=chunk)
-    cfg |= {"scale_window": scale_window, "skip": skip}
+    cfg |= {"scale_window": scale_window, "skip": skip, "gaussian": gaussian}
     return net, cfg
 
 
@@ -202,3 +203,65 @@ def test_runtime_imports_no_torch(tmp_path: Path) -> None:
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert res.returncode == 0, res.stderr
     assert res.stdout.strip() == "ok"
+
+
+@pytest.mark.parametrize("scale", [False, True])
+def test_spread_head_matches_torch_and_calibrates(scale: bool) -> None:
+    from predictors.lstm_train import calibrate_spread
+
+    net, cfg = make_net(scale_window=scale, skip=True, gaussian=True)
+    f = to_numpy_forecaster(net, MEAN, STD, cfg, dtype=np.float64)
+    x = histories(5)
+    mean, sd = f.predict_distribution(x)
+    np.testing.assert_allclose(mean, f.predict(x), atol=1e-12)
+    xn = torch.from_numpy(((x - MEAN) / STD).astype(np.float32))
+    with torch.no_grad():
+        _, _, log_std, r = net.forward_full(xn)
+    want = torch.exp(log_std).double().numpy() * r.double().numpy() * STD
+    np.testing.assert_allclose(sd, want, rtol=1e-5)
+    m1, s1 = f.predict_distribution(x[0])
+    assert m1.shape == s1.shape == (20, 3) and np.all(s1 > 0)
+    # calibration: after folding the factors in, z has unit RMS on the same windows
+    rng = np.random.default_rng(0)
+    xs, ys = histories(400), rng.normal(size=(400, 20, 3)) * SCALE
+    factor = calibrate_spread(net, xs, ys, MEAN, STD)
+    assert factor.shape == (20, 3) and np.all(factor > 0)
+    g = to_numpy_forecaster(net, MEAN, STD, cfg, dtype=np.float64)
+    mu, sd2 = g.predict_distribution(xs)
+    z_rms = np.sqrt(np.mean(((ys - mu) / sd2) ** 2, axis=0))
+    np.testing.assert_allclose(z_rms, 1.0, rtol=1e-3)
+
+
+def test_predict_distribution_needs_a_spread_head() -> None:
+    net, cfg = make_net()
+    f = to_numpy_forecaster(net, MEAN, STD, cfg)
+    with pytest.raises(ValueError, match="config.gaussian"):
+        f.predict_distribution(histories(1)[0])
+
+
+def test_gaussian_training_learns_the_noise_level() -> None:
+    """On a pure-noise target the spread head must learn the noise std (it can fail:
+    a spread head that is not trained stays near exp(0) = 1 normalised unit)."""
+    rng = np.random.default_rng(0)
+    t = np.arange(200) * 0.5
+    series = np.stack([np.stack([np.sin(0.7 * t + p) * a for a in (1.0, 0.02, 0.05)], axis=-1)
+                       for p in rng.uniform(0, 6, 16)])  # fmt: skip
+    targets = series + rng.normal(size=series.shape) * np.array([0.3, 0.006, 0.015])
+    cfg = TrainConfig(window=8, horizon=4, hidden=8, chunk=4, gaussian=True, skip=True,
+                      steps_per_epoch=60, max_epochs=6, batch_size=64, progress=False,
+                      threads=1, lr=1e-2)  # fmt: skip
+    net, _ = train_lstm(series, targets, series, targets, cfg)
+    # noise std / channel std ≈ 0.42 for every channel: the learnt spread must be near it
+    with torch.no_grad():
+        xn = torch.from_numpy(((series[:, :8] - _mean(series)) / _std(series)).astype(np.float32))
+        _, _, log_std, r = net.forward_full(xn)
+    spread = float(torch.exp(log_std).mean())
+    assert 0.25 < spread < 0.7
+
+
+def _mean(x: np.ndarray) -> np.ndarray:
+    return x.reshape(-1, 3).mean(axis=0)
+
+
+def _std(x: np.ndarray) -> np.ndarray:
+    return x.reshape(-1, 3).std(axis=0)

@@ -45,7 +45,7 @@ def test_shipped_lstm_forecasts_a_held_out_sea() -> None:
     assert np.all(shifted[0] > 2 * nrmse[0])
 
 
-@pytest.mark.parametrize("name", ["lstm", "ar", "persistence"])
+@pytest.mark.parametrize("name", ["lstm", "lstm_sea", "ar", "persistence"])
 def test_load_and_predict_import_no_torch(name: str) -> None:
     code = (
         "import sys, numpy as np\n"
@@ -60,3 +60,44 @@ def test_load_and_predict_import_no_torch(name: str) -> None:
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert res.returncode == 0, res.stderr
     assert res.stdout.strip() == "ok"
+
+
+def test_lstm_sea_is_described_and_has_a_spread_head() -> None:
+    from predictors.lstm import lstm_sea_path
+
+    path = lstm_sea_path()
+    assert path.stat().st_size < 2_000_000
+    meta = json.loads(path.with_suffix(".json").read_text())
+    assert meta["command"].startswith("python -m scripts.train_sea_forecaster")
+    assert meta["train_seconds"] < 30 * 60
+    f = load_forecaster("lstm_sea")
+    assert f.gaussian and (f.dt, f.horizon) == (0.5, 20)
+    assert f.window * f.dt == meta["history_s"]
+    assert {"irregular sea state 3", "irregular sea state 7", "sine (Table 1)"} <= set(
+        meta["validation"]
+    )
+
+
+def test_lstm_sea_beats_persistence_and_is_calibrated_on_a_held_out_irregular_sea() -> None:
+    """On one irregular sea-state-5 sea (not a training seed) the LSTM for real seas must be
+    far better than persistence at 2 and 5 s, and its 90 % interval must hold roughly 90 %
+    of the truth (the first release's LSTM fails the first part: it is worse than
+    persistence on irregular seas)."""
+    from scripts.irregular_data import irregular_sea, measure
+
+    f = load_forecaster("lstm_sea")
+    model = irregular_sea(777_123, 5)
+    n = 1400
+    truth = model.motion(np.arange(n) * f.dt)
+    noisy = measure(truth, 4)
+    starts = np.arange(0, n - f.window - f.horizon, 5)
+    hist = noisy[starts[:, None] + np.arange(f.window)]
+    future = truth[starts[:, None] + f.window + np.arange(f.horizon)]
+    mean, sd = f.predict_distribution(hist)
+    naive = np.repeat(hist[:, -1:], f.horizon, axis=1)
+    err = np.sqrt(np.mean((mean - future) ** 2, axis=0))
+    err_naive = np.sqrt(np.mean((naive - future) ** 2, axis=0))
+    for k in (3, 9):  # 2 s and 5 s
+        assert np.all(err[k] < 0.6 * err_naive[k])
+    inside = np.mean(np.abs(future - mean) <= 1.645 * sd)
+    assert 0.8 < inside < 0.97

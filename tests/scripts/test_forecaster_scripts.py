@@ -189,8 +189,16 @@ def test_forecast_benchmark_irregular_tiny(tmp_path: Path) -> None:
         sea_states=(5,),
         irr_n_seas=(2,),
         irr_series_s=340.0,
-        irregular_forecasters=("lstm", "ar_long", "kalman", "linear_direct", "persistence"),
-        limit_windows_s=(10.0,),
+        sine_n_seas=1,
+        irregular_forecasters=(
+            "lstm",
+            "ar_long",
+            "kalman",
+            "linear_direct",
+            "lstm_sea",
+            "persistence",
+        ),  # fmt: skip
+        limit_windows_s=(20.0,),
         limit_record_s=300.0,
         timing_calls=0,
         out_md_irregular=str(tmp_path / "i.md"),
@@ -203,6 +211,16 @@ def test_forecast_benchmark_irregular_tiny(tmp_path: Path) -> None:
     assert rows["oracle"]["nrmse"]["5"] == [0.0, 0.0, 0.0]
     assert "coverage" in rows["ar_long"] and "coverage" in rows["kalman"]
     assert "coverage" not in rows["lstm"] and "coverage" not in rows["persistence"]
+    assert "coverage" in rows["lstm_sea"]
+    assert [r["sea_state"] for r in res["sea_states"]] == [5, "sine"]
+    t = res["targets"]
+    assert set(t) == {"sea state 5", "sine seas"}
+    assert set(t["sea state 5"]["beats_at_2_5_8s_every_channel"]) == {
+        "lstm", "ar_long", "kalman", "linear_direct", "persistence",
+    }  # fmt: skip
+    assert isinstance(t["sea state 5"]["within_1.2x_limit"], bool)
+    lo, hi = t["sine seas"]["coverage90_range"]
+    assert 0.0 <= lo <= hi <= 1.0
     cov = rows["ar_long"]["coverage"]["1.64sigma"]["5"]
     assert all(0.0 <= c <= 1.0 for c in cov)
     assert set(res["weight_sha256"]) == {
@@ -210,11 +228,13 @@ def test_forecast_benchmark_irregular_tiny(tmp_path: Path) -> None:
         "ar_long.json",
         "kalman.json",
         "linear_ss5.npz",
+        "lstm_sea.npz",
     }
     assert all(len(h) == 64 for h in res["weight_sha256"].values())
     assert res["cost"] == {}  # timing_calls=0 skips the cost measurement
     md = (tmp_path / "i.md").read_text()
     assert "VALIDATION" in md and "(unattainable)" in md and "| kalman |" in md
+    assert "## Where each forecaster wins" in md and "## Sine seas" in md
     with pytest.raises(ValueError, match="suite"):
         forecast_benchmark.main(forecast_benchmark.Args(suite="swell"))
     with pytest.raises(ValueError, match="irr_n_seas"):
@@ -239,3 +259,26 @@ def test_parse_suite_flags() -> None:
         forecast_benchmark.Args, ["--suite", "irregular", "--sea-states", "5", "--irr-n-seas", "3"]
     )
     assert a.suite == "irregular" and a.sea_states == (5,) and a.irr_n_seas == (3,)
+
+
+def test_train_sea_forecaster_tiny(tmp_path: Path) -> None:
+    from predictors.lstm import load_lstm_sea
+    from scripts import train_sea_forecaster
+
+    args = train_sea_forecaster.Args(
+        out_dir=str(tmp_path), name="tiny", sea_states=(4, 6), n_irregular=3, n_sine=3, n_val=2,
+        series_s=80.0, window=24, chunk=6, hidden=8, steps_per_epoch=3, max_epochs=2,
+        batch_size=16, threads=1, progress=False,
+    )  # fmt: skip
+    meta = train_sea_forecaster.main(args)
+    f = load_lstm_sea(tmp_path / "tiny.npz")
+    assert (f.window, f.chunk, f.gaussian) == (24, 6, True)
+    assert set(meta["validation"]) == {
+        "irregular sea state 4", "irregular sea state 6", "sine (Table 1)",
+    }  # fmt: skip
+    lo, hi = meta["spread_factor_range"]
+    assert 0 < lo <= hi
+    mean, sd = f.predict_distribution(np.zeros((24, 3)) + [0.3, 0.01, 0.02])
+    assert mean.shape == sd.shape == (20, 3) and np.all(sd > 0)
+    with pytest.raises(ValueError, match="chunk"):
+        train_sea_forecaster.main(train_sea_forecaster.Args(window=25, chunk=6))

@@ -1,0 +1,184 @@
+"""Closed loop: the ``forecast`` rule flown with each forecaster, beside the oracle.
+
+    python -m scripts.forecast_closed_loop      # writes docs/forecasters/closed_loop.{md,json}
+
+For every env id and forecaster this runs ``ship-landing evaluate --policy forecast
+--env ID --env-kwargs '{"forecaster": NAME}'`` on the same seeded episodes (episode
+i of seed S is the same sea for every forecaster), plus ``--policy oracle`` once per
+env; each run writes its own results JSON (with its provenance: commit, weight
+hashes, arguments) under ``runs_dir``, and this script collects them into one
+table. The rule's margins are the env id's frozen ones (tuned on seed 77 with the
+env's default forecaster, ``python -m scripts.tune_margins``); they are not
+re-tuned per forecaster.
+
+Seed 2026 is the reporting seed of the README's v1 tables: run once, after every
+forecaster and margin is frozen.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+import tyro
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+@dataclass
+class Args:
+    """Fly the forecast rule with each forecaster on the v1 Timing ids."""
+
+    envs: tuple[str, ...] = ("ShipLanding/Timing-v1", "ShipLanding/TimingIrregular-v1")
+    """env ids flown"""
+    forecasters: tuple[str, ...] = ("lstm", "lstm_sea", "ar_long", "kalman", "linear_irregular")
+    """forecasters (load_forecaster names) the rule is flown with"""
+    episodes: int = 500
+    """episodes per env and forecaster"""
+    seed: int = 2026
+    """seed of the episode seeds (2026: the README's reporting seed)"""
+    workers: int = 2
+    """worker processes per run"""
+    runs_dir: str = str(REPO / "docs" / "forecasters" / "closed_loop")
+    """one results JSON per (env, forecaster) goes here"""
+    reuse: bool = True
+    """skip a run whose JSON exists with the same episodes and seed"""
+    tables: tuple[str, ...] = (
+        str(REPO / "docs" / "eval" / "v1" / "Timing-v1_results.json"),
+        str(REPO / "docs" / "eval" / "v1" / "TimingIrregular-v1_results.json"),
+    )
+    """evaluate JSONs (the README's v1 tables) whose `forecast` row (the env's default
+    forecaster) and `oracle` row are taken as they are when their env, episodes and seed
+    match, instead of flying the same episodes again"""
+    out_md: str = str(REPO / "docs" / "forecasters" / "closed_loop.md")
+    """Markdown table ("" to skip)"""
+    out_json: str = str(REPO / "docs" / "forecasters" / "closed_loop.json")
+    """collected JSON ("" to skip)"""
+
+
+def _slug(env_id: str) -> str:
+    return env_id.split("/")[-1]
+
+
+def default_forecaster(env_id: str) -> str:
+    """The forecaster an env id flies when none is given."""
+    import gymnasium as gym
+
+    import ship_landing_env  # noqa: F401  (registers the ids)
+    from ship_landing_env.envs.config import DEFAULT_FORECASTER
+
+    return str(gym.spec(env_id).kwargs.get("forecaster", DEFAULT_FORECASTER))
+
+
+def _from_tables(args: Args, env_id: str, policy: str) -> dict[str, Any] | None:
+    """The ``policy`` row of a README table with this env, episode count and seed."""
+    for path in args.tables:
+        p = Path(path)
+        if not p.is_file():
+            continue
+        res = json.loads(p.read_text())
+        for r in res.get("results", []):
+            same = (r["env"], r["episodes"], r["seed"]) == (env_id, args.episodes, args.seed)
+            if res.get("complete") and same and r["policy"] == policy:
+                return {**res, "results": [r], "source": str(p.relative_to(REPO))
+                        if p.is_relative_to(REPO) else str(p)}  # fmt: skip
+    return None
+
+
+def _run(args: Args, env_id: str, policy: str, forecaster: str | None) -> dict[str, Any]:
+    if forecaster is None or forecaster == default_forecaster(env_id):
+        table = _from_tables(args, env_id, policy)
+        if table is not None:
+            return table
+    name = forecaster or "oracle"
+    out = Path(args.runs_dir) / f"{_slug(env_id)}__{name}.json"
+    if args.reuse and out.is_file():
+        old = json.loads(out.read_text())
+        prev = old.get("provenance", {}).get("arguments", {})
+        if (
+            old.get("complete", True)
+            and prev.get("episodes") == args.episodes
+            and prev.get("seed") == args.seed
+        ):
+            return old
+    cmd = [sys.executable, "-m", "agents.cli", "evaluate", "--policy", policy, "--env", env_id]
+    cmd += ["--episodes", str(args.episodes), "--seed", str(args.seed)]
+    cmd += ["--workers", str(args.workers), "--json", str(out)]
+    if forecaster is not None:
+        cmd += ["--env-kwargs", json.dumps({"forecaster": forecaster})]
+    out.parent.mkdir(parents=True, exist_ok=True)
+    print("$", " ".join(cmd[1:]), flush=True)
+    env = {**os.environ, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
+    subprocess.run(cmd, check=True, cwd=REPO, env=env)
+    return json.loads(out.read_text())
+
+
+def main(args: Args) -> dict[str, Any]:
+    """Run (or reuse) every evaluation and write the collected table."""
+    rows: dict[str, dict[str, Any]] = {}
+    for env_id in args.envs:
+        rows[env_id] = {}
+        for fc in args.forecasters:
+            rows[env_id][fc] = _summary(_run(args, env_id, "forecast", fc))
+        rows[env_id]["oracle"] = _summary(_run(args, env_id, "oracle", None))
+    result = {"args": asdict(args), "results": rows}
+    if args.out_json:
+        Path(args.out_json).write_text(json.dumps(result, indent=2) + "\n")
+    md = to_markdown(result)
+    if args.out_md:
+        Path(args.out_md).write_text(md)
+    print(md)
+    return result
+
+
+def _summary(res: dict[str, Any]) -> dict[str, Any]:
+    """Success rate, its interval and the outcome counts of a one-policy evaluate JSON."""
+    if not res.get("complete", False) or len(res["results"]) != 1:
+        raise ValueError("evaluate JSON: expected one complete policy/env result")
+    (r,) = res["results"]
+    prov = res.get("provenance", {})
+    return {
+        "success_rate": r["success_rate"],
+        "ci95": r.get("success_ci95"),
+        "episodes": r["episodes"],
+        "outcomes": r.get("outcomes", {}),
+        "commit": prov.get("commit"),
+        "uncommitted_changes": prov.get("uncommitted_changes"),
+        "source": res.get("source", "closed_loop/"),
+    }
+
+
+def to_markdown(result: dict[str, Any]) -> str:
+    a = result["args"]
+    lines = [
+        "# The forecast rule with each forecaster (closed loop)",
+        "",
+        f"{a['episodes']} episodes per env and forecaster, seed {a['seed']} (the same seas for "
+        "every row); the rule's frozen margins. Command: `python -m scripts.forecast_closed_loop`. "
+        "Per-run JSONs (with provenance) are in `closed_loop/`; rows marked * are the README's "
+        "v1 tables (`docs/eval/v1/`, the same episodes, the env's default forecaster).",
+        "",
+        "| forecaster | " + " | ".join(_slug(e) for e in result["results"]) + " |",
+        "|---|" + "---|" * len(result["results"]),
+    ]
+    names = list(next(iter(result["results"].values())))
+    for name in names:
+        cells = []
+        for env_rows in result["results"].values():
+            r = env_rows[name]
+            ci = r.get("ci95")
+            ci_s = f" ({100 * ci[0]:.1f}–{100 * ci[1]:.1f})" if ci else ""
+            star = "*" if r.get("source", "").startswith("docs/eval") else ""
+            cells.append(f"{100 * r['success_rate']:.1f} %{star}{ci_s}")
+        label = "oracle (true future; the bound)" if name == "oracle" else f"forecast + `{name}`"
+        lines.append(f"| {label} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+if __name__ == "__main__":
+    main(tyro.cli(Args))

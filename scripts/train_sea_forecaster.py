@@ -1,0 +1,231 @@
+"""Train the LSTM for real seas: sine and irregular seas of sea states 3–7, with a spread head.
+
+    python -m scripts.train_sea_forecaster    # the shipped lstm_sea: ≈ 25 min on 2 cores
+    python -m scripts.train_sea_forecaster --window 40 --chunk 4 --name try20 --out-dir /tmp/x
+
+The first release's ``lstm`` (``scripts.train_forecaster``, the paper's model) saw
+only 20 s of the paper's sine seas. This one is the same composite LSTM
+(per-window RMS scaling, a linear highway beside the recurrent head) trained on
+what the ``-v1`` ids produce:
+
+* **seas:** irregular seas (JONSWAP × the frigate's RAOs, heading 0–180°, speed
+  0–20 kn) of every sea state in ``sea_states``, ``n_irregular`` fitting seas per
+  state (seeds of ``scripts.irregular_data``'s ``"train"`` range), plus
+  ``n_sine`` random Table-1 sine seas (seeds ``TRAIN_SEED0 + i``);
+* **sensor:** the data link's MRU noise, fresh every batch (heave
+  ``max(5 cm, 5 % of |h|)``, pitch and roll 0.02°). The link's 0.1 s latency
+  does not change a history (rows are stamped at their sample times; the env
+  accounts for the age), so it is not simulated here;
+* **targets:** the noise-free future motion, 1 to ``horizon`` samples ahead;
+* **spread:** a Gaussian head (``gaussian``) trained by the negative log-likelihood
+  on the detached mean, then scaled per lead and channel on validation windows so
+  that z = error / std has unit variance (:func:`predictors.lstm_train.calibrate_spread`).
+
+Validation (early stopping and calibration) uses the ``"val"`` seeds of every sea
+state and ``VAL_SEED0 + i`` sine seas, never the reporting seas of
+``scripts.forecast_benchmark``. The history length (``window`` × ``dt``) is chosen
+by ``scripts.forecast_validation --lstm-sea-dir`` from candidates written by this
+script; see ``docs/forecasters/README.md``.
+
+Writes ``<name>.npz`` (the torch-free export), ``<name>.json`` (command, seeds,
+data, validation NRMSE per sea state and the spread factors).
+"""
+
+from __future__ import annotations
+
+import json
+import shlex
+import sys
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import tyro
+
+from scripts.deck_data import TRAIN_SEED0, VAL_SEED0, random_seas, sample_series
+from scripts.irregular_data import (
+    LINK_HEAVE_FRACTION,
+    LINK_NOISE,
+    link_noise_std,
+    sea_seeds,
+    sea_series,
+)
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+@dataclass
+class Args:
+    """Train the composite LSTM with a spread head on sine and irregular seas."""
+
+    out_dir: str = str(REPO / "assets" / "forecaster")
+    """where the export (.npz) and metadata (.json) go"""
+    name: str = "lstm_sea"
+    """file stem of the outputs"""
+    sea_states: tuple[int, ...] = (3, 4, 5, 6, 7)
+    """irregular sea states trained on"""
+    n_irregular: int = 400
+    """irregular fitting seas per sea state"""
+    n_sine: int = 1000
+    """random Table-1 sine seas"""
+    n_val: int = 40
+    """validation seas per sea state (and sine validation seas)"""
+    series_s: float = 600.0
+    """length of each sampled series (s)"""
+    dt: float = 0.5
+    """sample interval (s)"""
+    window: int = 120
+    """history samples per forecast (120 = 60 s)"""
+    horizon: int = 20
+    """forecast samples (direct multi-horizon head)"""
+    hidden: int = 64
+    """LSTM hidden units"""
+    chunk: int = 8
+    """samples per LSTM input step (window / chunk recurrent steps)"""
+    lr: float = 3e-3
+    """Adam learning rate"""
+    batch_size: int = 256
+    """windows per optimiser step"""
+    steps_per_epoch: int = 250
+    """optimiser steps per epoch"""
+    max_epochs: int = 200
+    """epochs of the cosine schedule"""
+    max_minutes: float = 25.0
+    """wall-clock cap on the training loop"""
+    seed: int = 0
+    """torch and batch-sampling seed"""
+    threads: int = 2
+    """torch CPU threads"""
+    progress: bool = True
+    """show a tqdm progress bar"""
+
+
+def _measure(truth: np.ndarray, seed: int) -> np.ndarray:
+    rng = np.random.default_rng([int(seed), 11])
+    return truth + rng.standard_normal(truth.shape) * link_noise_std(truth)
+
+
+def make_data(args: Args) -> dict[str, Any]:
+    """True training series and noisy validation series, sine and irregular."""
+    n = int(round(args.series_s / args.dt))
+    train: list[np.ndarray] = []
+    val_groups: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+    for state in args.sea_states:
+        _, truth, _ = sea_series(sea_seeds("train", state, args.n_irregular), state, n, args.dt)
+        train.append(truth)
+        _, vt, vm = sea_series(sea_seeds("val", state, args.n_val), state, n, args.dt)
+        val_groups[f"irregular sea state {state}"] = (vm, vt)
+    _, sine = sample_series(random_seas([TRAIN_SEED0 + i for i in range(args.n_sine)]), n, args.dt)
+    train.append(sine)
+    _, sv = sample_series(random_seas([VAL_SEED0 + i for i in range(args.n_val)]), n, args.dt)
+    val_groups["sine (Table 1)"] = (_measure(sv, VAL_SEED0), sv)
+    val_in = np.concatenate([g[0] for g in val_groups.values()])
+    val_tg = np.concatenate([g[1] for g in val_groups.values()])
+    return {
+        "train": np.concatenate(train),
+        "val_inputs": val_in,
+        "val_targets": val_tg,
+        "val_groups": val_groups,
+    }
+
+
+def _windows(x: np.ndarray, y: np.ndarray, window: int, horizon: int, stride: int) -> tuple:
+    starts = np.arange(0, x.shape[1] - window - horizon + 1, stride)
+    xi = starts[:, None] + np.arange(window)
+    yi = starts[:, None] + window + np.arange(horizon)
+    return x[:, xi].reshape(-1, window, 3), y[:, yi].reshape(-1, horizon, 3)
+
+
+def val_report(f: Any, groups: dict[str, tuple], args: Args) -> dict[str, Any]:
+    """Validation NRMSE per group at 2, 5, 8 s and the 90 % coverage at 5 s."""
+    out: dict[str, Any] = {}
+    for name, (x, y) in groups.items():
+        xw, yw = _windows(x, y, f.window, f.horizon, 8)
+        mean, sd = f.predict_distribution(xw)
+        chan_sd = y.reshape(-1, 3).std(axis=0)
+        row: dict[str, Any] = {}
+        for lead in (2.0, 5.0, 8.0):
+            k = int(round(lead / args.dt)) - 1
+            rmse = np.sqrt(np.mean((mean[:, k] - yw[:, k]) ** 2, axis=0))
+            row[f"nrmse_{lead:g}s"] = [round(float(v), 4) for v in rmse / chan_sd]
+        k5 = int(round(5.0 / args.dt)) - 1
+        inside = np.abs(yw[:, k5] - mean[:, k5]) <= 1.6448536269514722 * sd[:, k5]
+        row["coverage90_5s"] = [round(float(v), 3) for v in inside.mean(axis=0)]
+        row["criterion"] = round(
+            float(np.mean([np.mean(row[f"nrmse_{s}s"]) for s in ("2", "5", "8")])), 4
+        )
+        out[name] = row
+    return out
+
+
+def main(args: Args) -> dict[str, Any]:
+    """Train, calibrate, export and describe the forecaster; returns the metadata written."""
+    from predictors.lstm import LSTMForecaster
+    from predictors.lstm_train import TrainConfig, calibrate_spread, export_numpy, train_lstm
+
+    if args.window % args.chunk:
+        raise ValueError(f"chunk: must divide window={args.window}, got {args.chunk}")
+    data = make_data(args)
+    cfg = TrainConfig.from_args(
+        args,
+        layers=1,
+        scale_window=True,
+        skip=True,
+        gaussian=True,
+        schedule="cosine",
+        patience=10_000,
+        input_noise_std=LINK_NOISE,
+        input_noise_fraction=(LINK_HEAVE_FRACTION, 0.0, 0.0),
+    )
+    net, info = train_lstm(
+        data["train"], data["train"], data["val_inputs"], data["val_targets"], cfg
+    )
+    # calibrate the spread on validation windows (the same seas early stopping saw)
+    xw, yw = _windows(data["val_inputs"], data["val_targets"], args.window, args.horizon, 4)
+    factor = calibrate_spread(net, xw, yw, info["mean"], info["std"])
+    out = Path(args.out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    export = export_numpy(net, info["mean"], info["std"], info["config"], out / f"{args.name}.npz")
+    f = LSTMForecaster.from_file(export)
+    report = val_report(f, data["val_groups"], args)
+    meta = {
+        "description": (
+            "composite LSTM with a Gaussian spread head, trained on irregular seas of sea "
+            f"states {list(args.sea_states)} and Table-1 sine seas, data-link MRU noise on inputs"
+        ),
+        "command": "python -m scripts.train_sea_forecaster " + shlex.join(sys.argv[1:])
+        if Path(sys.argv[0]).stem == "train_sea_forecaster"
+        else "python -m scripts.train_sea_forecaster",
+        "args": asdict(args) | {"out_dir": str(Path(args.out_dir).name)},
+        "model": info["config"],
+        "history_s": args.window * args.dt,
+        "normalisation": {"mean": info["mean"].tolist(), "std": info["std"].tolist()},
+        "targets": "noise-free true future motion",
+        "train_seeds": {
+            **{
+                f"irregular_ss{s}": [sea_seeds("train", s, args.n_irregular)[i] for i in (0, -1)]
+                for s in args.sea_states
+            },
+            "sine": [TRAIN_SEED0, TRAIN_SEED0 + args.n_sine - 1],
+        },  # fmt: skip
+        "val_seeds": {
+            **{
+                f"irregular_ss{s}": [sea_seeds("val", s, args.n_val)[i] for i in (0, -1)]
+                for s in args.sea_states
+            },
+            "sine": [VAL_SEED0, VAL_SEED0 + args.n_val - 1],
+        },  # fmt: skip
+        "epochs": info["epochs"],
+        "train_seconds": round(info["train_seconds"], 1),
+        "best_val_mse_per_window_units": info["best_val_mse"],
+        "spread_factor_range": [round(float(factor.min()), 3), round(float(factor.max()), 3)],
+        "validation": report,
+    }
+    (out / f"{args.name}.json").write_text(json.dumps(meta, indent=2) + "\n")
+    print(json.dumps(meta["validation"], indent=2))
+    return meta
+
+
+if __name__ == "__main__":
+    main(tyro.cli(Args))

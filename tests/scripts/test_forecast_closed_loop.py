@@ -1,0 +1,39 @@
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from scripts import forecast_closed_loop
+
+
+def test_closed_loop_runs_evaluate_per_forecaster_and_reuses_runs(tmp_path: Path) -> None:
+    args = forecast_closed_loop.Args(
+        envs=("ShipLanding/Timing-v1",),
+        forecasters=("persistence",),
+        episodes=1,
+        seed=5,
+        workers=1,
+        runs_dir=str(tmp_path / "runs"),
+        out_md=str(tmp_path / "cl.md"),
+        out_json=str(tmp_path / "cl.json"),
+    )
+    res = forecast_closed_loop.main(args)
+    rows = res["results"]["ShipLanding/Timing-v1"]
+    assert set(rows) == {"persistence", "oracle"}
+    run = json.loads((tmp_path / "runs" / "Timing-v1__persistence.json").read_text())
+    assert "persistence" in str(run["provenance"]["arguments"]["env_kwargs"])
+    assert rows["persistence"]["episodes"] == 1
+    assert sum(rows["oracle"]["outcomes"].values()) == 1
+    md = (tmp_path / "cl.md").read_text()
+    assert "| forecast + `persistence` |" in md and "| oracle" in md
+    # a second call with the same episodes and seed reuses the runs' JSONs
+    stamp = (tmp_path / "runs" / "Timing-v1__oracle.json").stat().st_mtime_ns
+    forecast_closed_loop.main(args)
+    assert (tmp_path / "runs" / "Timing-v1__oracle.json").stat().st_mtime_ns == stamp
+
+
+def test_summary_rejects_an_incomplete_run() -> None:
+    with pytest.raises(ValueError, match="complete"):
+        forecast_closed_loop._summary({"complete": False, "results": []})

@@ -97,8 +97,7 @@ class Args:
     irr_n_seas: tuple[int, ...] = (100, 50, 50, 50, 50)
     """irregular suite: seas per sea state (seeds IRR_BENCH_SEED0 + 10_000·state + i)"""
     sine_n_seas: int = 100
-    """irregular suite: also score this many Table-1 sine seas (seeds BENCH_SEED0 + i) with the
-    same long histories and link noise (0 skips them)"""
+    """irregular suite: Table-1 sine seas also scored with long histories (0: none)"""
     irr_series_s: float = 900.0
     """irregular suite: sampled length of each sea (s); origins start after irr_max_history_s"""
     irr_max_history_s: float = 300.0

@@ -11,6 +11,11 @@ table. The rule's margins are the env id's frozen ones (tuned on seed 77 with th
 env's default forecaster, ``python -m scripts.tune_margins``); they are not
 re-tuned per forecaster.
 
+The env's default-forecaster row and the oracle row are not flown again when a
+table in ``tables`` (the README's v1 tables in ``docs/eval/v1/``) has them for the
+same env, episode count and seed: those are the same episodes, and the env and
+rule code has not changed since. Their JSONs record their own commit.
+
 Seed 2026 is the reporting seed of the README's v1 tables: run once, after every
 forecaster and margin is frozen.
 """
@@ -52,9 +57,7 @@ class Args:
         str(REPO / "docs" / "eval" / "v1" / "Timing-v1_results.json"),
         str(REPO / "docs" / "eval" / "v1" / "TimingIrregular-v1_results.json"),
     )
-    """evaluate JSONs (the README's v1 tables) whose `forecast` row (the env's default
-    forecaster) and `oracle` row are taken as they are when their env, episodes and seed
-    match, instead of flying the same episodes again"""
+    """README v1 tables whose forecast (default forecaster) and oracle rows are reused"""
     out_md: str = str(REPO / "docs" / "forecasters" / "closed_loop.md")
     """Markdown table ("" to skip)"""
     out_json: str = str(REPO / "docs" / "forecasters" / "closed_loop.json")

@@ -217,6 +217,10 @@ def test_make_close_cycles_leak_neither_clients_nor_memory() -> None:
     for _ in range(20):  # warm-up
         gym.make("ShipLanding/Landing-v0").close()
     gc.collect()
+    # the lowest free client slot now: other tests in this worker process may hold some
+    # (the evaluation's per-process env cache), so compare against it, not a constant
+    first = pb.connect(pb.DIRECT)
+    pb.disconnect(first)
     before = rss_mb()
     for i in range(1000):
         env = gym.make("ShipLanding/Landing-v0")
@@ -227,7 +231,7 @@ def test_make_close_cycles_leak_neither_clients_nor_memory() -> None:
     assert rss_mb() - before < 50.0
     probe = pb.connect(pb.DIRECT)
     try:
-        assert probe < 8  # closed clients freed their slots
+        assert probe <= first + 2  # closed clients freed their slots (1000 were opened)
     finally:
         pb.disconnect(probe)
 

@@ -1,6 +1,6 @@
 """Train the LSTM for real seas: sine and irregular seas of sea states 3–7, with a spread head.
 
-    python -m scripts.train_sea_forecaster    # the shipped lstm_sea: ≈ 25 min on 2 cores
+    python -m scripts.train_sea_forecaster    # the shipped lstm_sea: ≈ 20 min on one core
     python -m scripts.train_sea_forecaster --window 40 --chunk 4 --name try20 --out-dir /tmp/x
 
 The first release's ``lstm`` (``scripts.train_forecaster``, the paper's model) saw
@@ -24,8 +24,8 @@ what the ``-v1`` ids produce:
 Validation (early stopping and calibration) uses the ``"val"`` seeds of every sea
 state and ``VAL_SEED0 + i`` sine seas, never the reporting seas of
 ``scripts.forecast_benchmark``. The history length (``window`` × ``dt``) is chosen
-by ``scripts.forecast_validation --lstm-sea-dir`` from candidates written by this
-script; see ``docs/forecasters/README.md``.
+on validation seas from candidates trained by this script with equal budgets
+(``docs/forecasters/lstm_sea_history/``, where the commands are).
 
 Writes ``<name>.npz`` (the torch-free export), ``<name>.json`` (command, seeds,
 data, validation NRMSE per sea state and the spread factors).
@@ -65,7 +65,7 @@ class Args:
     """file stem of the outputs"""
     sea_states: tuple[int, ...] = (3, 4, 5, 6, 7)
     """irregular sea states trained on"""
-    n_irregular: int = 400
+    n_irregular: int = 1000
     """irregular fitting seas per sea state"""
     n_sine: int = 1000
     """random Table-1 sine seas"""
@@ -81,7 +81,7 @@ class Args:
     """forecast samples (direct multi-horizon head)"""
     hidden: int = 64
     """LSTM hidden units"""
-    chunk: int = 8
+    chunk: int = 12
     """samples per LSTM input step (window / chunk recurrent steps)"""
     lr: float = 3e-3
     """Adam learning rate"""
@@ -89,14 +89,14 @@ class Args:
     """windows per optimiser step"""
     steps_per_epoch: int = 250
     """optimiser steps per epoch"""
-    max_epochs: int = 200
+    max_epochs: int = 360
     """epochs of the cosine schedule"""
-    max_minutes: float = 25.0
+    max_minutes: float = 28.0
     """wall-clock cap on the training loop"""
     seed: int = 0
     """torch and batch-sampling seed"""
-    threads: int = 2
-    """torch CPU threads"""
+    threads: int = 1
+    """torch CPU threads (the shipped weights: 1)"""
     progress: bool = True
     """show a tqdm progress bar"""
 

@@ -40,6 +40,7 @@ __all__ = [
     "fit_normalisation",
     "load_checkpoint",
     "save_checkpoint",
+    "series_windows",
     "train_lstm",
 ]
 
@@ -176,7 +177,7 @@ def _check_series(name: str, x: NDArray, need: int) -> NDArray[np.float32]:
     return a
 
 
-def _windows(
+def series_windows(
     inputs: NDArray, targets: NDArray, window: int, horizon: int, stride: int
 ) -> tuple[NDArray, NDArray]:
     """All windows (every ``stride`` samples) of a set of series."""
@@ -245,7 +246,7 @@ def train_lstm(
     noise = np.asarray(cfg.input_noise_std, dtype=np.float32)
     noise_frac = np.asarray(cfg.input_noise_fraction, dtype=np.float32)
     norm = lambda a: ((a - mean) / std).astype(np.float32)  # noqa: E731
-    vx, vy = _windows(xva, yva, cfg.window, cfg.horizon, stride=max(1, cfg.chunk))
+    vx, vy = series_windows(xva, yva, cfg.window, cfg.horizon, stride=max(1, cfg.chunk))
     vx_t, vy_t = torch.from_numpy(norm(vx)), torch.from_numpy(norm(vy))
     net = LSTMNet.from_config(model_cfg)
     opt = torch.optim.Adam(net.parameters(), lr=cfg.lr)

@@ -32,7 +32,7 @@ from numpy.typing import NDArray
 from tqdm.auto import tqdm
 
 from predictors.linear_direct import LinearDirect, NormalEquations
-from scripts.deck_data import BENCH_SEED0, TRAIN_SEED0, VAL_SEED0, random_seas
+from scripts.deck_data import BENCH_SEED0, TRAIN_SEED0, VAL_SEED0, random_seas, sample_series
 from scripts.irregular_data import link_noise_std, measure, sea_seeds, sea_series
 from ship_landing_env import FLIGHT_DECK_LEVER_ARM
 from ship_landing_env.deck import CompositeSineDeck
@@ -105,7 +105,7 @@ def make_set(
     if sea_state == SINE:
         seeds = sine_seeds(split, n_seas)
         models = list(random_seas(seeds))
-        truth = np.stack([m.motion(np.arange(n) * dt) for m in models])
+        _, truth = sample_series(models, n, dt)
         measured = np.stack([measure(x, s) for x, s in zip(truth, seeds)])
     else:
         seeds = sea_seeds(split, int(sea_state), n_seas)

@@ -130,18 +130,13 @@ def make_data(args: Args) -> dict[str, Any]:
     }
 
 
-def _windows(x: np.ndarray, y: np.ndarray, window: int, horizon: int, stride: int) -> tuple:
-    starts = np.arange(0, x.shape[1] - window - horizon + 1, stride)
-    xi = starts[:, None] + np.arange(window)
-    yi = starts[:, None] + window + np.arange(horizon)
-    return x[:, xi].reshape(-1, window, 3), y[:, yi].reshape(-1, horizon, 3)
-
-
 def val_report(f: Any, groups: dict[str, tuple], args: Args) -> dict[str, Any]:
     """Validation NRMSE per group at 2, 5, 8 s and the 90 % coverage at 5 s."""
+    from predictors.lstm_train import series_windows
+
     out: dict[str, Any] = {}
     for name, (x, y) in groups.items():
-        xw, yw = _windows(x, y, f.window, f.horizon, 8)
+        xw, yw = series_windows(x, y, f.window, f.horizon, 8)
         mean, sd = f.predict_distribution(xw)
         chan_sd = y.reshape(-1, 3).std(axis=0)
         row: dict[str, Any] = {}
@@ -162,7 +157,13 @@ def val_report(f: Any, groups: dict[str, tuple], args: Args) -> dict[str, Any]:
 def main(args: Args) -> dict[str, Any]:
     """Train, calibrate, export and describe the forecaster; returns the metadata written."""
     from predictors.lstm import LSTMForecaster
-    from predictors.lstm_train import TrainConfig, calibrate_spread, export_numpy, train_lstm
+    from predictors.lstm_train import (
+        TrainConfig,
+        calibrate_spread,
+        export_numpy,
+        series_windows,
+        train_lstm,
+    )
 
     if args.window % args.chunk:
         raise ValueError(f"chunk: must divide window={args.window}, got {args.chunk}")
@@ -182,7 +183,7 @@ def main(args: Args) -> dict[str, Any]:
         data["train"], data["train"], data["val_inputs"], data["val_targets"], cfg
     )
     # calibrate the spread on validation windows (the same seas early stopping saw)
-    xw, yw = _windows(data["val_inputs"], data["val_targets"], args.window, args.horizon, 4)
+    xw, yw = series_windows(data["val_inputs"], data["val_targets"], args.window, args.horizon, 4)
     factor = calibrate_spread(net, xw, yw, info["mean"], info["std"])
     out = Path(args.out_dir)
     out.mkdir(parents=True, exist_ok=True)

@@ -91,6 +91,8 @@ class Args:
     """Agent decisions per simulated second (end_to_end; must divide the control rate)."""
     features: str = "touchdown_margins"
     """Rest features of the wrapper (decisions: touchdown_margins…; end_to_end: obs…)."""
+    time_cost: float = 0.0
+    """Training reward per simulated second, subtracted (end_to_end only; 0: none)."""
     timesteps: int = 200_000
     """Total agent steps to train for."""
     n_envs: int = 2
@@ -170,7 +172,10 @@ def make_env(args: Args, rank: int, seed: int, full_episodes: bool = False) -> C
             kwargs["episode_seconds"] = args.episode_seconds
         env = gym.make(args.env_id, **kwargs)
         if args.wrapper == "end_to_end":
-            env = EndToEnd(env, decision_hz=args.decision_hz, features=args.features)
+            cost = 0.0 if full_episodes else args.time_cost
+            env = EndToEnd(
+                env, decision_hz=args.decision_hz, features=args.features, time_cost=cost
+            )
         else:
             wrap = resolve_wrapper(args.wrapper, args.env_id)
             if wrap is not None:
@@ -336,7 +341,11 @@ def _git_commit() -> str | None:
 
 def _decision_rate(args: Args) -> dict[str, float]:
     if args.wrapper == "end_to_end":
-        return {"decision_hz": args.decision_hz, "decision_interval_s": 1.0 / args.decision_hz}
+        return {
+            "decision_hz": args.decision_hz,
+            "decision_interval_s": 1.0 / args.decision_hz,
+            "time_cost": args.time_cost,
+        }
     return {"decision_interval_s": args.decision_interval_s}
 
 

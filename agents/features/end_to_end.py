@@ -5,7 +5,10 @@ action *is* the env's 4-D velocity command (vx, vy, vz, yaw rate in [-1, 1],
 scaled by the env), held for ``control_hz / decision_hz`` control steps
 (default 5 Hz: 6 steps at 30 Hz). The rewards of those steps are summed (and so
 are their ``info["reward_<term>"]``, so the terms still add up to the reward);
-the episode ends inside a decision as soon as the env's does.
+the episode ends inside a decision as soon as the env's does. ``time_cost``
+(default 0) subtracts that much per simulated second of the decision (as
+``info["reward_time"]``): a training-only term against hovering until the
+timeout, which the env's own reward, shaped for γ = 1, does not price.
 
 The observation is a fixed function of the env's own observation, chosen by
 ``features`` (:data:`E2E_FEATURES`):
@@ -92,9 +95,16 @@ class EndToEnd(gym.Wrapper):
     """A Landing env flown by the agent's own velocity commands at ``decision_hz``."""
 
     def __init__(
-        self, env: gym.Env, decision_hz: float = DEFAULT_DECISION_HZ, features: str = "obs"
+        self,
+        env: gym.Env,
+        decision_hz: float = DEFAULT_DECISION_HZ,
+        features: str = "obs",
+        time_cost: float = 0.0,
     ) -> None:
         super().__init__(env)
+        if not (math.isfinite(time_cost) and 0.0 <= time_cost <= 100.0):
+            raise ValueError(f"time_cost: must be in [0, 100] per second, got {time_cost!r}")
+        self.time_cost = float(time_cost)
         self.facts = env_facts(env)
         if self.facts.timing:
             raise ValueError("EndToEnd: wraps the Landing ids only (Timing has no velocity action)")
@@ -118,14 +128,19 @@ class EndToEnd(gym.Wrapper):
         obs: Any = None
         terminated = truncated = False
         info: dict[str, Any] = {}
+        steps = 0
         for _ in range(self.steps_per_decision):
             obs, r, terminated, truncated, info = self.env.step(act)
+            steps += 1
             total += float(r)
             for k, v in info.items():
                 if k.startswith("reward_"):
                     terms[k] = terms.get(k, 0.0) + float(v)
             if terminated or truncated:
                 break
+        if self.time_cost > 0.0:
+            terms["reward_time"] = -self.time_cost * steps * self.facts.control_dt_s
+            total += terms["reward_time"]
         info = {**info, **terms}
         return (
             end_to_end_observation(obs, self.facts, self.features),

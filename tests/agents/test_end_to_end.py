@@ -85,6 +85,23 @@ def test_the_wrapper_holds_the_action_and_sums_rewards() -> None:
     assert r == pytest.approx(sum(ref.step(DOWN)[1] for _ in range(6)), abs=1e-12)
 
 
+def test_the_time_cost_is_charged_per_simulated_second_of_the_decision() -> None:
+    plain = EndToEnd(gym.make("ShipLanding/Landing-v1", episode_seconds=10.0), decision_hz=5.0)
+    costly = EndToEnd(
+        gym.make("ShipLanding/Landing-v1", episode_seconds=10.0), decision_hz=5.0, time_cost=0.5
+    )
+    plain.reset(seed=5)
+    costly.reset(seed=5)
+    _, r0, _, _, info0 = plain.step(DOWN)
+    _, r1, _, _, info1 = costly.step(DOWN)
+    assert "reward_time" not in info0
+    assert info1["reward_time"] == pytest.approx(-0.5 * 0.2)
+    assert r1 == pytest.approx(r0 - 0.1, abs=1e-12)
+    assert r1 == pytest.approx(sum(v for k, v in info1.items() if k.startswith("reward_")))
+    with pytest.raises(ValueError, match="time_cost"):
+        EndToEnd(gym.make("ShipLanding/Landing-v1"), time_cost=-1.0)
+
+
 def test_the_episode_ends_inside_a_decision() -> None:
     env = EndToEnd(gym.make("ShipLanding/Landing-v1", episode_seconds=1.1), decision_hz=1.0)
     env.reset(seed=0)

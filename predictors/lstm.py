@@ -165,9 +165,13 @@ def load_export(path: str | Path) -> tuple[dict[str, NDArray[np.float64]], dict[
 
 
 def _fuse_gates(w: NDArray[np.float64], hidden: int) -> NDArray[np.float64]:
-    """torch gate order [i, f, g, o] → [i, f, o, g], sigmoid rows scaled by ½."""
+    """torch gate order [i, f, g, o] → [o, i, f, g], sigmoid rows scaled by ½.
+
+    The order puts the two gates of the cell update, [i, f], next to each other,
+    so that with the cell state stored right after g one multiply gives
+    [i·g, f·c] (see :meth:`LSTMForecaster._last_hidden`)."""
     i, f, g, o = (w[k * hidden : (k + 1) * hidden] for k in range(4))
-    return np.concatenate([0.5 * i, 0.5 * f, 0.5 * o, g], axis=0)
+    return np.concatenate([0.5 * o, 0.5 * i, 0.5 * f, g], axis=0)
 
 
 class LSTMForecaster:
@@ -187,6 +191,9 @@ class LSTMForecaster:
         self.hidden, self.layers, self.chunk = cfg["hidden"], cfg["layers"], cfg["chunk"]
         self.scale_window, self.skip = cfg["scale_window"], cfg["skip"]
         self.steps = self.window // self.chunk
+        self._half = np.array(0.5, dtype=self.dtype)
+        self._inv_window = np.array(1.0 / self.window, dtype=self.dtype)
+        self._eps = np.array(_SCALE_EPS, dtype=self.dtype)
         a = {k: np.asarray(v, dtype=np.float64) for k, v in arrays.items()}
         dt_ = self.dtype
         self._mean, self._inv_std = a["mean"].astype(dt_), (1.0 / a["std"]).astype(dt_)
@@ -228,8 +235,8 @@ class LSTMForecaster:
         if not self.scale_window:
             return xn, None
         r = np.einsum("bwc,bwc->bc", xn, xn)[:, None, :]
-        r *= 1.0 / xn.shape[1]
-        r += _SCALE_EPS
+        r *= self._inv_window  # 0-d constants: cheaper per call than Python floats
+        r += self._eps
         np.sqrt(r, out=r)
         xn /= r
         return xn, r
@@ -237,47 +244,55 @@ class LSTMForecaster:
     def _last_hidden(self, xn: NDArray) -> NDArray:
         """Run the stack over normalised ``(B, window, 3)``; return the last ``(B, H)``.
 
-        Gate rows are fused ``[i, f, o, g]`` with the sigmoid rows pre-scaled by ½,
-        so one ``tanh`` gives all four gates (σ(x) = (tanh(x/2) + 1) / 2). Gate views
-        and buffers are made once per call: at batch 1 numpy's per-call overhead,
-        not arithmetic, is the cost."""
+        Gate rows are fused ``[o, i, f, g]`` with the sigmoid rows pre-scaled by ½,
+        so one ``tanh`` gives all four gates (σ(x) = (tanh(x/2) + 1) / 2). The cell
+        state lives in the same buffer right after ``g``, so ``[i, f] · [g, c]`` is
+        one multiply. At batch 1 numpy's per-call overhead, not arithmetic, is the
+        cost: there the loop runs on 1-D views with ``np.dot`` and 0-d constants
+        (both cheaper per call than their 2-D and Python-scalar forms); buffers and
+        views are made once per call."""
         b, hd = xn.shape[0], self.hidden
         seq = xn.reshape(b, self.steps, 3 * self.chunk)
-        hid = np.zeros((b, hd), dtype=self.dtype)
+        one = b == 1
+        mm = np.dot if one else np.matmul
+        half = self._half
+        hid = np.zeros(hd if one else (b, hd), dtype=self.dtype)
         for layer in range(self.layers):
             proj = seq @ self._w_in[layer]
             proj += self._b[layer]
+            steps = proj[0] if one else proj.transpose(1, 0, 2)
             w_rec = self._w_rec[layer]
-            z = np.empty((b, 4 * hd), dtype=self.dtype)
-            sig, gi, gf = z[:, : 3 * hd], z[:, :hd], z[:, hd : 2 * hd]
-            go, gg = z[:, 2 * hd : 3 * hd], z[:, 3 * hd :]
-            c = np.empty((b, hd), dtype=self.dtype)
-            tc = np.empty((b, hd), dtype=self.dtype)
-            hid = np.empty((b, hd), dtype=self.dtype)
+            buf = np.empty(5 * hd if one else (b, 5 * hd), dtype=self.dtype)
+            z, sig, go = buf[..., : 4 * hd], buf[..., : 3 * hd], buf[..., :hd]
+            gi, gg = buf[..., hd : 2 * hd], buf[..., 3 * hd : 4 * hd]
+            i_f, g_c, c = buf[..., hd : 3 * hd], buf[..., 3 * hd :], buf[..., 4 * hd :]
+            prod = np.empty(2 * hd if one else (b, 2 * hd), dtype=self.dtype)
+            p_ig, p_fc = prod[..., :hd], prod[..., hd:]
+            tc = np.empty_like(p_ig)
+            hid = np.empty_like(p_ig)
             last = layer + 1 == self.layers
             outs = None if last else np.empty((b, self.steps, hd), dtype=self.dtype)
             for t in range(self.steps):
                 if t == 0:
-                    np.tanh(proj[:, 0], out=z)
+                    np.tanh(steps[0], out=z)
                 else:
-                    np.matmul(hid, w_rec, out=z)
-                    z += proj[:, t]
+                    mm(hid, w_rec, out=z)
+                    z += steps[t]
                     np.tanh(z, out=z)
-                sig *= 0.5
-                sig += 0.5
+                np.multiply(sig, half, out=sig)
+                np.add(sig, half, out=sig)
                 if t == 0:
                     np.multiply(gi, gg, out=c)  # c starts at zero
                 else:
-                    c *= gf
-                    np.multiply(gi, gg, out=tc)
-                    c += tc
+                    np.multiply(i_f, g_c, out=prod)
+                    np.add(p_ig, p_fc, out=c)
                 np.tanh(c, out=tc)
                 np.multiply(go, tc, out=hid)
                 if outs is not None:
                     outs[:, t] = hid
             if outs is not None:
                 seq = outs
-        return hid
+        return hid.reshape(b, hd)
 
     def _heads(
         self, history: ArrayLike, spread: bool
@@ -300,8 +315,10 @@ class LSTMForecaster:
             sd = (sd.reshape(b, -1) * self._std_h).astype(np.float64).reshape(b, self.horizon, 3)
         if r is not None:
             out *= r
-        out = out.reshape(b, -1) * self._std_h + self._mean_h
-        return out.astype(np.float64).reshape(b, self.horizon, 3), sd, batched
+        flat = out.reshape(b, -1)
+        flat *= self._std_h
+        flat += self._mean_h
+        return out.astype(np.float64), sd, batched
 
     def predict(self, history: ArrayLike) -> NDArray[np.float64]:
         """``(window, 3)`` → ``(horizon, 3)``; ``(B, window, 3)`` → ``(B, horizon, 3)``."""

@@ -245,54 +245,85 @@ class LSTMForecaster:
         """Run the stack over normalised ``(B, window, 3)``; return the last ``(B, H)``.
 
         Gate rows are fused ``[o, i, f, g]`` with the sigmoid rows pre-scaled by ½,
-        so one ``tanh`` gives all four gates (σ(x) = (tanh(x/2) + 1) / 2). The cell
-        state lives in the same buffer right after ``g``, so ``[i, f] · [g, c]`` is
-        one multiply. At batch 1 numpy's per-call overhead, not arithmetic, is the
-        cost: there the loop runs on 1-D views with ``np.dot`` and 0-d constants
-        (both cheaper per call than their 2-D and Python-scalar forms); buffers and
-        views are made once per call."""
+        so one ``tanh`` gives all four gates (σ(x) = (tanh(x/2) + 1) / 2). Buffers
+        and views are made once per layer. Batch 1 (the env's case) and batches
+        run the same arithmetic in two loops, each laid out for its cost: at batch
+        1 numpy's per-call overhead is the cost, at batch 64 memory access."""
         b, hd = xn.shape[0], self.hidden
         seq = xn.reshape(b, self.steps, 3 * self.chunk)
-        one = b == 1
-        mm = np.dot if one else np.matmul
-        half = self._half
-        hid = np.zeros(hd if one else (b, hd), dtype=self.dtype)
+        hid = np.zeros((b, hd), dtype=self.dtype)
         for layer in range(self.layers):
             proj = seq @ self._w_in[layer]
             proj += self._b[layer]
-            steps = proj[0] if one else proj.transpose(1, 0, 2)
-            w_rec = self._w_rec[layer]
-            buf = np.empty(5 * hd if one else (b, 5 * hd), dtype=self.dtype)
-            z, sig, go = buf[..., : 4 * hd], buf[..., : 3 * hd], buf[..., :hd]
-            gi, gg = buf[..., hd : 2 * hd], buf[..., 3 * hd : 4 * hd]
-            i_f, g_c, c = buf[..., hd : 3 * hd], buf[..., 3 * hd :], buf[..., 4 * hd :]
-            prod = np.empty(2 * hd if one else (b, 2 * hd), dtype=self.dtype)
-            p_ig, p_fc = prod[..., :hd], prod[..., hd:]
-            tc = np.empty_like(p_ig)
-            hid = np.empty_like(p_ig)
             last = layer + 1 == self.layers
             outs = None if last else np.empty((b, self.steps, hd), dtype=self.dtype)
-            for t in range(self.steps):
-                if t == 0:
-                    np.tanh(steps[0], out=z)
-                else:
-                    mm(hid, w_rec, out=z)
-                    z += steps[t]
-                    np.tanh(z, out=z)
-                np.multiply(sig, half, out=sig)
-                np.add(sig, half, out=sig)
-                if t == 0:
-                    np.multiply(gi, gg, out=c)  # c starts at zero
-                else:
-                    np.multiply(i_f, g_c, out=prod)
-                    np.add(p_ig, p_fc, out=c)
-                np.tanh(c, out=tc)
-                np.multiply(go, tc, out=hid)
-                if outs is not None:
-                    outs[:, t] = hid
+            run = self._layer_one if b == 1 else self._layer_batch
+            hid = run(proj, self._w_rec[layer], outs)
             if outs is not None:
                 seq = outs
-        return hid.reshape(b, hd)
+        return hid
+
+    def _layer_one(self, proj: NDArray, w_rec: NDArray, outs: NDArray | None) -> NDArray:
+        """One layer at batch 1 on 1-D views, with ``np.dot`` and 0-d constants (both
+        cheaper per call than their 2-D and Python-scalar forms). The cell state
+        sits right after ``g`` in the gate buffer, so ``[i, f] · [g, c]`` is one
+        multiply."""
+        hd, half, steps = self.hidden, self._half, proj[0]
+        buf = np.empty(5 * hd, dtype=self.dtype)
+        z, sig, go = buf[: 4 * hd], buf[: 3 * hd], buf[:hd]
+        gi, gg = buf[hd : 2 * hd], buf[3 * hd : 4 * hd]
+        i_f, g_c, c = buf[hd : 3 * hd], buf[3 * hd :], buf[4 * hd :]
+        prod = np.empty(2 * hd, dtype=self.dtype)
+        p_ig, p_fc = prod[:hd], prod[hd:]
+        tc, hid = np.empty(hd, dtype=self.dtype), np.empty(hd, dtype=self.dtype)
+        for t in range(self.steps):
+            if t == 0:
+                np.tanh(steps[0], out=z)
+            else:
+                np.dot(hid, w_rec, out=z)
+                z += steps[t]
+                np.tanh(z, out=z)
+            np.multiply(sig, half, out=sig)
+            np.add(sig, half, out=sig)
+            if t == 0:
+                np.multiply(gi, gg, out=c)  # c starts at zero
+            else:
+                np.multiply(i_f, g_c, out=prod)
+                np.add(p_ig, p_fc, out=c)
+            np.tanh(c, out=tc)
+            np.multiply(go, tc, out=hid)
+            if outs is not None:
+                outs[0, t] = hid
+        return hid[None]
+
+    def _layer_batch(self, proj: NDArray, w_rec: NDArray, outs: NDArray | None) -> NDArray:
+        """One layer on a batch: contiguous ``(B, ·)`` buffers for the gates and the cell."""
+        b, hd = proj.shape[0], self.hidden
+        z = np.empty((b, 4 * hd), dtype=self.dtype)
+        sig, go, gi = z[:, : 3 * hd], z[:, :hd], z[:, hd : 2 * hd]
+        gf, gg = z[:, 2 * hd : 3 * hd], z[:, 3 * hd :]
+        c, tc = np.empty((b, hd), dtype=self.dtype), np.empty((b, hd), dtype=self.dtype)
+        hid = np.empty((b, hd), dtype=self.dtype)
+        for t in range(self.steps):
+            if t == 0:
+                np.tanh(proj[:, 0], out=z)
+            else:
+                np.matmul(hid, w_rec, out=z)
+                z += proj[:, t]
+                np.tanh(z, out=z)
+            sig *= 0.5
+            sig += 0.5
+            if t == 0:
+                np.multiply(gi, gg, out=c)  # c starts at zero
+            else:
+                np.multiply(gi, gg, out=tc)
+                c *= gf
+                c += tc
+            np.tanh(c, out=tc)
+            np.multiply(go, tc, out=hid)
+            if outs is not None:
+                outs[:, t] = hid
+        return hid
 
     def _heads(
         self, history: ArrayLike, spread: bool

@@ -93,6 +93,12 @@ class Args:
     """Rest features of the wrapper (decisions: touchdown_margins…; end_to_end: obs…)."""
     time_cost: float = 0.0
     """Training reward per simulated second, subtracted (end_to_end only; 0: none)."""
+    curriculum_start_scale: float = 1.0
+    """Sea amplitude scale the training seas start at (sine seas; 1: no curriculum)."""
+    curriculum_hold_steps: int = 0
+    """Agent steps (summed over envs) at the start scale before the ramp."""
+    curriculum_ramp_steps: int = 0
+    """Agent steps (summed over envs) of the linear ramp of the scale to 1."""
     timesteps: int = 200_000
     """Total agent steps to train for."""
     n_envs: int = 2
@@ -133,6 +139,8 @@ class Args:
     """Epochs of the behaviour-cloning fit."""
     bc_commit_prob: float = 1.0
     """Act on the rule's 1s with this probability while gathering warm-start data."""
+    bc_action_noise: float = 0.1
+    """Gaussian noise on the rule's commands while gathering warm-start data (end_to_end)."""
     eval_freq: int = 10_000
     """Agent steps (summed over envs) between evaluations; 0 disables."""
     eval_episodes: int = 20
@@ -182,6 +190,16 @@ def make_env(args: Args, rank: int, seed: int, full_episodes: bool = False) -> C
                 env = wrap(
                     env, decision_interval_s=args.decision_interval_s, features=args.features
                 )
+        if args.curriculum_start_scale < 1.0 and not full_episodes:
+            from agents.training.curriculum import SeaCurriculum
+
+            n = max(1, args.n_envs)
+            env = SeaCurriculum(
+                env,
+                args.curriculum_start_scale,
+                args.curriculum_ramp_steps // n,
+                args.curriculum_hold_steps // n,
+            )
         env = Monitor(env, info_keywords=("is_success",))
         env.reset(seed=seed + rank)
         env.action_space.seed(seed + rank)
@@ -308,6 +326,13 @@ def _meta(args: Args, bc: dict[str, float], wall_time_s: float | None) -> dict[s
         "episode_seconds": args.episode_seconds,
         "timesteps": args.timesteps,
         "behaviour_cloning": bc,
+        "curriculum": {
+            "start_scale": args.curriculum_start_scale,
+            "hold_steps": args.curriculum_hold_steps,
+            "ramp_steps": args.curriculum_ramp_steps,
+        }
+        if args.curriculum_start_scale < 1.0
+        else None,
         "wall_time_s": wall_time_s,
         "code_commit": _git_commit(),
     }
@@ -365,6 +390,7 @@ def _warm_start(args: Args, model: Any, venv: Any) -> dict[str, float]:
         args.bc_epochs,
         progress=args.progress,
         commit_prob=args.bc_commit_prob,
+        action_noise=args.bc_action_noise,
     )
 
 

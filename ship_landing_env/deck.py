@@ -32,7 +32,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ship_landing_env.rest import pad_height_from_motion, pad_vertical_velocity_from_motion
-from ship_landing_env.validation import check_integer
+from ship_landing_env.validation import check_integer, check_number
 
 __all__ = [
     "CHANNELS",
@@ -240,7 +240,10 @@ def deck_model(
 
     Overrides: ``heave``/``pitch``/``roll`` replace a channel's components
     (list of (amplitude, angular frequency, phase)); ``n_components`` (int ≥ 1,
-    default 4, ``sea_state_5`` only) sets the sines per channel.
+    default 4, ``sea_state_5`` only) sets the sines per channel;
+    ``amplitude_scale`` (in (0, 2], default 1) multiplies every component's
+    amplitude after the draw (the periods and phases are those of the unscaled
+    draw): calmer or rougher versions of the same seas, for training curricula.
 
     ``"irregular"`` builds a frigate answering a random JONSWAP sea
     (:func:`ship_landing_env.seas.irregular_deck`, drawn with ``rng``): keyword
@@ -260,11 +263,14 @@ def deck_model(
                 f"allowed: {', '.join(IRREGULAR_OPTIONS)}"
             )
         return irregular_deck(rng=rng, **overrides)
-    allowed = {"heave", "pitch", "roll", "n_components"}
+    allowed = {"heave", "pitch", "roll", "n_components", "amplitude_scale"}
     unknown = set(overrides) - allowed
     if unknown:
         raise ValueError(f"overrides: unknown keys {sorted(unknown)}; allowed: {sorted(allowed)}")
     has_n = "n_components" in overrides
+    scale = check_number(
+        "amplitude_scale", overrides.pop("amplitude_scale", 1.0), 0.0, 2.0, lo_open=True
+    )
     n_components = overrides.pop("n_components", 4)
     if name == "sea_state_5":
         n_components = check_integer("n_components", n_components, 1)
@@ -279,6 +285,11 @@ def deck_model(
     if name != "sea_state_5" and has_n:
         raise ValueError("n_components: only the 'sea_state_5' preset accepts it")
     chans.update(overrides)
+    if scale != 1.0:
+        chans = {
+            ch: np.asarray(comp, dtype=np.float64) * np.array([scale, 1.0, 1.0])
+            for ch, comp in chans.items()
+        }
     return CompositeSineDeck(name=name, **chans)
 
 

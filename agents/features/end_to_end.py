@@ -119,6 +119,7 @@ class EndToEnd(gym.Wrapper):
 
     def reset(self, **kwargs: Any) -> tuple[NDArray[np.float32], dict[str, Any]]:
         obs, info = self.env.reset(**kwargs)
+        self.last_raw_obs: NDArray[np.floating] = obs
         return end_to_end_observation(obs, self.facts, self.features), info
 
     def step(self, action: Any) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
@@ -142,6 +143,7 @@ class EndToEnd(gym.Wrapper):
             terms["reward_time"] = -self.time_cost * steps * self.facts.control_dt_s
             total += terms["reward_time"]
         info = {**info, **terms}
+        self.last_raw_obs = obs
         return (
             end_to_end_observation(obs, self.facts, self.features),
             total,

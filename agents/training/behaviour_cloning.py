@@ -7,6 +7,13 @@ first fits the PPO actor to the decisions of a scripted rule (the ``forecast``
 rule by default) and the critic to that rule's returns, on the training VecEnv
 itself so VecNormalize's statistics are learned from the same data; PPO then
 fine-tunes from there.
+
+The same warm start serves the end-to-end agents
+(:class:`agents.features.end_to_end.EndToEnd`, a continuous 4-D action): the
+labels are then the rule's velocity commands at each decision, the actor's mean
+is fitted to them by least squares (its standard deviation is left as set), and
+the data are gathered with the rule's commands plus Gaussian noise
+(``action_noise``) so that the states next to the rule's path are seen too.
 """
 
 from __future__ import annotations
@@ -31,6 +38,7 @@ def collect_expert(
     progress: bool = True,
     commit_prob: float = 1.0,
     seed: int = 0,
+    action_noise: float = 0.1,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Step the (VecNormalize-wrapped, decision-wrapped) ``venv`` for ``n_steps``
     agent steps with the scripted ``rule``; return the raw observations, the
@@ -42,20 +50,32 @@ def collect_expert(
     where the rule says 1 it acts 1 only with that probability (seeded), so a
     Timing-v0 episode passes several commit states instead of ending at the
     first. The labels stay the rule's decisions; the returns are those of the
-    hesitant copy."""
+    hesitant copy.
+
+    On a continuous action space (the end-to-end wrapper) the labels are the
+    rule's velocity commands ``(n, 4)`` and the commands taken carry Gaussian
+    noise of standard deviation ``action_noise`` (clipped to [-1, 1])."""
     if not 0.0 < commit_prob <= 1.0:
         raise ValueError(f"commit_prob: must be in (0, 1], got {commit_prob!r}")
+    if not 0.0 <= action_noise <= 1.0:
+        raise ValueError(f"action_noise: must be in [0, 1], got {action_noise!r}")
     expert = ScriptedPolicy(rule, facts)
+    continuous = not facts.timing and len(getattr(venv.action_space, "shape", ()) or ()) == 1
     rng = np.random.default_rng(seed)
     venv.reset()
     obs_list, act_list, rew_list, done_list = [], [], [], []
     for _ in tqdm(range(n_steps), desc=f"expert {rule}", disable=not progress, leave=False):
         raw = venv.get_original_obs()
         env_obs = venv.get_attr("last_raw_obs")
-        acts = np.array([expert.decide(r) for r in env_obs], dtype=np.int64)
         obs_list.append(raw.copy())
+        if continuous:
+            acts = np.asarray(expert.predict(np.stack(env_obs))[0], dtype=np.float32)
+            noise = rng.normal(0.0, action_noise, acts.shape) if action_noise > 0 else 0.0
+            taken = np.clip(acts + noise, -1.0, 1.0).astype(np.float32)
+        else:
+            acts = np.array([expert.decide(r) for r in env_obs], dtype=np.int64)
+            taken = acts * (rng.random(len(acts)) < commit_prob)  # all of them at commit_prob 1
         act_list.append(acts)
-        taken = acts * (rng.random(len(acts)) < commit_prob)  # all of them at commit_prob 1
         _, _, dones, _ = venv.step(taken)
         rew_list.append(venv.get_original_reward().copy())
         done_list.append(dones.copy())
@@ -78,16 +98,28 @@ def behaviour_clone(
     batch_size: int = 256,
     progress: bool = True,
     commit_prob: float = 1.0,
+    action_noise: float = 0.1,
 ) -> dict[str, float]:
     """Fit ``model.policy``'s action distribution to the rule's decisions by
-    maximum likelihood, and its value head to the rule's returns (so PPO's first
-    advantages are not noise); returns the final loss and the training accuracy.
-    ``commit_prob``: see :func:`collect_expert`."""
+    maximum likelihood (continuous actions: its mean by least squares), and its
+    value head to the rule's returns (so PPO's first advantages are not noise);
+    returns the final loss and the training accuracy (continuous: the mean squared
+    error of the fitted mean). ``commit_prob``, ``action_noise``: see
+    :func:`collect_expert`."""
     import torch as th
 
     raw, acts, returns = collect_expert(
-        venv, facts, rule, n_steps, model.gamma, progress, commit_prob, int(model.seed or 0)
+        venv,
+        facts,
+        rule,
+        n_steps,
+        model.gamma,
+        progress,
+        commit_prob,
+        int(model.seed or 0),
+        action_noise,
     )
+    continuous = acts.ndim == 2
     x = th.as_tensor(venv.normalize_obs(raw.astype(np.float32)), dtype=th.float32)
     y = th.as_tensor(acts)
     g = th.as_tensor(returns, dtype=th.float32)
@@ -102,14 +134,25 @@ def behaviour_clone(
             idx = perm[i : i + batch_size]
             dist = policy.get_distribution(x[idx])
             value = policy.predict_values(x[idx]).flatten()
-            # actor: maximum likelihood of the expert's decisions; critic: its returns
-            loss = -dist.log_prob(y[idx]).mean() + 0.5 * ((value - g[idx]) ** 2).mean()
+            # actor: maximum likelihood of the expert's decisions (continuous: least
+            # squares on the mean, the std left as set); critic: the returns
+            if continuous:
+                actor = ((dist.distribution.mean - y[idx]) ** 2).sum(dim=1).mean()
+            else:
+                actor = -dist.log_prob(y[idx]).mean()
+            loss = actor + 0.5 * ((value - g[idx]) ** 2).mean()
             opt.zero_grad()
             loss.backward()
             opt.step()
     policy.set_training_mode(False)
     with th.no_grad():
         pred = policy.get_distribution(x).mode()
+    if continuous:
+        return {
+            "bc_loss": float(loss.item()),
+            "bc_mse": float(((pred - y) ** 2).sum(dim=1).mean()),
+            "bc_samples": float(len(x)),
+        }
     return {
         "bc_loss": float(loss.item()),
         "bc_accuracy": float((pred == y).float().mean()),

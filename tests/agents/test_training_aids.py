@@ -1,0 +1,81 @@
+"""The end-to-end training aids: the sea curriculum and the continuous warm start."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import ship_landing_env  # noqa: F401
+from agents.features.end_to_end import EndToEnd
+from agents.training.curriculum import SeaCurriculum, curriculum_scale
+from ship_landing_env.deck import deck_model
+
+
+def test_amplitude_scale_scales_only_the_amplitudes_of_the_same_draw() -> None:
+    a = deck_model("sea_state_5", rng=3)
+    b = deck_model("sea_state_5", rng=3, amplitude_scale=0.4)
+    t = np.linspace(0.0, 60.0, 31)
+    np.testing.assert_allclose(np.asarray(b.motion(t)), 0.4 * np.asarray(a.motion(t)), atol=1e-12)
+    np.testing.assert_array_equal(b.pitch[:, 1:], a.pitch[:, 1:])
+    for bad in (0.0, -1.0, 2.5, float("nan")):
+        with pytest.raises(ValueError, match="amplitude_scale"):
+            deck_model("sea_state_5", amplitude_scale=bad)
+
+
+def test_the_schedule_holds_ramps_and_ends_at_one() -> None:
+    assert curriculum_scale(0, 0.3, 100, 50) == 0.3
+    assert curriculum_scale(49, 0.3, 100, 50) == 0.3
+    assert curriculum_scale(100, 0.3, 100, 50) == pytest.approx(0.65)
+    assert curriculum_scale(150, 0.3, 100, 50) == 1.0
+    assert curriculum_scale(10**9, 0.3, 100, 50) == 1.0
+    with pytest.raises(ValueError, match="start_scale"):
+        curriculum_scale(0, 0.0, 100)
+
+
+def test_the_curriculum_calms_the_deck_the_agent_flies() -> None:
+    env = SeaCurriculum(gym.make("ShipLanding/Landing-v1"), 0.25, ramp_steps=2)
+    _, info = env.reset(seed=4)
+    calm = env.unwrapped.model
+    ref = gym.make("ShipLanding/Landing-v1")
+    ref.reset(seed=4)
+    full = ref.unwrapped.model
+    assert info["amplitude_scale"] == 0.25
+    np.testing.assert_allclose(calm.heave[:, 0], 0.25 * full.heave[:, 0])
+    env.step(env.action_space.sample())
+    env.step(env.action_space.sample())
+    _, info = env.reset(seed=4)  # the ramp is over: the env's own seas again
+    assert info["amplitude_scale"] == 1.0
+    np.testing.assert_array_equal(env.unwrapped.model.heave, full.heave)
+    with pytest.raises(ValueError, match="sine sea"):
+        SeaCurriculum(gym.make("ShipLanding/LandingIrregular-v1"), 0.5, 10)
+
+
+def test_the_warm_start_clones_the_rules_velocity_commands() -> None:
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+
+    from agents.policies.scripted import ScriptedPolicy
+    from agents.training.behaviour_cloning import behaviour_clone
+
+    def make() -> gym.Env:
+        return EndToEnd(gym.make("ShipLanding/Landing-v1", episode_seconds=20.0), 2.0)
+
+    venv = VecNormalize(DummyVecEnv([make]))
+    venv.seed(0)
+    model = PPO("MlpPolicy", venv, n_steps=64, batch_size=64, seed=0, device="cpu")
+    facts = venv.envs[0].facts
+    res = behaviour_clone(model, venv, facts, "forecast", n_steps=200, epochs=40, progress=False)
+    assert res["bc_samples"] == 200 and "bc_accuracy" not in res
+    # the fitted mean follows the rule's command on states it has not seen
+    env = make()
+    obs, _ = env.reset(seed=99)
+    rule = ScriptedPolicy("forecast", facts)
+    errs, zero = [], []
+    for _ in range(20):
+        target = rule.predict(env.last_raw_obs)[0]
+        got = model.predict(venv.normalize_obs(obs), deterministic=True)[0]
+        errs.append(float(np.sum((got - target) ** 2)))
+        zero.append(float(np.sum(target**2)))
+        obs, *_ = env.step(target)
+    assert np.mean(errs) < 0.25 * np.mean(zero)

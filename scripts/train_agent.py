@@ -93,6 +93,8 @@ class Args:
     """Rest features of the wrapper (decisions: touchdown_margins…; end_to_end: obs…)."""
     time_cost: float = 0.0
     """Training reward per simulated second, subtracted (end_to_end only; 0: none)."""
+    action_scale: tuple[float, float, float, float] = (1.0, 1.0, 1.0, 1.0)
+    """Factors on the agent's vx, vy, vz, yaw-rate commands, each in (0, 1] (end_to_end)."""
     curriculum_start_scale: float = 1.0
     """Sea amplitude scale the training seas start at (sine seas; 1: no curriculum)."""
     curriculum_hold_steps: int = 0
@@ -182,7 +184,11 @@ def make_env(args: Args, rank: int, seed: int, full_episodes: bool = False) -> C
         if args.wrapper == "end_to_end":
             cost = 0.0 if full_episodes else args.time_cost
             env = EndToEnd(
-                env, decision_hz=args.decision_hz, features=args.features, time_cost=cost
+                env,
+                decision_hz=args.decision_hz,
+                features=args.features,
+                time_cost=cost,
+                action_scale=args.action_scale,
             )
         else:
             wrap = resolve_wrapper(args.wrapper, args.env_id)
@@ -370,6 +376,7 @@ def _decision_rate(args: Args) -> dict[str, float]:
             "decision_hz": args.decision_hz,
             "decision_interval_s": 1.0 / args.decision_hz,
             "time_cost": args.time_cost,
+            "action_scale": list(args.action_scale),
         }
     return {"decision_interval_s": args.decision_interval_s}
 

@@ -9,6 +9,10 @@ the episode ends inside a decision as soon as the env's does. ``time_cost``
 (default 0) subtracts that much per simulated second of the decision (as
 ``info["reward_time"]``): a training-only term against hovering until the
 timeout, which the env's own reward, shaped for γ = 1, does not price.
+``action_scale`` (four factors in (0, 1], default all 1) multiplies the agent's
+clipped action before it reaches the env: the agent then commands a fraction of
+the env's velocity range (e.g. ±1 m/s of the ±3 m/s horizontal range), which
+keeps a Gaussian policy's exploration from tilting the UAV hard near the deck.
 
 The observation is a fixed function of the env's own observation, chosen by
 ``features`` (:data:`E2E_FEATURES`):
@@ -40,6 +44,7 @@ __all__ = [
     "DEFAULT_DECISION_HZ",
     "E2E_FEATURES",
     "EndToEnd",
+    "check_action_scale",
     "end_to_end_observation",
     "end_to_end_size",
     "steps_per_decision",
@@ -55,6 +60,14 @@ def _check_features(features: str) -> str:
     if features not in E2E_FEATURES:
         raise ValueError(f"features: unknown {features!r}; allowed: {', '.join(E2E_FEATURES)}")
     return features
+
+
+def check_action_scale(scale: Any) -> NDArray[np.float32]:
+    """Four factors in (0, 1] as a float32 array; ``ValueError`` naming the field."""
+    arr = np.asarray(scale, dtype=np.float64).reshape(-1)
+    if arr.shape != (4,) or not np.all(np.isfinite(arr)) or np.any(arr <= 0) or np.any(arr > 1):
+        raise ValueError(f"action_scale: needs four factors in (0, 1], got {scale!r}")
+    return arr.astype(np.float32)
 
 
 def steps_per_decision(control_hz: float, decision_hz: float) -> int:
@@ -100,8 +113,10 @@ class EndToEnd(gym.Wrapper):
         decision_hz: float = DEFAULT_DECISION_HZ,
         features: str = "obs",
         time_cost: float = 0.0,
+        action_scale: Any = (1.0, 1.0, 1.0, 1.0),
     ) -> None:
         super().__init__(env)
+        self.action_scale = check_action_scale(action_scale)
         if not (math.isfinite(time_cost) and 0.0 <= time_cost <= 100.0):
             raise ValueError(f"time_cost: must be in [0, 100] per second, got {time_cost!r}")
         self.time_cost = float(time_cost)
@@ -123,7 +138,7 @@ class EndToEnd(gym.Wrapper):
         return end_to_end_observation(obs, self.facts, self.features), info
 
     def step(self, action: Any) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
-        act = np.asarray(action, dtype=np.float32)
+        act = np.clip(np.asarray(action, dtype=np.float32), -1.0, 1.0) * self.action_scale
         total = 0.0
         terms: dict[str, float] = {}
         obs: Any = None

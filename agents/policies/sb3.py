@@ -35,6 +35,7 @@ from agents.features.decisions import (
 from agents.features.end_to_end import (
     DEFAULT_DECISION_HZ,
     EndToEnd,
+    check_action_scale,
     end_to_end_observation,
     end_to_end_size,
     steps_per_decision,
@@ -313,6 +314,7 @@ class SB3Policy:
         try:
             hz = float(meta.get("decision_hz", DEFAULT_DECISION_HZ))
             self.steps_per_decision = steps_per_decision(1.0 / facts.control_dt_s, hz)
+            self.action_scale = check_action_scale(meta.get("action_scale", (1.0,) * 4))
             return end_to_end_size(facts, self.features)
         except ValueError as err:
             raise ValueError(f"policy {path.name}: {err}") from None
@@ -391,7 +393,7 @@ class SB3Policy:
         due = self._count % self.steps_per_decision == 0
         if np.any(due):
             act = self._model_action(rows[due]).reshape(-1, 4)
-            self._held[due] = np.clip(act, -1.0, 1.0)
+            self._held[due] = np.clip(act, -1.0, 1.0) * self.action_scale
         self._count += 1
         return self._held.copy()
 

@@ -79,3 +79,58 @@ def test_the_warm_start_clones_the_rules_velocity_commands() -> None:
         zero.append(float(np.sum(target**2)))
         obs, *_ = env.step(target)
     assert np.mean(errs) < 0.25 * np.mean(zero)
+
+
+def test_action_scale_reaches_the_env_as_a_fraction_of_its_range() -> None:
+    raw = gym.make("ShipLanding/Landing-v1", episode_seconds=10.0)
+    env = EndToEnd(raw, decision_hz=5.0, action_scale=(0.25, 0.5, 0.5, 1.0))
+    env.reset(seed=2)
+    seen = []
+    inner_step = raw.step
+
+    def spy(a: np.ndarray) -> tuple:
+        seen.append(np.array(a))
+        return inner_step(a)
+
+    raw.step = spy  # type: ignore[method-assign]
+    env.step(np.array([1.0, -2.0, 0.4, 0.2]))
+    np.testing.assert_allclose(seen[0], [0.25, -0.5, 0.2, 0.2], rtol=1e-6)
+    assert len(seen) == 6
+    for bad in ((0.0, 1, 1, 1), (1, 1, 1), (1.5, 1, 1, 1)):
+        with pytest.raises(ValueError, match="action_scale"):
+            EndToEnd(gym.make("ShipLanding/Landing-v1"), action_scale=bad)
+
+
+def test_a_saved_agent_replays_its_action_scale(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    from agents.policies.registry import make_policy
+    from scripts.train_agent import Args, main
+
+    out = main(
+        Args(
+            env_id="ShipLanding/Landing-v1",
+            wrapper="end_to_end",
+            features="obs",
+            decision_hz=5.0,
+            action_scale=(0.2, 0.2, 0.5, 0.5),
+            vec_env="dummy",
+            n_envs=1,
+            timesteps=32,
+            n_steps=32,
+            batch_size=32,
+            n_epochs=1,
+            episode_seconds=4.0,
+            env_kwargs={"episode_seconds": 4.0},
+            eval_freq=0,
+            checkpoint_freq=0,
+            tensorboard=False,
+            progress=False,
+            out=str(tmp_path / "run"),
+        )
+    )
+    env = gym.make("ShipLanding/Landing-v1", episode_seconds=4.0)
+    policy = make_policy(str(out), env)
+    obs, _ = env.reset(seed=1)
+    # whatever the network says, full deflection reaches the env scaled
+    policy._model_action = lambda rows: np.full((len(rows), 4), 3.0, np.float32)
+    act, _ = policy.predict(obs, episode_start=np.array([True]))
+    np.testing.assert_allclose(act, [0.2, 0.2, 0.5, 0.5], rtol=1e-6)

@@ -143,6 +143,8 @@ class Args:
     """Act on the rule's 1s with this probability while gathering warm-start data."""
     bc_action_noise: float = 0.1
     """Gaussian noise on the rule's commands while gathering warm-start data (end_to_end)."""
+    bc_dagger_rounds: int = 0
+    """DAgger rounds after the first fit: the clone flies, the rule labels (end_to_end)."""
     eval_freq: int = 10_000
     """Agent steps (summed over envs) between evaluations; 0 disables."""
     eval_episodes: int = 20
@@ -398,6 +400,7 @@ def _warm_start(args: Args, model: Any, venv: Any) -> dict[str, float]:
         progress=args.progress,
         commit_prob=args.bc_commit_prob,
         action_noise=args.bc_action_noise,
+        dagger_rounds=args.bc_dagger_rounds,
     )
 
 

@@ -14,10 +14,14 @@ labels are then the rule's velocity commands at each decision, the actor's mean
 is fitted to them by least squares (its standard deviation is left as set), and
 the data are gathered with the rule's commands plus Gaussian noise
 (``action_noise``) so that the states next to the rule's path are seen too.
+``dagger_rounds`` then adds DAgger (Ross et al. 2011) rounds: the fitted policy
+flies (with the same noise), the rule labels the states it reaches, and the
+actor is refitted on everything gathered so far.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -39,6 +43,7 @@ def collect_expert(
     commit_prob: float = 1.0,
     seed: int = 0,
     action_noise: float = 0.1,
+    learner: Callable[[np.ndarray], np.ndarray] | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Step the (VecNormalize-wrapped, decision-wrapped) ``venv`` for ``n_steps``
     agent steps with the scripted ``rule``; return the raw observations, the
@@ -54,13 +59,17 @@ def collect_expert(
 
     On a continuous action space (the end-to-end wrapper) the labels are the
     rule's velocity commands ``(n, 4)`` and the commands taken carry Gaussian
-    noise of standard deviation ``action_noise`` (clipped to [-1, 1])."""
+    noise of standard deviation ``action_noise`` (clipped to [-1, 1]). With a
+    ``learner`` (normalised observations → actions; continuous only) the learner's
+    actions are taken instead of the rule's, and the rule only labels (DAgger)."""
     if not 0.0 < commit_prob <= 1.0:
         raise ValueError(f"commit_prob: must be in (0, 1], got {commit_prob!r}")
     if not 0.0 <= action_noise <= 1.0:
         raise ValueError(f"action_noise: must be in [0, 1], got {action_noise!r}")
     expert = ScriptedPolicy(rule, facts)
     continuous = not facts.timing and len(getattr(venv.action_space, "shape", ()) or ()) == 1
+    if learner is not None and not continuous:
+        raise ValueError("learner: DAgger rounds need a continuous (end-to-end) action space")
     rng = np.random.default_rng(seed)
     venv.reset()
     obs_list, act_list, rew_list, done_list = [], [], [], []
@@ -70,8 +79,9 @@ def collect_expert(
         obs_list.append(raw.copy())
         if continuous:
             acts = np.asarray(expert.predict(np.stack(env_obs))[0], dtype=np.float32)
+            base = acts if learner is None else np.asarray(learner(venv.normalize_obs(raw)))
             noise = rng.normal(0.0, action_noise, acts.shape) if action_noise > 0 else 0.0
-            taken = np.clip(acts + noise, -1.0, 1.0).astype(np.float32)
+            taken = np.clip(base + noise, -1.0, 1.0).astype(np.float32)
         else:
             acts = np.array([expert.decide(r) for r in env_obs], dtype=np.int64)
             taken = acts * (rng.random(len(acts)) < commit_prob)  # all of them at commit_prob 1
@@ -99,34 +109,88 @@ def behaviour_clone(
     progress: bool = True,
     commit_prob: float = 1.0,
     action_noise: float = 0.1,
+    dagger_rounds: int = 0,
 ) -> dict[str, float]:
     """Fit ``model.policy``'s action distribution to the rule's decisions by
     maximum likelihood (continuous actions: its mean by least squares), and its
     value head to the rule's returns (so PPO's first advantages are not noise);
     returns the final loss and the training accuracy (continuous: the mean squared
     error of the fitted mean). ``commit_prob``, ``action_noise``: see
-    :func:`collect_expert`."""
+    :func:`collect_expert`; ``dagger_rounds`` (continuous only): DAgger rounds of
+    ``n_steps`` each after the first fit, the actor refitted on all data after each."""
     import torch as th
 
-    raw, acts, returns = collect_expert(
-        venv,
-        facts,
-        rule,
-        n_steps,
-        model.gamma,
-        progress,
-        commit_prob,
-        int(model.seed or 0),
-        action_noise,
-    )
-    continuous = acts.ndim == 2
-    x = th.as_tensor(venv.normalize_obs(raw.astype(np.float32)), dtype=th.float32)
-    y = th.as_tensor(acts)
-    g = th.as_tensor(returns, dtype=th.float32)
+    if dagger_rounds < 0:
+        raise ValueError(f"dagger_rounds: must be ≥ 0, got {dagger_rounds!r}")
+    seed = int(model.seed or 0)
+    data = [
+        collect_expert(
+            venv, facts, rule, n_steps, model.gamma, progress, commit_prob, seed, action_noise
+        )
+    ]
+    continuous = data[0][1].ndim == 2
+    if dagger_rounds and not continuous:
+        raise ValueError("dagger_rounds: only for a continuous (end-to-end) action space")
+    opt = th.optim.Adam(model.policy.parameters(), lr=1e-3)
+    gen = th.Generator().manual_seed(seed)
+    for r in range(dagger_rounds + 1):
+        if r > 0:
+
+            def learner(obs: np.ndarray) -> np.ndarray:
+                return np.asarray(model.predict(obs, deterministic=True)[0])
+
+            data.append(
+                collect_expert(
+                    venv,
+                    facts,
+                    rule,
+                    n_steps,
+                    model.gamma,
+                    progress,
+                    1.0,
+                    seed + r,
+                    action_noise,
+                    learner,
+                )
+            )
+        raw = np.concatenate([d[0] for d in data])
+        x = th.as_tensor(venv.normalize_obs(raw.astype(np.float32)), dtype=th.float32)
+        y = th.as_tensor(np.concatenate([d[1] for d in data]))
+        g = th.as_tensor(np.concatenate([d[2] for d in data]), dtype=th.float32)
+        loss = _fit(model.policy, opt, gen, x, y, g, epochs, batch_size, continuous)
     policy = model.policy
+    with th.no_grad():
+        pred = policy.get_distribution(x).mode()
+    if continuous:
+        return {
+            "bc_loss": float(loss),
+            "bc_mse": float(((pred - y) ** 2).sum(dim=1).mean()),
+            "bc_samples": float(len(x)),
+            "bc_dagger_rounds": float(dagger_rounds),
+        }
+    return {
+        "bc_loss": float(loss),
+        "bc_accuracy": float((pred == y).float().mean()),
+        "bc_samples": float(len(x)),
+        "bc_commit_fraction": float(y.float().mean()),
+    }
+
+
+def _fit(
+    policy: Any,
+    opt: Any,
+    gen: Any,
+    x: Any,
+    y: Any,
+    g: Any,
+    epochs: int,
+    batch_size: int,
+    continuous: bool,
+) -> float:
+    """Minibatch epochs of the actor (likelihood or least squares) + critic loss."""
+    import torch as th
+
     policy.set_training_mode(True)
-    opt = th.optim.Adam(policy.parameters(), lr=1e-3)
-    gen = th.Generator().manual_seed(int(model.seed or 0))
     loss = th.zeros(())
     for _ in range(epochs):
         perm = th.randperm(len(x), generator=gen)
@@ -145,17 +209,4 @@ def behaviour_clone(
             loss.backward()
             opt.step()
     policy.set_training_mode(False)
-    with th.no_grad():
-        pred = policy.get_distribution(x).mode()
-    if continuous:
-        return {
-            "bc_loss": float(loss.item()),
-            "bc_mse": float(((pred - y) ** 2).sum(dim=1).mean()),
-            "bc_samples": float(len(x)),
-        }
-    return {
-        "bc_loss": float(loss.item()),
-        "bc_accuracy": float((pred == y).float().mean()),
-        "bc_samples": float(len(x)),
-        "bc_commit_fraction": float(y.float().mean()),
-    }
+    return float(loss.item())

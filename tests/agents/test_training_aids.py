@@ -134,3 +134,36 @@ def test_a_saved_agent_replays_its_action_scale(tmp_path) -> None:  # type: igno
     policy._model_action = lambda rows: np.full((len(rows), 4), 3.0, np.float32)
     act, _ = policy.predict(obs, episode_start=np.array([True]))
     np.testing.assert_allclose(act, [0.2, 0.2, 0.5, 0.5], rtol=1e-6)
+
+
+def test_dagger_rounds_add_the_clones_own_states_labelled_by_the_rule() -> None:
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+
+    from agents.training.behaviour_cloning import behaviour_clone, collect_expert
+
+    def make() -> gym.Env:
+        return EndToEnd(gym.make("ShipLanding/Landing-v1", episode_seconds=20.0), 2.0)
+
+    venv = VecNormalize(DummyVecEnv([make]))
+    model = PPO("MlpPolicy", venv, n_steps=64, batch_size=64, seed=0, device="cpu")
+    facts = venv.envs[0].facts
+    res = behaviour_clone(model, venv, facts, n_steps=30, epochs=2, progress=False, dagger_rounds=2)
+    assert res["bc_samples"] == 90 and res["bc_dagger_rounds"] == 2
+    # in a DAgger round the learner's actions are the ones flown
+    up = np.array([[0.0, 0.0, 1.0, 0.0]], dtype=np.float32)
+    flown = []
+    inner = venv.envs[0].step
+
+    def spy(a: np.ndarray) -> tuple:
+        flown.append(np.array(a))
+        return inner(a)
+
+    venv.envs[0].step = spy  # type: ignore[method-assign]
+    _, labels, _ = collect_expert(
+        venv, facts, "forecast", 10, 0.99, False, action_noise=0.0, learner=lambda o: up
+    )
+    np.testing.assert_array_equal(np.stack(flown), np.repeat(up, 10, axis=0))
+    assert np.all(labels[:, 2] < 1.0)  # the rule's labels, not the learner's actions
+    with pytest.raises(ValueError, match="dagger_rounds"):
+        behaviour_clone(model, venv, facts, n_steps=5, progress=False, dagger_rounds=-1)

@@ -90,9 +90,14 @@ def reference(rule: str, env_id: str, first_seed: int, episodes: int) -> dict[st
 
 
 def _aligned(curves: list[dict[str, Any]], key: str) -> tuple[np.ndarray, np.ndarray]:
-    n = min(len(c["rows"]) for c in curves)
-    steps = np.array([r["control_steps"] for r in curves[0]["rows"][:n]])
-    vals = np.array([[r[key] for r in c["rows"][:n]] for c in curves])
+    """The points every run has (same control steps), in order, and their values."""
+    common = set.intersection(*({r["control_steps"] for r in c["rows"]} for c in curves))
+    if not common:
+        raise ValueError("runs: the curves share no evaluation point (same --curve-freq?)")
+    steps = np.array(sorted(common))
+    vals = np.array(
+        [[{r["control_steps"]: r[key] for r in c["rows"]}[s] for s in steps] for c in curves]
+    )
     return steps, vals
 
 

@@ -372,7 +372,7 @@ def _git_commit() -> str | None:
     return out.stdout.strip() or None
 
 
-def _decision_rate(args: Args) -> dict[str, float]:
+def _decision_rate(args: Args) -> dict[str, Any]:
     if args.wrapper == "end_to_end":
         return {
             "decision_hz": args.decision_hz,

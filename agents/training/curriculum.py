@@ -52,6 +52,7 @@ class SeaCurriculum(gym.Wrapper):
                 f"SeaCurriculum: needs a random sine sea (sea='sea_state_5'), got {name!r}"
             )
         curriculum_scale(0, start_scale, ramp_steps, hold_steps)  # checks the arguments
+        self._source: Any = source
         self.start_scale, self.ramp_steps, self.hold_steps = start_scale, ramp_steps, hold_steps
         self.agent_steps = 0
         self.scale = float(start_scale)
@@ -60,7 +61,7 @@ class SeaCurriculum(gym.Wrapper):
         self.scale = curriculum_scale(
             self.agent_steps, self.start_scale, self.ramp_steps, self.hold_steps
         )
-        options = self.env.unwrapped.sea_source.options
+        options = self._source.options
         if self.scale < 1.0:
             options["amplitude_scale"] = self.scale
         else:

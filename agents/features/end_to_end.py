@@ -39,6 +39,7 @@ from numpy.typing import NDArray
 from agents.envinfo import EnvFacts, env_facts
 from agents.features.decisions import rest_window_features
 from ship_landing_env.obs import unpack_observation
+from ship_landing_env.validation import check_number, check_vector
 
 __all__ = [
     "DEFAULT_DECISION_HZ",
@@ -63,11 +64,13 @@ def _check_features(features: str) -> str:
 
 
 def check_action_scale(scale: Any) -> NDArray[np.float32]:
-    """Four factors in (0, 1] as a float32 array; ``ValueError`` naming the field."""
-    arr = np.asarray(scale, dtype=np.float64).reshape(-1)
-    if arr.shape != (4,) or not np.all(np.isfinite(arr)) or np.any(arr <= 0) or np.any(arr > 1):
-        raise ValueError(f"action_scale: needs four factors in (0, 1], got {scale!r}")
-    return arr.astype(np.float32)
+    """Four factors in (0, 1] (vx, vy, vz, yaw rate) as a float32 array; errors name
+    the field and the range."""
+    labels = ("vx", "vy", "vz", "yaw rate")
+    values = check_vector("action_scale", scale, [(lab, 0.0, 1.0) for lab in labels])
+    for lab, v in zip(labels, values):
+        check_number(f"action_scale ({lab})", v, 0.0, 1.0, lo_open=True)
+    return np.asarray(values, dtype=np.float32)
 
 
 def steps_per_decision(control_hz: float, decision_hz: float) -> int:
@@ -117,9 +120,7 @@ class EndToEnd(gym.Wrapper):
     ) -> None:
         super().__init__(env)
         self.action_scale = check_action_scale(action_scale)
-        if not (math.isfinite(time_cost) and 0.0 <= time_cost <= 100.0):
-            raise ValueError(f"time_cost: must be in [0, 100] per second, got {time_cost!r}")
-        self.time_cost = float(time_cost)
+        self.time_cost = check_number("time_cost", time_cost, 0.0, 100.0)
         self.facts = env_facts(env)
         if self.facts.timing:
             raise ValueError("EndToEnd: wraps the Landing ids only (Timing has no velocity action)")

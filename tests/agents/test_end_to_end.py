@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import json
 import math
-from pathlib import Path
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -138,31 +138,13 @@ def test_the_wrapper_refuses_timing_and_unknown_features() -> None:
         EndToEnd(gym.make("ShipLanding/Landing-v1"), features="touchdown")
 
 
-def test_train_tiny_agent_write_curve_and_load_it(tmp_path: Path) -> None:
+def test_train_tiny_agent_write_curve_and_load_it(tiny_e2e_args: Any) -> None:
     from agents.evaluation.run import run_episode
     from agents.policies.registry import make_policy
-    from scripts.train_agent import Args, main
+    from scripts.train_agent import main
 
-    args = Args(
-        env_id="ShipLanding/Landing-v1",
-        wrapper="end_to_end",
-        features="obs_row_margins",
-        decision_hz=5.0,
-        vec_env="dummy",
-        n_envs=2,
-        timesteps=128,
-        n_steps=32,
-        batch_size=32,
-        n_epochs=1,
-        episode_seconds=4.0,
-        env_kwargs={"episode_seconds": 4.0},
-        eval_freq=0,
-        checkpoint_freq=0,
-        curve_episodes=2,
-        curve_freq=64,
-        tensorboard=False,
-        progress=False,
-        out=str(tmp_path / "run"),
+    args = tiny_e2e_args(
+        features="obs_row_margins", n_envs=2, timesteps=128, curve_episodes=2, curve_freq=64
     )
     out = main(args)
     meta = json.loads((out / "train.json").read_text())

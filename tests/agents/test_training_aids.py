@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -101,31 +103,12 @@ def test_action_scale_reaches_the_env_as_a_fraction_of_its_range() -> None:
             EndToEnd(gym.make("ShipLanding/Landing-v1"), action_scale=bad)
 
 
-def test_a_saved_agent_replays_its_action_scale(tmp_path) -> None:  # type: ignore[no-untyped-def]
+def test_a_saved_agent_replays_its_action_scale(tiny_e2e_args: Any) -> None:
     from agents.policies.registry import make_policy
-    from scripts.train_agent import Args, main
+    from scripts.train_agent import main
 
     out = main(
-        Args(
-            env_id="ShipLanding/Landing-v1",
-            wrapper="end_to_end",
-            features="obs",
-            decision_hz=5.0,
-            action_scale=(0.2, 0.2, 0.5, 0.5),
-            vec_env="dummy",
-            n_envs=1,
-            timesteps=32,
-            n_steps=32,
-            batch_size=32,
-            n_epochs=1,
-            episode_seconds=4.0,
-            env_kwargs={"episode_seconds": 4.0},
-            eval_freq=0,
-            checkpoint_freq=0,
-            tensorboard=False,
-            progress=False,
-            out=str(tmp_path / "run"),
-        )
+        tiny_e2e_args(features="obs", action_scale=(0.2, 0.2, 0.5, 0.5), n_envs=1, timesteps=32)
     )
     env = gym.make("ShipLanding/Landing-v1", episode_seconds=4.0)
     policy = make_policy(str(out), env)

@@ -97,6 +97,8 @@ class Args:
     """Factors on the agent's vx, vy, vz, yaw-rate commands, each in (0, 1] (end_to_end)."""
     curriculum_start_scale: float = 1.0
     """Sea amplitude scale the training seas start at (sine seas; 1: no curriculum)."""
+    curriculum_approach_scale: float = 1.0
+    """Start-state scale of the first training episodes (0: centred 3 m up; 1: none)."""
     curriculum_hold_steps: int = 0
     """Agent steps (summed over envs) at the start scale before the ramp."""
     curriculum_ramp_steps: int = 0
@@ -205,6 +207,16 @@ def make_env(args: Args, rank: int, seed: int, full_episodes: bool = False) -> C
             env = SeaCurriculum(
                 env,
                 args.curriculum_start_scale,
+                args.curriculum_ramp_steps // n,
+                args.curriculum_hold_steps // n,
+            )
+        if args.curriculum_approach_scale < 1.0 and not full_episodes:
+            from agents.training.curriculum import StartCurriculum
+
+            n = max(1, args.n_envs)
+            env = StartCurriculum(
+                env,
+                args.curriculum_approach_scale,
                 args.curriculum_ramp_steps // n,
                 args.curriculum_hold_steps // n,
             )
@@ -336,10 +348,11 @@ def _meta(args: Args, bc: dict[str, float], wall_time_s: float | None) -> dict[s
         "behaviour_cloning": bc,
         "curriculum": {
             "start_scale": args.curriculum_start_scale,
+            "approach_scale": args.curriculum_approach_scale,
             "hold_steps": args.curriculum_hold_steps,
             "ramp_steps": args.curriculum_ramp_steps,
         }
-        if args.curriculum_start_scale < 1.0
+        if min(args.curriculum_start_scale, args.curriculum_approach_scale) < 1.0
         else None,
         "wall_time_s": wall_time_s,
         "code_commit": _git_commit(),

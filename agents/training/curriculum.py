@@ -13,6 +13,12 @@ every soft, level, centred touchdown is inside a rest period, so an agent first
 meets the success bonus often enough to learn a clean landing, and timing
 starts to matter only as the seas grow. Evaluations (the learning curves, the
 README tables) always fly the env's own seas.
+
+:class:`StartCurriculum` is the same schedule over the start state (a reverse
+curriculum, after Florensa et al. 2017): at every reset it passes the Landing
+ids' ``options={"start_scale": s}``, so the first episodes start centred a few
+metres above the pad (only the touchdown is left to learn) and later ones from
+the env's own 8–12 m approach.
 """
 
 from __future__ import annotations
@@ -21,7 +27,7 @@ from typing import Any
 
 import gymnasium as gym
 
-__all__ = ["SeaCurriculum", "curriculum_scale"]
+__all__ = ["SeaCurriculum", "StartCurriculum", "curriculum_scale"]
 
 
 def curriculum_scale(steps: int, start_scale: float, ramp_steps: int, hold_steps: int = 0) -> float:
@@ -68,6 +74,40 @@ class SeaCurriculum(gym.Wrapper):
             options.pop("amplitude_scale", None)
         obs, info = self.env.reset(**kwargs)
         return obs, {**info, "amplitude_scale": self.scale}
+
+    def step(self, action: Any) -> Any:
+        self.agent_steps += 1
+        return self.env.step(action)
+
+
+class StartCurriculum(gym.Wrapper):
+    """Start a Landing id's episodes nearer the pad by a schedule over this env's
+    agent steps (the reset option ``start_scale``; ``start_scale`` may be 0)."""
+
+    def __init__(
+        self, env: gym.Env, start_scale: float, ramp_steps: int, hold_steps: int = 0
+    ) -> None:
+        super().__init__(env)
+        from ship_landing_env.envs.landing import LandingEnv
+
+        if not isinstance(env.unwrapped, LandingEnv):
+            raise ValueError("StartCurriculum: wraps the Landing ids only")
+        if not 0.0 <= start_scale <= 1.0:
+            raise ValueError(f"start_scale: must be in [0, 1], got {start_scale!r}")
+        # the schedule's checks (its start must be > 0; the ramp is linear either way)
+        curriculum_scale(0, max(start_scale, 1e-9), ramp_steps, hold_steps)
+        self.start_scale, self.ramp_steps, self.hold_steps = start_scale, ramp_steps, hold_steps
+        self.agent_steps = 0
+        self.scale = float(start_scale)
+
+    def reset(self, **kwargs: Any) -> Any:
+        s = curriculum_scale(
+            self.agent_steps, max(self.start_scale, 1e-9), self.ramp_steps, self.hold_steps
+        )
+        self.scale = 0.0 if s <= 1e-9 else s
+        options = {**(kwargs.pop("options", None) or {}), "start_scale": self.scale}
+        obs, info = self.env.reset(**kwargs, options=options)
+        return obs, {**info, "start_scale": self.scale}
 
     def step(self, action: Any) -> Any:
         self.agent_steps += 1

@@ -20,6 +20,8 @@ __all__ = ["LandingEnv"]
 MAX_HORIZONTAL_SPEED_MPS = 3.0
 MAX_VERTICAL_SPEED_MPS = 2.0
 MAX_YAW_RATE_RADPS = 0.5
+START_STATION_M = 3.0
+"""Height above the pad that ``reset(options={"start_scale": 0})`` starts at (m)."""
 
 
 class LandingEnv(ShipLandingBase):
@@ -111,6 +113,11 @@ class LandingEnv(ShipLandingBase):
     ``sea_state_5`` sea (Table 1 of the source paper) each episode, or the named
     preset, at a random phase (ship time uniform in [0, 1000) s); the sensor
     history is prefilled with samples from before the start.
+
+    ``reset(options={"start_scale": s})`` (``s`` in [0, 1], default 1; a training
+    aid for start-state curricula) draws the same start and shrinks it towards
+    the station 3 m above the pad: the x, y offsets and the yaw times ``s``, the
+    height ``3 + s · (z − 3)`` m. ``s = 0`` starts centred 3 m above the pad.
 
     ## Episode End
 
@@ -229,6 +236,8 @@ class LandingEnv(ShipLandingBase):
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[Any, dict[str, Any]]:
+        scale = (options or {}).get("start_scale", 1.0)
+        self._start_scale = cfg.check_range("options['start_scale']", scale, 0.0, 1.0, False)
         obs, info = super().reset(seed=seed, options=options)
         self._potential_parts = self._potential()
         return obs, info
@@ -237,6 +246,10 @@ class LandingEnv(ShipLandingBase):
         x, y = rng.uniform(-3.0, 3.0, size=2)
         z = rng.uniform(8.0, 12.0)
         yaw = rng.uniform(-math.radians(15.0), math.radians(15.0))
+        s = getattr(self, "_start_scale", 1.0)
+        if s != 1.0:  # a start-state curriculum: the same draw, nearer the station
+            x, y, yaw = s * x, s * y, s * yaw
+            z = START_STATION_M + s * (z - START_STATION_M)
         return (float(x), float(y), float(z)), float(yaw)
 
     def _command(self, action: Any) -> tuple[tuple[float, float, float], float]:

@@ -1,4 +1,4 @@
-"""The end-to-end training aids: the sea curriculum and the continuous warm start."""
+"""The end-to-end training aids: the sea and start curricula and the continuous warm start."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import pytest
 
 import ship_landing_env  # noqa: F401
 from agents.features.end_to_end import EndToEnd
-from agents.training.curriculum import SeaCurriculum, curriculum_scale
+from agents.training.curriculum import SeaCurriculum, StartCurriculum, curriculum_scale
 from ship_landing_env.deck import deck_model
 
 
@@ -51,6 +51,57 @@ def test_the_curriculum_calms_the_deck_the_agent_flies() -> None:
     np.testing.assert_array_equal(env.unwrapped.model.heave, full.heave)
     with pytest.raises(ValueError, match="sine sea"):
         SeaCurriculum(gym.make("ShipLanding/LandingIrregular-v1"), 0.5, 10)
+
+
+def _start_truth(env: gym.Env) -> tuple[np.ndarray, float]:
+    """The UAV's true offset from the pad and its yaw right after a reset."""
+    u = env.unwrapped
+    state = u.world.uav_state()
+    offset = np.asarray(state.position) - np.asarray(u.deck.position)
+    return offset, float(u._att[2])
+
+
+def test_start_scale_shrinks_the_same_start_towards_the_station() -> None:
+    env = gym.make("ShipLanding/Landing-v1")
+    env.reset(seed=11)
+    full, yaw = _start_truth(env)
+    default_obs, _ = env.reset(seed=11)
+    same_obs, _ = env.reset(seed=11, options={"start_scale": 1.0})
+    np.testing.assert_array_equal(same_obs, default_obs)  # 1 is the env's own start
+    env.reset(seed=11, options={"start_scale": 0.0})
+    centred, yaw0 = _start_truth(env)
+    np.testing.assert_allclose(centred, [0.0, 0.0, 3.0], atol=1e-6)
+    assert abs(yaw0) < 1e-6
+    env.reset(seed=11, options={"start_scale": 0.5})
+    half, _ = _start_truth(env)
+    np.testing.assert_allclose(half[:2], 0.5 * full[:2], atol=1e-6)
+    assert half[2] == pytest.approx(3.0 + 0.5 * (full[2] - 3.0), abs=1e-6)
+    assert abs(full[2] - 3.0) > 4.0  # the default start really is higher up
+    for bad in (-0.1, 1.5, float("nan"), "x"):
+        with pytest.raises(ValueError, match=r"start_scale.*\[0\.0, 1\.0\]"):
+            env.reset(seed=11, options={"start_scale": bad})
+
+
+def test_the_start_curriculum_moves_the_start_out_to_the_envs_own() -> None:
+    env = StartCurriculum(gym.make("ShipLanding/Landing-v1"), 0.0, ramp_steps=4, hold_steps=2)
+    _, info = env.reset(seed=5)
+    assert info["start_scale"] == 0.0
+    np.testing.assert_allclose(_start_truth(env)[0], [0.0, 0.0, 3.0], atol=1e-6)
+    for _ in range(4):
+        env.step(np.zeros(4, np.float32))
+    _, info = env.reset(seed=5)
+    assert info["start_scale"] == pytest.approx(0.5)
+    for _ in range(2):
+        env.step(np.zeros(4, np.float32))
+    _, info = env.reset(seed=5)
+    assert info["start_scale"] == 1.0
+    ref = gym.make("ShipLanding/Landing-v1")
+    ref.reset(seed=5)
+    np.testing.assert_allclose(_start_truth(env)[0], _start_truth(ref)[0], atol=1e-9)
+    with pytest.raises(ValueError, match="Landing ids"):
+        StartCurriculum(gym.make("ShipLanding/Timing-v1"), 0.0, 10)
+    with pytest.raises(ValueError, match="start_scale"):
+        StartCurriculum(gym.make("ShipLanding/Landing-v1"), 1.5, 10)
 
 
 def test_the_warm_start_clones_the_rules_velocity_commands() -> None:
@@ -150,3 +201,20 @@ def test_dagger_rounds_add_the_clones_own_states_labelled_by_the_rule() -> None:
     assert np.all(labels[:, 2] < 1.0)  # the rule's labels, not the learner's actions
     with pytest.raises(ValueError, match="dagger_rounds"):
         behaviour_clone(model, venv, facts, n_steps=5, progress=False, dagger_rounds=-1)
+
+
+def test_train_agent_starts_training_episodes_near_the_pad_but_not_the_curves(
+    tiny_e2e_args: Any,
+) -> None:
+    from scripts.train_agent import make_env
+
+    args = tiny_e2e_args(
+        features="obs", curriculum_approach_scale=0.0, curriculum_ramp_steps=1000, n_envs=1
+    )
+    train_env = make_env(args, 0, 3)()
+    _, info = train_env.reset(seed=3)
+    assert info["start_scale"] == 0.0
+    assert _start_truth(train_env)[0][2] == pytest.approx(3.0, abs=1e-6)
+    curve_env = make_env(args, 0, 3, full_episodes=True)()
+    _, info = curve_env.reset(seed=3)
+    assert "start_scale" not in info and _start_truth(curve_env)[0][2] > 7.0

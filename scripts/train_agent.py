@@ -99,6 +99,8 @@ class Args:
     """Sea amplitude scale the training seas start at (sine seas; 1: no curriculum)."""
     curriculum_approach_scale: float = 1.0
     """Start-state scale of the first training episodes (0: centred 3 m up; 1: none)."""
+    curriculum_gate: float = 0.0
+    """Run the curriculum's clock only while ≥ this share of an env's last 20 episodes land."""
     curriculum_hold_steps: int = 0
     """Agent steps (summed over envs) at the start scale before the ramp."""
     curriculum_ramp_steps: int = 0
@@ -209,6 +211,7 @@ def make_env(args: Args, rank: int, seed: int, full_episodes: bool = False) -> C
                 args.curriculum_start_scale,
                 args.curriculum_ramp_steps // n,
                 args.curriculum_hold_steps // n,
+                gate=args.curriculum_gate,
             )
         if args.curriculum_approach_scale < 1.0 and not full_episodes:
             from agents.training.curriculum import StartCurriculum
@@ -219,6 +222,7 @@ def make_env(args: Args, rank: int, seed: int, full_episodes: bool = False) -> C
                 args.curriculum_approach_scale,
                 args.curriculum_ramp_steps // n,
                 args.curriculum_hold_steps // n,
+                gate=args.curriculum_gate,
             )
         env = Monitor(env, info_keywords=("is_success",))
         env.reset(seed=seed + rank)
@@ -349,6 +353,7 @@ def _meta(args: Args, bc: dict[str, float], wall_time_s: float | None) -> dict[s
         "curriculum": {
             "start_scale": args.curriculum_start_scale,
             "approach_scale": args.curriculum_approach_scale,
+            "gate": args.curriculum_gate,
             "hold_steps": args.curriculum_hold_steps,
             "ramp_steps": args.curriculum_ramp_steps,
         }

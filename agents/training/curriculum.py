@@ -19,21 +19,29 @@ curriculum, after Florensa et al. 2017): at every reset it passes the Landing
 ids' ``options={"start_scale": s}``, so the first episodes start centred a few
 metres above the pad (only the touchdown is left to learn) and later ones from
 the env's own 8–12 m approach.
+
+Both take ``gate`` (default 0: a fixed schedule): the schedule's clock then runs
+only while at least that fraction of this env's last ``gate_window`` training
+episodes succeeded, so the task grows harder only as fast as the agent keeps
+landing (a success-gated curriculum).
 """
 
 from __future__ import annotations
 
+from collections import deque
 from typing import Any
 
 import gymnasium as gym
+
+from ship_landing_env.validation import check_integer, check_number
 
 __all__ = ["SeaCurriculum", "StartCurriculum", "curriculum_scale"]
 
 
 def curriculum_scale(steps: int, start_scale: float, ramp_steps: int, hold_steps: int = 0) -> float:
-    """The amplitude scale after ``steps`` agent steps (1 once the ramp is over)."""
-    if not 0.0 < start_scale <= 1.0:
-        raise ValueError(f"start_scale: must be in (0, 1], got {start_scale!r}")
+    """The scale after ``steps`` agent steps (1 once the ramp is over); ``start_scale``
+    in [0, 1]."""
+    check_number("start_scale", start_scale, 0.0, 1.0)
     if ramp_steps < 0 or hold_steps < 0:
         raise ValueError(f"ramp_steps, hold_steps: must be ≥ 0, got {ramp_steps!r}, {hold_steps!r}")
     if steps < hold_steps:
@@ -44,71 +52,90 @@ def curriculum_scale(steps: int, start_scale: float, ramp_steps: int, hold_steps
     return float(start_scale + (1.0 - start_scale) * frac)
 
 
-class SeaCurriculum(gym.Wrapper):
-    """Scale the sine seas' amplitudes by a schedule over this env's agent steps."""
+class _Scheduled(gym.Wrapper):
+    """A scale set at every reset from a schedule over this env's (gated) agent steps."""
 
     def __init__(
-        self, env: gym.Env, start_scale: float, ramp_steps: int, hold_steps: int = 0
+        self,
+        env: gym.Env,
+        start_scale: float,
+        ramp_steps: int,
+        hold_steps: int = 0,
+        gate: float = 0.0,
+        gate_window: int = 20,
     ) -> None:
         super().__init__(env)
+        curriculum_scale(0, start_scale, ramp_steps, hold_steps)  # checks the arguments
+        self.start_scale, self.ramp_steps, self.hold_steps = start_scale, ramp_steps, hold_steps
+        self.gate = check_number("gate", gate, 0.0, 1.0)
+        window = check_integer("gate_window", gate_window, 1, 10_000)
+        self._recent: deque[bool] = deque(maxlen=window)
+        self.agent_steps = 0
+        """Steps of the schedule's clock (all agent steps without a gate)."""
+        self.scale = float(start_scale)
+
+    def _open(self) -> bool:
+        """Whether the schedule's clock runs (the gate is met)."""
+        if self.gate <= 0.0:
+            return True
+        full = len(self._recent) == self._recent.maxlen
+        return full and sum(self._recent) >= self.gate * len(self._recent)
+
+    def _next_scale(self) -> float:
+        self.scale = curriculum_scale(
+            self.agent_steps, self.start_scale, self.ramp_steps, self.hold_steps
+        )
+        return self.scale
+
+    def step(self, action: Any) -> Any:
+        if self._open():
+            self.agent_steps += 1
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        if terminated or truncated:
+            self._recent.append(bool(info.get("is_success", False)))
+        return obs, reward, terminated, truncated, info
+
+
+class SeaCurriculum(_Scheduled):
+    """Scale the sine seas' amplitudes by a schedule over this env's agent steps."""
+
+    def __init__(self, env: gym.Env, start_scale: float, ramp_steps: int, hold_steps: int = 0,
+                 gate: float = 0.0, gate_window: int = 20) -> None:  # fmt: skip
         source = getattr(env.unwrapped, "sea_source", None)
         if source is None or not source.random or source.name == "irregular":
             name = getattr(source, "name", None)
             raise ValueError(
                 f"SeaCurriculum: needs a random sine sea (sea='sea_state_5'), got {name!r}"
             )
-        curriculum_scale(0, start_scale, ramp_steps, hold_steps)  # checks the arguments
+        check_number("start_scale", start_scale, 0.0, 1.0, lo_open=True)
+        super().__init__(env, start_scale, ramp_steps, hold_steps, gate, gate_window)
         self._source: Any = source
-        self.start_scale, self.ramp_steps, self.hold_steps = start_scale, ramp_steps, hold_steps
-        self.agent_steps = 0
-        self.scale = float(start_scale)
 
     def reset(self, **kwargs: Any) -> Any:
-        self.scale = curriculum_scale(
-            self.agent_steps, self.start_scale, self.ramp_steps, self.hold_steps
-        )
+        scale = self._next_scale()
         options = self._source.options
-        if self.scale < 1.0:
-            options["amplitude_scale"] = self.scale
+        if scale < 1.0:
+            options["amplitude_scale"] = scale
         else:
             options.pop("amplitude_scale", None)
         obs, info = self.env.reset(**kwargs)
-        return obs, {**info, "amplitude_scale": self.scale}
-
-    def step(self, action: Any) -> Any:
-        self.agent_steps += 1
-        return self.env.step(action)
+        return obs, {**info, "amplitude_scale": scale}
 
 
-class StartCurriculum(gym.Wrapper):
+class StartCurriculum(_Scheduled):
     """Start a Landing id's episodes nearer the pad by a schedule over this env's
     agent steps (the reset option ``start_scale``; ``start_scale`` may be 0)."""
 
-    def __init__(
-        self, env: gym.Env, start_scale: float, ramp_steps: int, hold_steps: int = 0
-    ) -> None:
-        super().__init__(env)
+    def __init__(self, env: gym.Env, start_scale: float, ramp_steps: int, hold_steps: int = 0,
+                 gate: float = 0.0, gate_window: int = 20) -> None:  # fmt: skip
         from ship_landing_env.envs.landing import LandingEnv
 
         if not isinstance(env.unwrapped, LandingEnv):
             raise ValueError("StartCurriculum: wraps the Landing ids only")
-        if not 0.0 <= start_scale <= 1.0:
-            raise ValueError(f"start_scale: must be in [0, 1], got {start_scale!r}")
-        # the schedule's checks (its start must be > 0; the ramp is linear either way)
-        curriculum_scale(0, max(start_scale, 1e-9), ramp_steps, hold_steps)
-        self.start_scale, self.ramp_steps, self.hold_steps = start_scale, ramp_steps, hold_steps
-        self.agent_steps = 0
-        self.scale = float(start_scale)
+        super().__init__(env, start_scale, ramp_steps, hold_steps, gate, gate_window)
 
     def reset(self, **kwargs: Any) -> Any:
-        s = curriculum_scale(
-            self.agent_steps, max(self.start_scale, 1e-9), self.ramp_steps, self.hold_steps
-        )
-        self.scale = 0.0 if s <= 1e-9 else s
-        options = {**(kwargs.pop("options", None) or {}), "start_scale": self.scale}
+        scale = self._next_scale()
+        options = {**(kwargs.pop("options", None) or {}), "start_scale": scale}
         obs, info = self.env.reset(**kwargs, options=options)
-        return obs, {**info, "start_scale": self.scale}
-
-    def step(self, action: Any) -> Any:
-        self.agent_steps += 1
-        return self.env.step(action)
+        return obs, {**info, "start_scale": scale}

@@ -31,8 +31,10 @@ def test_the_schedule_holds_ramps_and_ends_at_one() -> None:
     assert curriculum_scale(100, 0.3, 100, 50) == pytest.approx(0.65)
     assert curriculum_scale(150, 0.3, 100, 50) == 1.0
     assert curriculum_scale(10**9, 0.3, 100, 50) == 1.0
-    with pytest.raises(ValueError, match="start_scale"):
-        curriculum_scale(0, 0.0, 100)
+    assert curriculum_scale(0, 0.0, 100) == 0.0
+    for bad in (-0.1, 1.5):
+        with pytest.raises(ValueError, match="start_scale"):
+            curriculum_scale(0, bad, 100)
 
 
 def test_the_curriculum_calms_the_deck_the_agent_flies() -> None:
@@ -51,6 +53,48 @@ def test_the_curriculum_calms_the_deck_the_agent_flies() -> None:
     np.testing.assert_array_equal(env.unwrapped.model.heave, full.heave)
     with pytest.raises(ValueError, match="sine sea"):
         SeaCurriculum(gym.make("ShipLanding/LandingIrregular-v1"), 0.5, 10)
+    with pytest.raises(ValueError, match="start_scale"):
+        SeaCurriculum(gym.make("ShipLanding/Landing-v1"), 0.0, 10)
+
+
+class _Outcomes(gym.Env):
+    """A stand-in Landing env whose episodes last one step and succeed as told."""
+
+    def __init__(self, successes: list[bool]) -> None:
+        self.successes = list(successes)
+        self.observation_space = gym.spaces.Box(-1.0, 1.0, (1,))
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (1,))
+
+    def reset(self, **kwargs: Any) -> Any:
+        return np.zeros(1, np.float32), {}
+
+    def step(self, action: Any) -> Any:
+        return np.zeros(1, np.float32), 0.0, True, False, {"is_success": self.successes.pop(0)}
+
+
+def test_a_gated_schedule_runs_only_while_the_agent_keeps_landing() -> None:
+    from agents.training.curriculum import _Scheduled
+
+    # two-episode window, gate 0.5: the clock starts once the window is full and
+    # at least half of it succeeded, and stops when it falls below
+    flow = [False, False, True, True, False, False, False]
+    env = _Scheduled(_Outcomes(flow), 0.0, ramp_steps=10, gate=0.5, gate_window=2)
+    clock = []
+    for _ in flow:
+        env.reset()
+        env.step(np.zeros(1))
+        clock.append(env.agent_steps)
+    # the window before each step: [], [F], [F,F], [F,T], [T,T], [T,F], [F,F]
+    assert clock == [0, 0, 0, 1, 2, 3, 3]
+    env.reset()
+    assert env._next_scale() == pytest.approx(0.3)
+    free = _Scheduled(_Outcomes([False] * 3), 0.0, ramp_steps=10)
+    for _ in range(3):
+        free.step(np.zeros(1))
+    assert free.agent_steps == 3  # no gate: every step counts
+    for bad in (-0.5, 1.5):
+        with pytest.raises(ValueError, match="gate"):
+            _Scheduled(_Outcomes([]), 0.0, 10, gate=bad)
 
 
 def _start_truth(env: gym.Env) -> tuple[np.ndarray, float]:

@@ -6,7 +6,9 @@
 appends one row per evaluation to ``path`` (JSON lines): agent steps, control
 steps, wall time since training started (``wall_s``; ``train_wall_s`` without the
 time spent in these evaluations), success rate, mean return and the
-outcome counts. Fixed seas make the points of one curve, and the curves of
+outcome counts, and, when the training envs run a curriculum
+(:mod:`agents.training.curriculum`), its current scale averaged over them
+(``curriculum_scale``). Fixed seas make the points of one curve, and the curves of
 different training seeds, comparable.
 """
 
@@ -93,6 +95,14 @@ class FixedSeedEvaluation(BaseCallback):
         if self.env is not None:
             self.env.close()
 
+    def _curriculum_scale(self) -> float | None:
+        """The training envs' mean curriculum scale (None without a curriculum)."""
+        try:
+            scales = self.training_env.get_attr("scale")
+        except AttributeError:
+            return None
+        return round(float(np.mean(scales)), 4)
+
     def _evaluate(self) -> None:
         venv = self.model.get_vec_normalize_env()
         norm = venv.normalize_obs if venv is not None else None
@@ -107,6 +117,10 @@ class FixedSeedEvaluation(BaseCallback):
             "eval_s": round(eval_s, 1),
             **res,
         }
+        scale = self._curriculum_scale()
+        if scale is not None:
+            row["curriculum_scale"] = scale
+            self.logger.record("curve/curriculum_scale", scale)
         self._eval_total += eval_s
         self.rows.append(row)
         with self.path.open("a") as fh:

@@ -262,3 +262,27 @@ def test_train_agent_starts_training_episodes_near_the_pad_but_not_the_curves(
     curve_env = make_env(args, 0, 3, full_episodes=True)()
     _, info = curve_env.reset(seed=3)
     assert "start_scale" not in info and _start_truth(curve_env)[0][2] > 7.0
+
+
+def test_the_learning_curve_records_the_curriculums_scale(tiny_e2e_args: Any) -> None:
+    import json
+
+    from scripts.train_agent import main
+
+    args = tiny_e2e_args(
+        features="obs",
+        n_envs=1,
+        timesteps=64,
+        curve_episodes=1,
+        curve_freq=64,
+        curriculum_approach_scale=0.0,
+        curriculum_ramp_steps=64,
+    )
+    out = main(args)
+    rows = [json.loads(line) for line in (out / "curve.jsonl").read_text().splitlines()]
+    assert [r["agent_steps"] for r in rows] == [0, 64]
+    assert rows[0]["curriculum_scale"] == 0.0
+    # a 4-s episode is 20 decisions: the scale set at the last reset of the run
+    assert 0.0 < rows[-1]["curriculum_scale"] < 1.0
+    meta = json.loads((out / "train.json").read_text())
+    assert meta["curriculum"]["approach_scale"] == 0.0 and meta["curriculum"]["gate"] == 0.0

@@ -44,6 +44,8 @@ from typing import Annotated, Any
 
 import tyro
 
+from ship_landing_env.validation import check_number
+
 __all__ = ["Args", "main", "make_env"]
 
 JsonObject = Annotated[
@@ -131,6 +133,8 @@ class Args:
     """PPO GAE lambda."""
     clip_range: float = 0.2
     """PPO clip range."""
+    target_kl: float | None = None
+    """PPO: stop a rollout's epochs once the approximate KL passes 1.5× this (None: never)."""
     log_std_init: float = 0.0
     """Initial log standard deviation of the Gaussian policy (continuous actions)."""
     ent_coef: float = 0.01
@@ -263,6 +267,7 @@ def _make_model(args: Args, venv: Any, out: Path) -> Any:
             ent_coef=args.ent_coef,
             gae_lambda=args.gae_lambda,
             clip_range=args.clip_range,
+            target_kl=args.target_kl,
             **common,
         )
     if args.algo == "sac":
@@ -282,6 +287,8 @@ def main(args: Args) -> Path:
         raise ValueError("timesteps and n_envs: must be >= 1")
     if args.vec_env not in ("subproc", "dummy"):
         raise ValueError(f"vec_env: unknown {args.vec_env!r}; allowed: subproc, dummy")
+    if args.target_kl is not None:
+        check_number("target_kl", args.target_kl, 0.0, 10.0, lo_open=True)
     torch.set_num_threads(1)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)

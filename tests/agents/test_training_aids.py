@@ -286,3 +286,15 @@ def test_the_learning_curve_records_the_curriculums_scale(tiny_e2e_args: Any) ->
     assert 0.0 < rows[-1]["curriculum_scale"] < 1.0
     meta = json.loads((out / "train.json").read_text())
     assert meta["curriculum"]["approach_scale"] == 0.0 and meta["curriculum"]["gate"] == 0.0
+
+
+def test_target_kl_reaches_ppo_and_a_bad_one_is_refused(tiny_e2e_args: Any) -> None:
+    from stable_baselines3 import PPO
+
+    from scripts.train_agent import main
+
+    out = main(tiny_e2e_args(features="obs", n_envs=1, timesteps=32, target_kl=0.02))
+    assert PPO.load(out / "model.zip", device="cpu").target_kl == 0.02
+    for bad in (0.0, -1.0, float("nan")):
+        with pytest.raises(ValueError, match=r"target_kl"):
+            main(tiny_e2e_args(features="obs", n_envs=1, timesteps=32, target_kl=bad))

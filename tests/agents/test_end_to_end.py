@@ -227,3 +227,26 @@ def test_the_shipped_end_to_end_agent_loads_by_name_and_holds_its_command() -> N
     assert all(np.array_equal(acts[0], a) for a in acts[:-1])
     with pytest.raises(ValueError, match="Landing"):
         make_policy("e2e_landing_v1", gym.make("ShipLanding/Timing-v1"))
+
+
+def test_the_curriculum_agent_lands_where_its_curriculum_started() -> None:
+    """The from-scratch curriculum agent, started centred 3 m above the pad on
+    seas at 30 % of their height (its first curriculum stage), lands."""
+    from agents.policies.registry import make_policy
+
+    env = gym.make(
+        "ShipLanding/Landing-v1", episode_seconds=60.0, sea_options={"amplitude_scale": 0.3}
+    )
+    policy = make_policy("e2e_curriculum_landing_v1", env)
+    outcomes = []
+    for seed in range(6):
+        policy.reset()
+        obs, _ = env.reset(seed=seed, options={"start_scale": 0.0})
+        first, done = True, False
+        while not done:
+            a, _ = policy.predict(obs, episode_start=np.array([first]))
+            first = False
+            obs, _, term, trunc, info = env.step(a)
+            done = term or trunc
+        outcomes.append(info["outcome"])
+    assert outcomes.count("success") >= 5, outcomes

@@ -53,6 +53,10 @@ _ZOO_WRAPPERS: dict[str, str] = {
 }
 _ZOO_WRAPPERS[f"{EndToEnd.__module__}.{EndToEnd.__qualname__}"] = "end_to_end"
 """rl-zoo3 ``env_wrapper`` entries that :class:`SB3Policy` can replay, by wrapper name."""
+_ZOO_TRAINING_ONLY: frozenset[str] = frozenset(
+    f"agents.training.curriculum.{name}" for name in ("SeaCurriculum", "StartCurriculum")
+)
+"""rl-zoo3 ``env_wrapper`` entries that only shape training (curricula): skipped on replay."""
 
 
 def _sidecar(zip_path: Path, suffix: str, generic: str) -> Path | None:
@@ -121,12 +125,21 @@ def _read_zoo_yaml(path: Path) -> dict[str, Any]:
     return doc
 
 
+def _zoo_name(item: Any) -> Any:
+    """The wrapper name of one rl-zoo3 ``env_wrapper`` item (a name or ``{name: kwargs}``)."""
+    return next(iter(item)) if isinstance(item, dict) and item else item
+
+
 def _zoo_wrapper(entry: Any, where: Path) -> dict[str, Any]:
     """Map rl-zoo3's ``env_wrapper`` onto the sidecar keys (``wrapper``,
-    ``decision_interval_s``, ``features``, ``flight``)."""
+    ``decision_interval_s``, ``features``, ``flight``); the curricula of
+    :mod:`agents.training.curriculum` only shape training and are skipped."""
     if entry is None:
         return {"wrapper": "none"}
     entries = entry if isinstance(entry, list) else [entry]
+    entries = [e for e in entries if _zoo_name(e) not in _ZOO_TRAINING_ONLY]
+    if not entries:
+        return {"wrapper": "none"}
     allowed = ", ".join(_ZOO_WRAPPERS)
     if len(entries) != 1:
         raise ValueError(

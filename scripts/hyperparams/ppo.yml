@@ -44,32 +44,47 @@ ShipLanding/Landing-v0:
   clip_range: 0.2
   policy_kwargs: "dict(net_arch=[64, 64])"
 
-# End-to-end (issue 15): the agent flies Landing-v1 itself. One agent step is one
-# velocity command held for 0.5 s (decision_hz 2: 15 control steps at 30 Hz); the
-# observation is the raw one plus per-row rest margins of the forecast
-# (agents/features/end_to_end.py). Training episodes last 40 s (env_kwargs); the
-# learning curves in docs/rl/ are measured on the full 300-s episodes. The same
-# recipe as `python -m scripts.train_agent --wrapper end_to_end ...` in docs/rl/README.md.
+# End-to-end (issue 15): the agent flies Landing-v1 itself, learned from scratch.
+# One agent step is one velocity command held for 0.5 s (decision_hz 2: 15 control
+# steps at 30 Hz); the observation is the raw one plus per-row rest margins of the
+# forecast (agents/features/end_to_end.py). The curriculum recipe of the shipped
+# e2e_curriculum_landing_v1 (docs/rl/README.md, run r7): episodes start centred
+# 3 m above the pad on seas at 30 % of their height, and both move out to the
+# env's own only while >= 75 % of an env's last 20 episodes land (hold and ramp
+# are per env: train_agent's 100k and 400k over 4 envs). 120-s training episodes;
+# low exploration noise; target_kl keeps PPO stable. The shipped agent is the
+# 800k-decision checkpoint of `python -m scripts.train_agent` with these settings.
 ShipLanding/Landing-v1:
   env_wrapper:
     - agents.features.end_to_end.EndToEnd:
         decision_hz: 2.0
         features: obs_row_margins
+    - agents.training.curriculum.SeaCurriculum:
+        start_scale: 0.3
+        ramp_steps: 100000
+        hold_steps: 25000
+        gate: 0.75
+    - agents.training.curriculum.StartCurriculum:
+        start_scale: 0.0
+        ramp_steps: 100000
+        hold_steps: 25000
+        gate: 0.75
   env_kwargs:
-    episode_seconds: 40.0
+    episode_seconds: 120.0
   normalize: "dict(norm_obs=True, norm_reward=True, gamma=0.995)"
   n_envs: 4
-  n_timesteps: !!float 2e5
+  n_timesteps: !!float 1.2e6
   policy: "MlpPolicy"
   n_steps: 256
   batch_size: 128
   n_epochs: 10
   gamma: 0.995
   gae_lambda: 0.95
-  ent_coef: 0.0
+  ent_coef: 0.002
+  target_kl: 0.02
   learning_rate: !!float 3e-4
   clip_range: 0.2
-  policy_kwargs: "dict(net_arch=[128, 128], log_std_init=-0.5)"
+  policy_kwargs: "dict(net_arch=[128, 128], log_std_init=-2.0)"
 
 ShipLanding/LandingIrregular-v1:
   env_wrapper:

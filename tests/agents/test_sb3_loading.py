@@ -84,6 +84,18 @@ def test_an_rl_zoo3_run_folder_loads_and_acts(tmp_path: Path) -> None:
     env.close()
 
 
+def test_training_curricula_in_the_wrapper_list_are_skipped_on_replay(tmp_path: Path) -> None:
+    curricula = (
+        "{agents.training.curriculum.SeaCurriculum: {start_scale: 0.3, ramp_steps: 10}}, "
+        "{agents.training.curriculum.StartCurriculum: {start_scale: 0.0, ramp_steps: 10}}"
+    )
+    run = _zoo_run(tmp_path, wrapper=f"[{{{TIMING}: {{features: touchdown}}}}, {curricula}]")
+    meta = policy_metadata(run / "ShipLanding-Timing-v0.zip")
+    assert meta["wrapper"] == "timing_decisions" and meta["features"] == "touchdown"
+    only = _zoo_run(tmp_path / "only", wrapper=f"[{curricula}]")
+    assert policy_metadata(only / "ShipLanding-Timing-v0.zip")["wrapper"] == "none"
+
+
 @pytest.mark.parametrize(
     ("wrapper", "message"),
     [

@@ -206,28 +206,22 @@ def make_env(args: Args, rank: int, seed: int, full_episodes: bool = False) -> C
                 env = wrap(
                     env, decision_interval_s=args.decision_interval_s, features=args.features
                 )
-        if args.curriculum_start_scale < 1.0 and not full_episodes:
-            from agents.training.curriculum import SeaCurriculum
+        if not full_episodes:
+            from agents.training.curriculum import SeaCurriculum, StartCurriculum
 
             n = max(1, args.n_envs)
-            env = SeaCurriculum(
-                env,
-                args.curriculum_start_scale,
-                args.curriculum_ramp_steps // n,
-                args.curriculum_hold_steps // n,
-                gate=args.curriculum_gate,
-            )
-        if args.curriculum_approach_scale < 1.0 and not full_episodes:
-            from agents.training.curriculum import StartCurriculum
-
-            n = max(1, args.n_envs)
-            env = StartCurriculum(
-                env,
-                args.curriculum_approach_scale,
-                args.curriculum_ramp_steps // n,
-                args.curriculum_hold_steps // n,
-                gate=args.curriculum_gate,
-            )
+            for cls, scale in (
+                (SeaCurriculum, args.curriculum_start_scale),
+                (StartCurriculum, args.curriculum_approach_scale),
+            ):
+                if scale < 1.0:
+                    env = cls(
+                        env,
+                        scale,
+                        args.curriculum_ramp_steps // n,
+                        args.curriculum_hold_steps // n,
+                        gate=args.curriculum_gate,
+                    )
         env = Monitor(env, info_keywords=("is_success",))
         env.reset(seed=seed + rank)
         env.action_space.seed(seed + rank)

@@ -232,6 +232,7 @@ class LandingEnv(ShipLandingBase):
         )
         self.action_space = gym.spaces.Box(-1.0, 1.0, (4,), np.float32)
         self._potential_parts = (0.0, 0.0, 0.0)
+        self._start_scale = 1.0
 
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
@@ -246,7 +247,7 @@ class LandingEnv(ShipLandingBase):
         x, y = rng.uniform(-3.0, 3.0, size=2)
         z = rng.uniform(8.0, 12.0)
         yaw = rng.uniform(-math.radians(15.0), math.radians(15.0))
-        s = getattr(self, "_start_scale", 1.0)
+        s = self._start_scale
         if s != 1.0:  # a start-state curriculum: the same draw, nearer the station
             x, y, yaw = s * x, s * y, s * yaw
             z = START_STATION_M + s * (z - START_STATION_M)

@@ -108,7 +108,7 @@ class Args:
     curriculum_ramp_steps: int = 0
     """Agent steps (summed over envs) of the linear ramp of the scale to 1."""
     timesteps: int = 200_000
-    """Total agent steps to train for."""
+    """Agent steps to train for (with init_from: steps on top of the saved model's)."""
     n_envs: int = 2
     """Parallel training environments."""
     vec_env: str = "subproc"
@@ -141,6 +141,8 @@ class Args:
     """PPO entropy bonus."""
     net_arch: tuple[int, ...] = (64, 64)
     """Hidden layer sizes of actor and critic."""
+    init_from: str | None = None
+    """Go on training a saved model zip (and its VecNormalize statistics); None: a new model."""
     bc_steps: int = 0
     """Agent steps of scripted-expert data for a behaviour-cloning warm start (0: none)."""
     bc_rule: str = "forecast"
@@ -269,6 +271,60 @@ def _make_model(args: Args, venv: Any, out: Path) -> Any:
     raise ValueError(f"algo: unknown {args.algo!r}; allowed: ppo, sac")
 
 
+def _init_paths(args: Args) -> tuple[Path, Path]:
+    """The model zip of ``init_from`` and its VecNormalize statistics; errors name the field."""
+    from agents.policies.sb3 import _vecnormalize_path
+
+    zip_path = Path(str(args.init_from))
+    if not zip_path.is_file():
+        raise FileNotFoundError(f"init_from: no model zip at {zip_path}")
+    stats = _vecnormalize_path(zip_path)
+    if stats is None:
+        raise FileNotFoundError(
+            f"init_from: no VecNormalize statistics beside {zip_path} "
+            f"({zip_path.stem}_vecnormalize.pkl or vecnormalize.pkl)"
+        )
+    return zip_path, stats
+
+
+def _normalized(args: Args, raw: Any) -> Any:
+    """The training envs behind ``VecNormalize``: new statistics, or ``init_from``'s."""
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    if args.init_from is None:
+        return VecNormalize(raw, gamma=args.gamma)
+    venv = VecNormalize.load(str(_init_paths(args)[1]), raw)
+    venv.training, venv.norm_reward, venv.gamma = True, True, args.gamma
+    return venv
+
+
+def _load_model(args: Args, venv: Any, out: Path) -> Any:
+    """``init_from``'s model on ``venv``, with this run's hyperparameters (the network
+    and its initial spread are the saved model's); its step count carries on."""
+    from stable_baselines3 import PPO, SAC
+
+    zip_path = _init_paths(args)[0]
+    common: dict[str, Any] = {
+        "learning_rate": args.learning_rate,
+        "gamma": args.gamma,
+        "tensorboard_log": str(out / "tb") if args.tensorboard else None,
+        "seed": args.seed,
+        "verbose": args.verbose,
+    }
+    if args.algo == "ppo":
+        extra = {
+            "n_steps": args.n_steps,
+            "batch_size": args.batch_size,
+            "n_epochs": args.n_epochs,
+            "ent_coef": args.ent_coef,
+            "gae_lambda": args.gae_lambda,
+            "clip_range": args.clip_range,
+            "target_kl": args.target_kl,
+        }
+        return PPO.load(zip_path, env=venv, device="cpu", **common, **extra)
+    return SAC.load(zip_path, env=venv, device="cpu", **common)
+
+
 def main(args: Args) -> Path:
     """Train, save ``model.zip`` + ``vecnormalize.pkl`` + ``train.json``; return ``out``."""
     import torch
@@ -287,7 +343,9 @@ def main(args: Args) -> Path:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.time()
-    venv = VecNormalize(_vec_env(args, args.n_envs, args.seed), gamma=args.gamma)
+    if args.init_from is not None and args.bc_steps > 0:
+        raise ValueError("init_from, bc_steps: a warm start is either a saved model or cloning")
+    venv = _normalized(args, _vec_env(args, args.n_envs, args.seed))
     callbacks: list[Any] = []
     eval_env = None
     if args.eval_freq > 0:
@@ -316,7 +374,7 @@ def main(args: Args) -> Path:
         )
     if args.curve_episodes > 0:
         callbacks.append(_curve_callback(args, out, t0))
-    model = _make_model(args, venv, out)
+    model = _make_model(args, venv, out) if args.init_from is None else _load_model(args, venv, out)
     bc: dict[str, float] = {}
     if args.bc_steps > 0:
         bc = _warm_start(args, model, venv)
@@ -326,7 +384,12 @@ def main(args: Args) -> Path:
         venv.save(str(out / "bc_model_vecnormalize.pkl"))
     # the record is written before training too, so a run stopped early still has it
     (out / "train.json").write_text(json.dumps(_meta(args, bc, None), indent=2) + "\n")
-    model.learn(args.timesteps, callback=callbacks, progress_bar=args.progress)
+    model.learn(
+        args.timesteps,
+        callback=callbacks,
+        progress_bar=args.progress,
+        reset_num_timesteps=args.init_from is None,
+    )
     model.save(out / "model.zip")
     venv.save(str(out / "vecnormalize.pkl"))
     meta = _meta(args, bc, round(time.time() - t0, 1))
@@ -351,6 +414,7 @@ def _meta(args: Args, bc: dict[str, float], wall_time_s: float | None) -> dict[s
         "episode_seconds": args.episode_seconds,
         "timesteps": args.timesteps,
         "behaviour_cloning": bc,
+        "init_from": _init_record(args),
         "curriculum": {
             "start_scale": args.curriculum_start_scale,
             "approach_scale": args.curriculum_approach_scale,
@@ -362,6 +426,20 @@ def _meta(args: Args, bc: dict[str, float], wall_time_s: float | None) -> dict[s
         else None,
         "wall_time_s": wall_time_s,
         "code_commit": _git_commit(),
+    }
+
+
+def _init_record(args: Args) -> dict[str, Any] | None:
+    """The saved model a run went on from: its path and the hashes of its files."""
+    if args.init_from is None:
+        return None
+    from agents.evaluation.provenance import file_sha256
+
+    zip_path, stats = _init_paths(args)
+    return {
+        "model": str(zip_path),
+        "model_sha256": file_sha256(zip_path),
+        "vecnormalize_sha256": file_sha256(stats),
     }
 
 

@@ -80,8 +80,8 @@ class FixedSeedEvaluation(BaseCallback):
         self.env = self.make_env()
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self.path.write_text("")
-        self._evaluate()  # the untrained policy: the curve's first point
-        self._next = self.every
+        self._evaluate()  # the policy before this run's training: the curve's first point
+        self._next = self.num_timesteps + self.every  # a loaded model's count carries on
 
     def _on_step(self) -> bool:
         if self.num_timesteps >= self._next:

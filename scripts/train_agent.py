@@ -98,7 +98,7 @@ class Args:
     action_scale: tuple[float, float, float, float] = (1.0, 1.0, 1.0, 1.0)
     """Factors on the agent's vx, vy, vz, yaw-rate commands, each in (0, 1] (end_to_end)."""
     curriculum_start_scale: float = 1.0
-    """Sea amplitude scale the training seas start at (sine seas; 1: no curriculum)."""
+    """Sea amplitude scale the training seas start at (random seas; 1: no curriculum)."""
     curriculum_approach_scale: float = 1.0
     """Start-state scale of the first training episodes (0: centred 3 m up; 1: none)."""
     curriculum_gate: float = 0.0

@@ -249,28 +249,32 @@ def deck_model(
     (:func:`ship_landing_env.seas.irregular_deck`, drawn with ``rng``): keyword
     options ``sea_state`` (2–8, default 5), ``heading_deg`` and ``speed_kn``
     (a value, a ``(lo, hi)`` range or None to draw them), ``hs_m``, ``tp_s``,
-    ``spectrum``, ``gamma``, ``spreading_s`` and ``n_components``. Its channels
+    ``spectrum``, ``gamma``, ``spreading_s`` and ``n_components``, and
+    ``amplitude_scale`` as above (every wave component's amplitude, so Hs, scaled
+    after the draw: :func:`ship_landing_env.seas.scaled_sea`). Its channels
     refer to the ship's centre of gravity; the pad is at
     :data:`ship_landing_env.seas.FLIGHT_DECK_LEVER_ARM`.
     """
+    overrides = dict(overrides)
+    scale = check_number(
+        "amplitude_scale", overrides.pop("amplitude_scale", 1.0), 0.0, 2.0, lo_open=True
+    )
     if name == "irregular":
-        from ship_landing_env.seas import IRREGULAR_OPTIONS, irregular_deck
+        from ship_landing_env.seas import IRREGULAR_OPTIONS, irregular_deck, scaled_sea
 
         unknown = set(overrides) - set(IRREGULAR_OPTIONS)
         if unknown:
             raise ValueError(
                 f"overrides: unknown keys {sorted(unknown)} for 'irregular'; "
-                f"allowed: {', '.join(IRREGULAR_OPTIONS)}"
+                f"allowed: {', '.join(IRREGULAR_OPTIONS)}, amplitude_scale"
             )
-        return irregular_deck(rng=rng, **overrides)
+        sea = irregular_deck(rng=rng, **overrides)
+        return sea if scale == 1.0 else scaled_sea(sea, scale)
     allowed = {"heave", "pitch", "roll", "n_components", "amplitude_scale"}
     unknown = set(overrides) - allowed
     if unknown:
         raise ValueError(f"overrides: unknown keys {sorted(unknown)}; allowed: {sorted(allowed)}")
     has_n = "n_components" in overrides
-    scale = check_number(
-        "amplitude_scale", overrides.pop("amplitude_scale", 1.0), 0.0, 2.0, lo_open=True
-    )
     n_components = overrides.pop("n_components", 4)
     if name == "sea_state_5":
         n_components = check_integer("n_components", n_components, 1)

@@ -97,15 +97,16 @@ class _Scheduled(gym.Wrapper):
 
 
 class SeaCurriculum(_Scheduled):
-    """Scale the sine seas' amplitudes by a schedule over this env's agent steps."""
+    """Scale the random seas' amplitudes by a schedule over this env's agent steps."""
 
     def __init__(self, env: gym.Env, start_scale: float, ramp_steps: int, hold_steps: int = 0,
                  gate: float = 0.0, gate_window: int = 20) -> None:  # fmt: skip
         source = getattr(env.unwrapped, "sea_source", None)
-        if source is None or not source.random or source.name == "irregular":
+        if source is None or not source.random:
             name = getattr(source, "name", None)
             raise ValueError(
-                f"SeaCurriculum: needs a random sine sea (sea='sea_state_5'), got {name!r}"
+                "SeaCurriculum: needs a random sea (sea='sea_state_5' or 'irregular'), "
+                f"got {name!r}"
             )
         check_number("start_scale", start_scale, 0.0, 1.0, lo_open=True)
         super().__init__(env, start_scale, ramp_steps, hold_steps, gate, gate_window)

@@ -18,6 +18,7 @@ from ship_landing_env.seas.irregular import (
     IrregularSeaDeck,
     SeaInfo,
     irregular_deck,
+    scaled_sea,
 )
 from ship_landing_env.seas.raos import RaoTable, load_rao_table
 from ship_landing_env.seas.spectrum import (
@@ -45,4 +46,5 @@ __all__ = [
     "irregular_deck",
     "jonswap",
     "load_rao_table",
+    "scaled_sea",
 ]

@@ -41,7 +41,7 @@ wave variance is ``sea.dropped_variance_fraction``.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -54,6 +54,7 @@ from ship_landing_env.seas.options import (
     check_int,
     check_real,
     check_sea_state,
+    fail,
     value_or_range,
 )
 from ship_landing_env.seas.raos import load_rao_table
@@ -75,6 +76,7 @@ __all__ = [
     "IrregularSeaDeck",
     "SeaInfo",
     "irregular_deck",
+    "scaled_sea",
 ]
 
 DEFAULT_HEADING_RANGE_DEG: tuple[float, float] = (0.0, 180.0)
@@ -216,6 +218,24 @@ def irregular_deck(
         "speed_kn", speed_kn, DEFAULT_SPEED_RANGE_KN, 0.0, MAX_SPEED_KN, "kn", gen
     )
     return _build(state, hs, tp, g, heading, speed, spreading_s, n, gen)
+
+
+def scaled_sea(deck: IrregularSeaDeck, scale: float) -> IrregularSeaDeck:
+    """The same sea with every wave component's amplitude times ``scale`` (in (0, 2]):
+    Hs × scale, the periods, directions and phases of the draw unchanged, and so
+    the deck motion (linear in the waves) scaled by the same factor. A calm
+    version of a sea for training curricula."""
+    scale = check_real("amplitude_scale", scale, 0.0, 2.0, "in (0, 2]")
+    if scale <= 0.0:
+        raise fail("amplitude_scale", "in (0, 2]", scale)
+    chans = {
+        ch: np.asarray(getattr(deck, ch)) * np.array([scale, 1.0, 1.0])
+        for ch in ("heave", "pitch", "roll")
+    }
+    info = deck.sea
+    if info is not None:
+        info = replace(info, hs_m=info.hs_m * scale, coefficient=info.coefficient * scale)
+    return IrregularSeaDeck(name=f"{deck.name} x{scale:g}", sea=info, **chans)
 
 
 def _bin_edges(lo: float, hi: float, n: int, spectrum: Any) -> NDArray[np.float64]:

@@ -25,6 +25,39 @@ def test_amplitude_scale_scales_only_the_amplitudes_of_the_same_draw() -> None:
             deck_model("sea_state_5", amplitude_scale=bad)
 
 
+def test_an_irregular_sea_scales_every_wave_component_of_the_same_draw() -> None:
+    a = deck_model("irregular", rng=5, sea_state=6)
+    b = deck_model("irregular", rng=5, sea_state=6, amplitude_scale=0.3)
+    t = np.linspace(0.0, 120.0, 61)
+    np.testing.assert_allclose(np.asarray(b.motion(t)), 0.3 * np.asarray(a.motion(t)), atol=1e-12)
+    assert a.sea is not None and b.sea is not None
+    assert b.sea.hs_m == pytest.approx(0.3 * a.sea.hs_m)
+    np.testing.assert_allclose(b.sea.wave_elevation(t), 0.3 * a.sea.wave_elevation(t), atol=1e-12)
+    np.testing.assert_array_equal(b.sea.omega_e, a.sea.omega_e)
+    same = deck_model("irregular", rng=5, sea_state=6, amplitude_scale=1.0)
+    np.testing.assert_array_equal(same.heave, a.heave)
+    assert same.name == a.name
+    for bad in (0.0, 3.0, "calm"):
+        with pytest.raises(ValueError, match="amplitude_scale"):
+            deck_model("irregular", rng=5, amplitude_scale=bad)
+
+
+def test_the_curriculum_calms_the_irregular_seas_and_not_the_wind() -> None:
+    env = SeaCurriculum(gym.make("ShipLanding/LandingIrregular-v1"), 0.2, ramp_steps=10**6)
+    obs, info = env.reset(seed=8)
+    ref = gym.make("ShipLanding/LandingIrregular-v1")
+    ref_obs, _ = ref.reset(seed=8)
+    assert info["amplitude_scale"] == 0.2
+    calm, full = env.unwrapped.model, ref.unwrapped.model
+    t = np.linspace(0.0, 60.0, 31)
+    np.testing.assert_allclose(
+        np.asarray(calm.motion(t)), 0.2 * np.asarray(full.motion(t)), atol=1e-12
+    )
+    wind = env.unwrapped.layout.wind_over_deck  # the same wind: the anemometer agrees
+    np.testing.assert_array_equal(obs[wind], ref_obs[wind])
+    assert np.linalg.norm(ref_obs[wind][:1]) > 1.0
+
+
 def test_the_schedule_holds_ramps_and_ends_at_one() -> None:
     assert curriculum_scale(0, 0.3, 100, 50) == 0.3
     assert curriculum_scale(49, 0.3, 100, 50) == 0.3
@@ -51,8 +84,8 @@ def test_the_curriculum_calms_the_deck_the_agent_flies() -> None:
     _, info = env.reset(seed=4)  # the ramp is over: the env's own seas again
     assert info["amplitude_scale"] == 1.0
     np.testing.assert_array_equal(env.unwrapped.model.heave, full.heave)
-    with pytest.raises(ValueError, match="sine sea"):
-        SeaCurriculum(gym.make("ShipLanding/LandingIrregular-v1"), 0.5, 10)
+    with pytest.raises(ValueError, match="random sea"):
+        SeaCurriculum(gym.make("ShipLanding/Landing-v1", sea="knox"), 0.5, 10)
     with pytest.raises(ValueError, match="start_scale"):
         SeaCurriculum(gym.make("ShipLanding/Landing-v1"), 0.0, 10)
 

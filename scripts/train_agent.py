@@ -312,7 +312,7 @@ def _load_model(args: Args, venv: Any, out: Path) -> Any:
         "verbose": args.verbose,
     }
     if args.algo == "ppo":
-        extra = {
+        extra: dict[str, Any] = {
             "n_steps": args.n_steps,
             "batch_size": args.batch_size,
             "n_epochs": args.n_epochs,

@@ -331,3 +331,52 @@ def test_target_kl_reaches_ppo_and_a_bad_one_is_refused(tiny_e2e_args: Any) -> N
     for bad in (0.0, -1.0, float("nan")):
         with pytest.raises(ValueError, match=r"target_kl"):
             main(tiny_e2e_args(features="obs", n_envs=1, timesteps=32, target_kl=bad))
+
+
+def test_init_from_goes_on_training_the_saved_model(tiny_e2e_args: Any, tmp_path: Any) -> None:
+    import json
+    import shutil
+
+    import torch
+    from stable_baselines3 import PPO
+
+    from agents.evaluation.provenance import file_sha256
+    from scripts.train_agent import main
+
+    first = main(tiny_e2e_args(features="obs", n_envs=1, timesteps=32))
+    saved = PPO.load(first / "model.zip", device="cpu")
+    with torch.no_grad():  # a mark no new model has
+        saved.policy.log_std.fill_(-1.234)
+    (tmp_path / "marked").mkdir()
+    saved.save(tmp_path / "marked" / "model.zip")
+    shutil.copy(first / "vecnormalize.pkl", tmp_path / "marked" / "vecnormalize.pkl")
+    args = tiny_e2e_args(
+        features="obs",
+        n_envs=1,
+        timesteps=32,
+        init_from=str(tmp_path / "marked" / "model.zip"),
+        ent_coef=0.005,
+        learning_rate=0.0,  # so the weights after training are the loaded ones
+        curve_episodes=1,
+        curve_freq=32,
+        out=str(tmp_path / "second"),
+    )
+    second = main(args)
+    model = PPO.load(second / "model.zip", device="cpu")
+    assert model.num_timesteps == saved.num_timesteps + 32  # the count carries on
+    assert model.ent_coef == 0.005  # this run's hyperparameters
+    for name, value in saved.policy.state_dict().items():
+        torch.testing.assert_close(model.policy.state_dict()[name], value, rtol=0, atol=0)
+    rows = [json.loads(line) for line in (second / "curve.jsonl").read_text().splitlines()]
+    assert [r["agent_steps"] for r in rows] == [32, 64]
+    meta = json.loads((second / "train.json").read_text())
+    assert meta["init_from"]["model_sha256"] == file_sha256(tmp_path / "marked" / "model.zip")
+    assert meta["init_from"]["vecnormalize_sha256"] == file_sha256(first / "vecnormalize.pkl")
+    with pytest.raises(FileNotFoundError, match="init_from"):
+        main(tiny_e2e_args(features="obs", init_from=str(tmp_path / "missing.zip")))
+    (tmp_path / "alone").mkdir()
+    shutil.copy(first / "model.zip", tmp_path / "alone" / "m.zip")
+    with pytest.raises(FileNotFoundError, match="VecNormalize"):
+        main(tiny_e2e_args(features="obs", init_from=str(tmp_path / "alone" / "m.zip")))
+    with pytest.raises(ValueError, match="init_from, bc_steps"):
+        main(tiny_e2e_args(features="obs", init_from=str(first / "model.zip"), bc_steps=10))

@@ -44,6 +44,47 @@ ShipLanding/Landing-v0:
   clip_range: 0.2
   policy_kwargs: "dict(net_arch=[64, 64])"
 
+# The v1 Timing ids (realistic sensing; TimingIrregular-v1 adds irregular seas and
+# wind): the same decision recipe as Timing-v0. Checked at a tiny budget only
+# (tests/scripts/test_train_agent.py); the shipped Timing agents are v0's.
+ShipLanding/Timing-v1:
+  env_wrapper:
+    - agents.features.decisions.TimingDecisions:
+        decision_interval_s: 0.5
+        features: touchdown
+  normalize: "dict(norm_obs=True, norm_reward=True, gamma=0.999)"
+  n_envs: 2
+  n_timesteps: !!float 2e5
+  policy: "MlpPolicy"
+  n_steps: 256
+  batch_size: 64
+  n_epochs: 10
+  gamma: 0.999
+  gae_lambda: 0.95
+  ent_coef: 0.01
+  learning_rate: !!float 3e-4
+  clip_range: 0.2
+  policy_kwargs: "dict(net_arch=[64, 64])"
+
+ShipLanding/TimingIrregular-v1:
+  env_wrapper:
+    - agents.features.decisions.TimingDecisions:
+        decision_interval_s: 0.5
+        features: touchdown
+  normalize: "dict(norm_obs=True, norm_reward=True, gamma=0.999)"
+  n_envs: 2
+  n_timesteps: !!float 2e5
+  policy: "MlpPolicy"
+  n_steps: 256
+  batch_size: 64
+  n_epochs: 10
+  gamma: 0.999
+  gae_lambda: 0.95
+  ent_coef: 0.01
+  learning_rate: !!float 3e-4
+  clip_range: 0.2
+  policy_kwargs: "dict(net_arch=[64, 64])"
+
 # End-to-end (issue 15): the agent flies Landing-v1 itself, learned from scratch.
 # One agent step is one velocity command held for 0.5 s (decision_hz 2: 15 control
 # steps at 30 Hz); the observation is the raw one plus per-row rest margins of the

@@ -121,3 +121,39 @@ def test_rl_zoo3_trains_with_the_repo_hyperparameters(tmp_path: Path) -> None:
         (entry,) = doc["results"]
         assert doc["complete"] and entry["episodes"] == 2
         assert entry["policy"] == str(target) and entry["env"] == "ShipLanding/Timing-v0"
+
+
+_ZOO_ONLY = ("env_wrapper", "normalize", "n_envs", "n_timesteps", "env_kwargs", "policy")
+
+
+@pytest.mark.parametrize("algo", ["ppo", "sac"])
+def test_every_rl_zoo3_entry_builds_its_env_and_its_agent(algo: str) -> None:
+    """Each entry of the repo's rl-zoo3 YAML: its env id and wrappers build, and its
+    hyperparameters are ones the SB3 algorithm takes (a typo raises here)."""
+    import stable_baselines3
+    import yaml
+    from rl_zoo3.utils import get_wrapper_class
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    entries = yaml.safe_load((ROOT / f"scripts/hyperparams/{algo}.yml").read_text())
+    want = {"ShipLanding/Landing-v1", "ShipLanding/LandingIrregular-v1"}
+    if algo == "ppo":
+        want |= {"ShipLanding/Timing-v0", "ShipLanding/Timing-v1", "ShipLanding/TimingIrregular-v1"}
+    assert want <= set(entries)
+    cls = getattr(stable_baselines3, algo.upper())
+    for env_id, entry in entries.items():
+        wrap = get_wrapper_class(entry)
+        kwargs = {**entry.get("env_kwargs", {}), "episode_seconds": 5.0}
+        raw = gym.make(env_id, **kwargs)
+        one = wrap(raw) if wrap else raw
+        env = DummyVecEnv([lambda one=one: one])
+        params = {k: v for k, v in entry.items() if k not in _ZOO_ONLY}
+        if "policy_kwargs" in params:
+            params["policy_kwargs"] = eval(
+                params["policy_kwargs"], {"__builtins__": {}, "dict": dict}
+            )
+        model = cls(entry["policy"], env, device="cpu", **params)
+        obs = env.reset()
+        action, _ = model.predict(obs, deterministic=True)
+        assert env.action_space.contains(action[0]), env_id
+        env.close()

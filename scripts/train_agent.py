@@ -142,7 +142,7 @@ class Args:
     net_arch: tuple[int, ...] = (64, 64)
     """Hidden layer sizes of actor and critic."""
     init_from: str | None = None
-    """Go on training a saved model zip (and its VecNormalize statistics); None: a new model."""
+    """Go on training a saved model zip or checkpoint (with its VecNormalize statistics)."""
     bc_steps: int = 0
     """Agent steps of scripted-expert data for a behaviour-cloning warm start (0: none)."""
     bc_rule: str = "forecast"
@@ -279,10 +279,15 @@ def _init_paths(args: Args) -> tuple[Path, Path]:
     if not zip_path.is_file():
         raise FileNotFoundError(f"init_from: no model zip at {zip_path}")
     stats = _vecnormalize_path(zip_path)
+    parts = zip_path.stem.rsplit("_", 2)  # CheckpointCallback's PREFIX_N_steps.zip
+    if stats is None and len(parts) == 3 and parts[2] == "steps":
+        beside = zip_path.with_name(f"{parts[0]}_vecnormalize_{parts[1]}_steps.pkl")
+        stats = beside if beside.is_file() else None
     if stats is None:
         raise FileNotFoundError(
             f"init_from: no VecNormalize statistics beside {zip_path} "
-            f"({zip_path.stem}_vecnormalize.pkl or vecnormalize.pkl)"
+            f"({zip_path.stem}_vecnormalize.pkl, vecnormalize.pkl, or a checkpoint's "
+            "PREFIX_vecnormalize_N_steps.pkl)"
         )
     return zip_path, stats
 

@@ -380,3 +380,20 @@ def test_init_from_goes_on_training_the_saved_model(tiny_e2e_args: Any, tmp_path
         main(tiny_e2e_args(features="obs", init_from=str(tmp_path / "alone" / "m.zip")))
     with pytest.raises(ValueError, match="init_from, bc_steps"):
         main(tiny_e2e_args(features="obs", init_from=str(first / "model.zip"), bc_steps=10))
+
+
+def test_init_from_takes_a_checkpoint_with_its_statistics(
+    tiny_e2e_args: Any, tmp_path: Any
+) -> None:
+    from stable_baselines3 import PPO
+
+    from scripts.train_agent import main
+
+    first = main(tiny_e2e_args(features="obs", n_envs=1, timesteps=64, checkpoint_freq=32))
+    ckpt = first / "checkpoints" / "model_32_steps.zip"
+    assert (first / "checkpoints" / "model_vecnormalize_32_steps.pkl").is_file()
+    out = str(tmp_path / "resumed")
+    second = main(
+        tiny_e2e_args(features="obs", n_envs=1, timesteps=32, init_from=str(ckpt), out=out)
+    )
+    assert PPO.load(second / "model.zip", device="cpu").num_timesteps == 64

@@ -31,7 +31,7 @@ class Args:
     """Collect the learning curves of training runs into a figure, a JSON and a CSV."""
 
     runs: list[str] = field(default_factory=list)
-    """Run folders of scripts/train_agent.py (each with curve.jsonl and train.json)."""
+    """Run folders of train_agent.py (curve.jsonl, train.json); A+B: B went on from A."""
     label: str = "PPO"
     """Legend label of the runs' recipe."""
     other_runs: list[str] = field(default_factory=list)
@@ -49,12 +49,33 @@ class Args:
 
 
 def read_curve(run: Path) -> dict[str, Any]:
-    """One run's curve rows and its training record."""
+    """One run's curve rows and its training record.
+
+    ``A+B+…`` chains runs that went on from each other (``train_agent --init-from``
+    a model of the run before): B's points after A's last step are appended, its
+    training wall time added to A's, and the record is B's (the last link's)
+    with ``chain`` listing every link."""
+    links = str(run).split("+")
+    if len(links) > 1:
+        return _chain([read_curve(Path(link)) for link in links])
     rows = [json.loads(line) for line in (run / "curve.jsonl").read_text().splitlines() if line]
     if not rows:
         raise ValueError(f"{run}: curve.jsonl has no rows")
     meta = json.loads((run / "train.json").read_text()) if (run / "train.json").is_file() else {}
     return {"run": str(run), "seed": meta.get("seed"), "train": meta, "rows": rows}
+
+
+def _chain(parts: list[dict[str, Any]]) -> dict[str, Any]:
+    rows = list(parts[0]["rows"])
+    for part in parts[1:]:
+        if part["train"].get("init_from") is None:
+            raise ValueError(f"runs: {part['run']} did not go on from a saved model (no init_from)")
+        last, wall = rows[-1]["agent_steps"], rows[-1]["train_wall_s"]
+        later = [r for r in part["rows"] if r["agent_steps"] > last]
+        rows += [{**r, "train_wall_s": r["train_wall_s"] + wall} for r in later]
+    train = {**parts[-1]["train"], "chain": [p["run"] for p in parts]}
+    run = "+".join(p["run"] for p in parts)
+    return {"run": run, "seed": parts[-1]["seed"], "train": train, "rows": rows}
 
 
 def _curve_seeds(curves: list[dict[str, Any]]) -> tuple[str, int, int]:
@@ -166,7 +187,8 @@ def main(args: Args) -> Path:
         "reference": ref,
         "recipes": [{"label": label, "runs": [{k: c[k] for k in ("run", "seed", "rows")} | {
             "command": c["train"].get("command"), "wall_time_s": c["train"].get("wall_time_s"),
-            "notes": c["train"].get("notes")} for c in cs]} for label, cs in groups],
+            "notes": c["train"].get("notes"), "chain": c["train"].get("chain")} for c in cs]}
+            for label, cs in groups],
     }  # fmt: skip
     stem.with_suffix(".json").write_text(json.dumps(doc, indent=1) + "\n")
     with stem.with_suffix(".csv").open("w", newline="") as fh:

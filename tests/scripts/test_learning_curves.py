@@ -56,3 +56,25 @@ def test_runs_on_different_seas_are_refused(tmp_path: Path) -> None:
     runs = [_run(tmp_path, 0, [0.0]), _run(tmp_path, 1, [0.0], curve_seed=5)]
     with pytest.raises(ValueError, match="different seas"):
         main(Args(runs=[str(r) for r in runs], out=str(tmp_path / "c")))
+
+
+def test_chained_runs_join_into_one_curve(tmp_path: Path) -> None:
+    first = _run(tmp_path, 0, [0.0, 0.2, 0.4])  # steps 0, 100, 200
+    (tmp_path / "b").mkdir()
+    second = _run(tmp_path / "b", 1, [0.4, 0.6])  # a run that went on from step 200
+    rows = [json.loads(line) for line in (second / "curve.jsonl").read_text().splitlines()]
+    for r in rows:
+        r["agent_steps"] += 200
+        r["control_steps"] += 3000
+    (second / "curve.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
+    chain = f"{first}+{second}"
+    with pytest.raises(ValueError, match="init_from"):
+        main(Args(runs=[chain], out=str(tmp_path / "c")))
+    meta = json.loads((second / "train.json").read_text())
+    (second / "train.json").write_text(json.dumps({**meta, "init_from": {"model": "m.zip"}}))
+    main(Args(runs=[chain], out=str(tmp_path / "c")))
+    (run,) = json.loads((tmp_path / "c.json").read_text())["recipes"][0]["runs"]
+    assert [r["agent_steps"] for r in run["rows"]] == [0, 100, 200, 300]
+    # the second link's wall time counts on from the first's
+    assert [r["train_wall_s"] for r in run["rows"]] == [0.0, 8.0, 16.0, 24.0]
+    assert run["chain"] == [str(first), str(second)] and run["seed"] == 1

@@ -52,9 +52,10 @@ def read_curve(run: Path) -> dict[str, Any]:
     """One run's curve rows and its training record.
 
     ``A+B+…`` chains runs that went on from each other (``train_agent --init-from``
-    a model of the run before): B's points after A's last step are appended, its
-    training wall time added to A's, and the record is B's (the last link's)
-    with ``chain`` listing every link."""
+    a model of the run before, saved at one of A's curve points): A's points up to
+    B's first one are kept, B's after it appended with its training wall time
+    counted on from A's there, and the record is B's (the last link's) with
+    ``chain`` listing every link."""
     links = str(run).split("+")
     if len(links) > 1:
         return _chain([read_curve(Path(link)) for link in links])
@@ -70,8 +71,15 @@ def _chain(parts: list[dict[str, Any]]) -> dict[str, Any]:
     for part in parts[1:]:
         if part["train"].get("init_from") is None:
             raise ValueError(f"runs: {part['run']} did not go on from a saved model (no init_from)")
-        last, wall = rows[-1]["agent_steps"], rows[-1]["train_wall_s"]
-        later = [r for r in part["rows"] if r["agent_steps"] > last]
+        start = part["rows"][0]["agent_steps"]  # its first point: the model it went on from
+        at = [r for r in rows if r["agent_steps"] == start]
+        if not at:
+            raise ValueError(
+                f"runs: {part['run']} starts at step {start}, not a point of the run before"
+            )
+        rows = [r for r in rows if r["agent_steps"] <= start]
+        wall = at[0]["train_wall_s"]
+        later = [r for r in part["rows"] if r["agent_steps"] > start]
         rows += [{**r, "train_wall_s": r["train_wall_s"] + wall} for r in later]
     train = {**parts[-1]["train"], "chain": [p["run"] for p in parts]}
     run = "+".join(p["run"] for p in parts)
@@ -160,7 +168,7 @@ def plot(
     ax.set_ylim(-2, 102)
     ax.set_title(args.title, fontsize=10)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7.5, loc="center right")
+    ax.legend(fontsize=7.5, loc="best")
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)

@@ -229,15 +229,18 @@ def test_the_shipped_end_to_end_agent_loads_by_name_and_holds_its_command() -> N
         make_policy("e2e_landing_v1", gym.make("ShipLanding/Timing-v1"))
 
 
-def test_the_curriculum_agent_lands_where_its_curriculum_started() -> None:
-    """The from-scratch curriculum agent, started centred 3 m above the pad on
-    seas at 30 % of their height (its first curriculum stage), lands."""
-    from agents.policies.registry import make_policy
+@pytest.mark.parametrize("name", ["e2e_curriculum_landing_v1", "e2e_scratch_landing_v1"])
+def test_the_curriculum_agent_lands_where_its_curriculum_started(name: str) -> None:
+    """The from-scratch curriculum agents (the second went on from the first),
+    started centred 3 m above the pad on seas at 30 % of their height (the
+    curriculum's first stage), land."""
+    from agents.policies.registry import make_policy, shipped_policy_names
 
+    assert name in shipped_policy_names()
     env = gym.make(
         "ShipLanding/Landing-v1", episode_seconds=60.0, sea_options={"amplitude_scale": 0.3}
     )
-    policy = make_policy("e2e_curriculum_landing_v1", env)
+    policy = make_policy(name, env)
     outcomes = []
     for seed in range(6):
         policy.reset()

@@ -59,7 +59,7 @@ def test_runs_on_different_seas_are_refused(tmp_path: Path) -> None:
 
 
 def test_chained_runs_join_into_one_curve(tmp_path: Path) -> None:
-    first = _run(tmp_path, 0, [0.0, 0.2, 0.4])  # steps 0, 100, 200
+    first = _run(tmp_path, 0, [0.0, 0.2, 0.4, 0.3])  # steps 0 … 300
     (tmp_path / "b").mkdir()
     second = _run(tmp_path / "b", 1, [0.4, 0.6])  # a run that went on from step 200
     rows = [json.loads(line) for line in (second / "curve.jsonl").read_text().splitlines()]
@@ -78,3 +78,7 @@ def test_chained_runs_join_into_one_curve(tmp_path: Path) -> None:
     # the second link's wall time counts on from the first's
     assert [r["train_wall_s"] for r in run["rows"]] == [0.0, 8.0, 16.0, 24.0]
     assert run["chain"] == [str(first), str(second)] and run["seed"] == 1
+    rows[0]["agent_steps"] = 150  # not a point of the first run
+    (second / "curve.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
+    with pytest.raises(ValueError, match="not a point"):
+        main(Args(runs=[chain], out=str(tmp_path / "c")))

@@ -95,6 +95,8 @@ ShipLanding/TimingIrregular-v1:
 # are per env: train_agent's 100k and 400k over 4 envs). 120-s training episodes;
 # low exploration noise; target_kl keeps PPO stable. The shipped agent is the
 # 800k-decision checkpoint of `python -m scripts.train_agent` with these settings.
+# e2e_scratch_landing_v1 went on from it with --init-from on the env's own task
+# (300-s episodes, no curriculum, n_steps 1024 then 2048): docs/rl/README.md.
 ShipLanding/Landing-v1:
   env_wrapper:
     - agents.features.end_to_end.EndToEnd:

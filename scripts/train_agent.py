@@ -241,34 +241,42 @@ def _vec_env(args: Args, n: int, seed: int) -> Any:
     return DummyVecEnv(thunks)
 
 
-def _make_model(args: Args, venv: Any, out: Path) -> Any:
-    from stable_baselines3 import PPO, SAC
-
+def _hyperparameters(args: Args, out: Path) -> dict[str, Any]:
+    """The algorithm's keyword arguments from ``args`` (a new model's and a loaded one's)."""
     common: dict[str, Any] = {
         "learning_rate": args.learning_rate,
         "gamma": args.gamma,
-        "policy_kwargs": {"net_arch": list(args.net_arch), "log_std_init": args.log_std_init},
         "tensorboard_log": str(out / "tb") if args.tensorboard else None,
         "seed": args.seed,
         "verbose": args.verbose,
-        "device": "cpu",
     }
     if args.algo == "ppo":
-        return PPO(
-            "MlpPolicy",
-            venv,
-            n_steps=args.n_steps,
-            batch_size=args.batch_size,
-            n_epochs=args.n_epochs,
-            ent_coef=args.ent_coef,
-            gae_lambda=args.gae_lambda,
-            clip_range=args.clip_range,
-            target_kl=args.target_kl,
-            **common,
-        )
-    if args.algo == "sac":
-        return SAC("MlpPolicy", venv, batch_size=max(args.batch_size, 256), **common)
-    raise ValueError(f"algo: unknown {args.algo!r}; allowed: ppo, sac")
+        common |= {
+            "n_steps": args.n_steps,
+            "batch_size": args.batch_size,
+            "n_epochs": args.n_epochs,
+            "ent_coef": args.ent_coef,
+            "gae_lambda": args.gae_lambda,
+            "clip_range": args.clip_range,
+            "target_kl": args.target_kl,
+        }
+    elif args.algo == "sac":
+        common["batch_size"] = max(args.batch_size, 256)
+    else:
+        raise ValueError(f"algo: unknown {args.algo!r}; allowed: ppo, sac")
+    return common
+
+
+def _algorithm(args: Args) -> Any:
+    from stable_baselines3 import PPO, SAC
+
+    return PPO if args.algo == "ppo" else SAC
+
+
+def _make_model(args: Args, venv: Any, out: Path) -> Any:
+    policy_kwargs = {"net_arch": list(args.net_arch), "log_std_init": args.log_std_init}
+    params = _hyperparameters(args, out)
+    return _algorithm(args)("MlpPolicy", venv, policy_kwargs=policy_kwargs, device="cpu", **params)
 
 
 def _init_paths(args: Args) -> tuple[Path, Path]:
@@ -306,28 +314,8 @@ def _normalized(args: Args, raw: Any) -> Any:
 def _load_model(args: Args, venv: Any, out: Path) -> Any:
     """``init_from``'s model on ``venv``, with this run's hyperparameters (the network
     and its initial spread are the saved model's); its step count carries on."""
-    from stable_baselines3 import PPO, SAC
-
     zip_path = _init_paths(args)[0]
-    common: dict[str, Any] = {
-        "learning_rate": args.learning_rate,
-        "gamma": args.gamma,
-        "tensorboard_log": str(out / "tb") if args.tensorboard else None,
-        "seed": args.seed,
-        "verbose": args.verbose,
-    }
-    if args.algo == "ppo":
-        extra: dict[str, Any] = {
-            "n_steps": args.n_steps,
-            "batch_size": args.batch_size,
-            "n_epochs": args.n_epochs,
-            "ent_coef": args.ent_coef,
-            "gae_lambda": args.gae_lambda,
-            "clip_range": args.clip_range,
-            "target_kl": args.target_kl,
-        }
-        return PPO.load(zip_path, env=venv, device="cpu", **common, **extra)
-    return SAC.load(zip_path, env=venv, device="cpu", **common)
+    return _algorithm(args).load(zip_path, env=venv, device="cpu", **_hyperparameters(args, out))
 
 
 def main(args: Args) -> Path:

@@ -281,16 +281,12 @@ def _make_model(args: Args, venv: Any, out: Path) -> Any:
 
 def _init_paths(args: Args) -> tuple[Path, Path]:
     """The model zip of ``init_from`` and its VecNormalize statistics; errors name the field."""
-    from agents.policies.sb3 import _vecnormalize_path
+    from agents.policies.sb3 import vecnormalize_path
 
     zip_path = Path(str(args.init_from))
     if not zip_path.is_file():
         raise FileNotFoundError(f"init_from: no model zip at {zip_path}")
-    stats = _vecnormalize_path(zip_path)
-    parts = zip_path.stem.rsplit("_", 2)  # CheckpointCallback's PREFIX_N_steps.zip
-    if stats is None and len(parts) == 3 and parts[2] == "steps":
-        beside = zip_path.with_name(f"{parts[0]}_vecnormalize_{parts[1]}_steps.pkl")
-        stats = beside if beside.is_file() else None
+    stats = vecnormalize_path(zip_path)
     if stats is None:
         raise FileNotFoundError(
             f"init_from: no VecNormalize statistics beside {zip_path} "

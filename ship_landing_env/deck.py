@@ -24,7 +24,7 @@ the paper's heave is the heave of the landing spot itself.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -42,6 +42,7 @@ __all__ = [
     "DeckSensor",
     "deck_model",
     "preset_names",
+    "scaled_amplitudes",
     "significant_amplitude",
     "sensor_noise_std",
 ]
@@ -290,11 +291,16 @@ def deck_model(
         raise ValueError("n_components: only the 'sea_state_5' preset accepts it")
     chans.update(overrides)
     if scale != 1.0:
-        chans = {
-            ch: np.asarray(comp, dtype=np.float64) * np.array([scale, 1.0, 1.0])
-            for ch, comp in chans.items()
-        }
+        chans = scaled_amplitudes(chans, scale)
     return CompositeSineDeck(name=name, **chans)
+
+
+def scaled_amplitudes(channels: Mapping[str, ArrayLike], scale: float) -> dict[str, NDArray]:
+    """Each channel's ``(amplitude, ω, phase)`` rows with the amplitudes times ``scale``."""
+    return {
+        ch: np.asarray(comp, dtype=np.float64) * np.array([scale, 1.0, 1.0])
+        for ch, comp in channels.items()
+    }
 
 
 # The ship's motion sensor lives in its own module; these names stay importable here.

@@ -214,12 +214,20 @@ def policy_metadata(zip_path: Path) -> dict[str, Any]:
     return _zoo_metadata(params) if params is not None else {}
 
 
-def _vecnormalize_path(zip_path: Path) -> Path | None:
-    """``NAME_vecnormalize.pkl`` or ``vecnormalize.pkl`` beside the zip, else
-    rl-zoo3's ``ENV/vecnormalize.pkl``; ``None`` if there is none."""
-    found = _sidecar(zip_path, "_vecnormalize.pkl", "vecnormalize.pkl")
-    if found is not None:
-        return found
+def vecnormalize_path(zip_path: Path) -> Path | None:
+    """The VecNormalize statistics saved with a model zip: ``NAME_vecnormalize.pkl``
+    beside it, a CheckpointCallback checkpoint's ``PREFIX_vecnormalize_N_steps.pkl``
+    (for ``PREFIX_N_steps.zip``), ``vecnormalize.pkl`` beside it, else rl-zoo3's
+    ``ENV/vecnormalize.pkl``; ``None`` if there is none."""
+    zip_path = Path(zip_path)
+    cands = [zip_path.with_name(zip_path.stem + "_vecnormalize.pkl")]
+    prefix, _, steps = zip_path.stem.removesuffix("_steps").rpartition("_")
+    if zip_path.stem.endswith("_steps") and prefix and steps.isdigit():
+        cands.append(zip_path.with_name(f"{prefix}_vecnormalize_{steps}_steps.pkl"))
+    cands.append(zip_path.with_name("vecnormalize.pkl"))
+    for cand in cands:
+        if cand.is_file():
+            return cand
     params = _zoo_params_dir(zip_path)
     if params is not None and (params / "vecnormalize.pkl").is_file():
         return params / "vecnormalize.pkl"
@@ -297,7 +305,7 @@ class SB3Policy:
         except Exception as err:  # SB3 raises many types for a bad archive
             raise ValueError(f"policy {path}: cannot load an SB3 model ({err})") from None
         self.path, self.facts, self.meta = path, facts, meta
-        norm = _vecnormalize_path(path)
+        norm = vecnormalize_path(path)
         self.vecnorm: Any = None
         if norm is not None:
             with open(norm, "rb") as fh:

@@ -48,13 +48,12 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ship_landing_env import FLIGHT_DECK_LEVER_ARM
-from ship_landing_env.deck import CompositeSineDeck
+from ship_landing_env.deck import CHANNELS, CompositeSineDeck, scaled_amplitudes
 from ship_landing_env.seas.options import (
     check_gamma,
     check_int,
     check_real,
     check_sea_state,
-    fail,
     value_or_range,
 )
 from ship_landing_env.seas.raos import load_rao_table
@@ -65,6 +64,7 @@ from ship_landing_env.seas.spectrum import (
     encounter_frequency,
     jonswap,
 )
+from ship_landing_env.validation import check_number
 
 __all__ = [
     "DEFAULT_HEADING_RANGE_DEG",
@@ -225,13 +225,8 @@ def scaled_sea(deck: IrregularSeaDeck, scale: float) -> IrregularSeaDeck:
     Hs × scale, the periods, directions and phases of the draw unchanged, and so
     the deck motion (linear in the waves) scaled by the same factor. A calm
     version of a sea for training curricula."""
-    scale = check_real("amplitude_scale", scale, 0.0, 2.0, "in (0, 2]")
-    if scale <= 0.0:
-        raise fail("amplitude_scale", "in (0, 2]", scale)
-    chans = {
-        ch: np.asarray(getattr(deck, ch)) * np.array([scale, 1.0, 1.0])
-        for ch in ("heave", "pitch", "roll")
-    }
+    scale = check_number("amplitude_scale", scale, 0.0, 2.0, lo_open=True)
+    chans = scaled_amplitudes({ch: getattr(deck, ch) for ch in CHANNELS}, scale)
     info = deck.sea
     if info is not None:
         info = replace(info, hs_m=info.hs_m * scale, coefficient=info.coefficient * scale)

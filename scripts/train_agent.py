@@ -142,7 +142,7 @@ class Args:
     net_arch: tuple[int, ...] = (64, 64)
     """Hidden layer sizes of actor and critic."""
     init_from: str | None = None
-    """Go on training a saved model zip or checkpoint (with its VecNormalize statistics)."""
+    """Go on training a saved model zip or checkpoint (with its statistics; PPO: wind added)."""
     bc_steps: int = 0
     """Agent steps of scripted-expert data for a behaviour-cloning warm start (0: none)."""
     bc_rule: str = "forecast"
@@ -296,21 +296,56 @@ def _init_paths(args: Args) -> tuple[Path, Path]:
     return zip_path, stats
 
 
-def _normalized(args: Args, raw: Any) -> Any:
-    """The training envs behind ``VecNormalize``: new statistics, or ``init_from``'s."""
+def _init_files(args: Args, raw: Any, out: Path) -> tuple[Path, Path, slice | None]:
+    """The model and statistics to start from: ``init_from``'s, or, when this env's
+    observation has the wind block that the saved agent's lacks, a widened copy of
+    them in ``out/init_widened`` (:mod:`agents.training.transfer`; the new entries'
+    statistics from 64 resets of this env). Also returns the inserted block."""
+    import pickle
+
+    from agents.training.transfer import inserted_block, widen_agent
+
+    zip_path, stats_path = _init_paths(args)
+    with open(stats_path, "rb") as f:
+        old_space = pickle.load(f).observation_space  # the run's own saved statistics
+    new_space = raw.observation_space
+    if old_space.shape == new_space.shape:
+        return zip_path, stats_path, None
+    if args.algo != "ppo" or args.wrapper not in ("end_to_end", "none"):
+        raise ValueError(
+            f"init_from: the saved agent's observation {old_space.shape} is not this env's "
+            f"{new_space.shape}; widening it is for PPO with --wrapper end_to_end or none"
+        )
+    probe = make_env(args, 0, args.seed + 30_000, full_episodes=True)()
+    try:
+        layout = probe.unwrapped.layout
+        block = inserted_block(int(old_space.shape[0]), int(new_space.shape[0]), layout)
+        assert block is not None  # the shapes differ
+        samples = [probe.reset(seed=args.seed + 30_000 + i)[0] for i in range(64)]
+    finally:
+        probe.close()
+    print(f"init_from: inserting zero-weight inputs {block.start}:{block.stop} (wind)")
+    zip_w, stats_w = widen_agent(
+        zip_path, stats_path, new_space, block, samples, out / "init_widened"
+    )
+    return zip_w, stats_w, block
+
+
+def _normalized(args: Args, raw: Any, stats: Path | None) -> Any:
+    """The training envs behind ``VecNormalize``: new statistics, or ``stats``
+    (``init_from``'s)."""
     from stable_baselines3.common.vec_env import VecNormalize
 
-    if args.init_from is None:
+    if stats is None:
         return VecNormalize(raw, gamma=args.gamma)
-    venv = VecNormalize.load(str(_init_paths(args)[1]), raw)
+    venv = VecNormalize.load(str(stats), raw)
     venv.training, venv.norm_reward, venv.gamma = True, True, args.gamma
     return venv
 
 
-def _load_model(args: Args, venv: Any, out: Path) -> Any:
+def _load_model(args: Args, venv: Any, out: Path, zip_path: Path) -> Any:
     """``init_from``'s model on ``venv``, with this run's hyperparameters (the network
     and its initial spread are the saved model's); its step count carries on."""
-    zip_path = _init_paths(args)[0]
     return _algorithm(args).load(zip_path, env=venv, device="cpu", **_hyperparameters(args, out))
 
 
@@ -334,7 +369,9 @@ def main(args: Args) -> Path:
     t0 = time.time()
     if args.init_from is not None and args.bc_steps > 0:
         raise ValueError("init_from, bc_steps: a warm start is either a saved model or cloning")
-    venv = _normalized(args, _vec_env(args, args.n_envs, args.seed))
+    raw = _vec_env(args, args.n_envs, args.seed)
+    init = _init_files(args, raw, out) if args.init_from is not None else None
+    venv = _normalized(args, raw, None if init is None else init[1])
     callbacks: list[Any] = []
     eval_env = None
     if args.eval_freq > 0:
@@ -363,7 +400,7 @@ def main(args: Args) -> Path:
         )
     if args.curve_episodes > 0:
         callbacks.append(_curve_callback(args, out, t0))
-    model = _make_model(args, venv, out) if args.init_from is None else _load_model(args, venv, out)
+    model = _make_model(args, venv, out) if init is None else _load_model(args, venv, out, init[0])
     bc: dict[str, float] = {}
     if args.bc_steps > 0:
         bc = _warm_start(args, model, venv)
@@ -372,7 +409,7 @@ def main(args: Args) -> Path:
         model.save(out / "bc_model.zip")
         venv.save(str(out / "bc_model_vecnormalize.pkl"))
     # the record is written before training too, so a run stopped early still has it
-    (out / "train.json").write_text(json.dumps(_meta(args, bc, None), indent=2) + "\n")
+    (out / "train.json").write_text(json.dumps(_meta(args, bc, None, init), indent=2) + "\n")
     model.learn(
         args.timesteps,
         callback=callbacks,
@@ -381,7 +418,7 @@ def main(args: Args) -> Path:
     )
     model.save(out / "model.zip")
     venv.save(str(out / "vecnormalize.pkl"))
-    meta = _meta(args, bc, round(time.time() - t0, 1))
+    meta = _meta(args, bc, round(time.time() - t0, 1), init)
     (out / "train.json").write_text(json.dumps(meta, indent=2) + "\n")
     venv.close()
     if eval_env is not None:
@@ -389,8 +426,11 @@ def main(args: Args) -> Path:
     return out
 
 
-def _meta(args: Args, bc: dict[str, float], wall_time_s: float | None) -> dict[str, Any]:
-    """The training record (``train.json``); ``wall_time_s`` None while training."""
+def _meta(
+    args: Args, bc: dict[str, float], wall_time_s: float | None, init: Any = None
+) -> dict[str, Any]:
+    """The training record (``train.json``); ``wall_time_s`` None while training;
+    ``init``: :func:`_init_files`' answer (a run with ``init_from``)."""
     return {
         "command": "python -m scripts.train_agent " + shlex.join(_argv_of(args)),
         "seed": args.seed,
@@ -403,7 +443,7 @@ def _meta(args: Args, bc: dict[str, float], wall_time_s: float | None) -> dict[s
         "episode_seconds": args.episode_seconds,
         "timesteps": args.timesteps,
         "behaviour_cloning": bc,
-        "init_from": _init_record(args),
+        "init_from": _init_record(args, None if init is None else init[2]),
         "curriculum": {
             "start_scale": args.curriculum_start_scale,
             "approach_scale": args.curriculum_approach_scale,
@@ -418,8 +458,9 @@ def _meta(args: Args, bc: dict[str, float], wall_time_s: float | None) -> dict[s
     }
 
 
-def _init_record(args: Args) -> dict[str, Any] | None:
-    """The saved model a run went on from: its path and the hashes of its files."""
+def _init_record(args: Args, widened: slice | None = None) -> dict[str, Any] | None:
+    """The saved model a run went on from: its path and the hashes of its files, and
+    the observation entries inserted to carry it over (``widened_inputs``)."""
     if args.init_from is None:
         return None
     from agents.evaluation.provenance import file_sha256
@@ -429,6 +470,7 @@ def _init_record(args: Args) -> dict[str, Any] | None:
         "model": str(zip_path),
         "model_sha256": file_sha256(zip_path),
         "vecnormalize_sha256": file_sha256(stats),
+        "widened_inputs": None if widened is None else [widened.start, widened.stop],
     }
 
 

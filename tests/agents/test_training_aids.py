@@ -397,3 +397,66 @@ def test_init_from_takes_a_checkpoint_with_its_statistics(
         tiny_e2e_args(features="obs", n_envs=1, timesteps=32, init_from=str(ckpt), out=out)
     )
     assert PPO.load(second / "model.zip", device="cpu").num_timesteps == 64
+
+
+def test_init_from_carries_a_still_air_agent_over_to_the_wind_block(
+    tiny_e2e_args: Any, tmp_path: Any
+) -> None:
+    import json
+    import pickle
+
+    import torch
+    from stable_baselines3 import PPO
+
+    from scripts.train_agent import main
+
+    first = main(tiny_e2e_args(features="obs_row_margins", n_envs=1, timesteps=32))
+    windy = main(
+        tiny_e2e_args(
+            env_id="ShipLanding/LandingIrregular-v1",
+            features="obs_row_margins",
+            n_envs=1,
+            timesteps=32,
+            learning_rate=0.0,  # the saved weights stay the widened ones
+            init_from=str(first / "model.zip"),
+            out=str(tmp_path / "windy"),
+        )
+    )
+    env = gym.make("ShipLanding/LandingIrregular-v1")
+    block = env.unwrapped.layout.wind_over_deck  # inside the raw part, before the margins
+    env.close()
+    meta = json.loads((windy / "train.json").read_text())
+    assert meta["init_from"]["widened_inputs"] == [block.start, block.stop]
+    old = PPO.load(first / "model.zip", device="cpu").policy
+    new = PPO.load(windy / "model.zip", device="cpu").policy
+    n_old = old.observation_space.shape[0]
+    assert new.observation_space.shape[0] == n_old + 3
+    x = torch.randn(16, n_old + 3)  # any normalised observation
+    keep = torch.cat([x[:, : block.start], x[:, block.stop :]], dim=1)
+    with torch.no_grad():  # the new entries have no effect yet: same actions and values
+        torch.testing.assert_close(
+            new.get_distribution(x).distribution.mean, old.get_distribution(keep).distribution.mean
+        )
+        torch.testing.assert_close(new.predict_values(x), old.predict_values(keep))
+    with open(first / "vecnormalize.pkl", "rb") as f:
+        rms_old = pickle.load(f).obs_rms
+    with open(windy / "init_widened" / "model_vecnormalize.pkl", "rb") as f:
+        rms_new = pickle.load(f).obs_rms
+    kept = np.r_[0 : block.start, block.stop : n_old + 3]
+    np.testing.assert_array_equal(rms_new.mean[kept], rms_old.mean)
+    assert rms_new.mean[block.start] > 1.0  # the anemometer's speed (m/s), from the resets
+    assert np.all(rms_new.var[block] > 0)
+
+
+def test_only_the_wind_block_can_be_added_to_a_saved_agent() -> None:
+    from agents.training.transfer import inserted_block
+    from ship_landing_env.obs import ObservationLayout
+
+    windy = ObservationLayout(horizon=10, wind=True)
+    assert inserted_block(windy.size - 3, windy.size, windy) == windy.wind_over_deck
+    assert inserted_block(windy.size, windy.size, windy) is None
+    with pytest.raises(ValueError, match=r"init_from: .*3 more entries"):
+        inserted_block(windy.size - 4, windy.size, windy)
+    still = ObservationLayout(horizon=10)
+    with pytest.raises(ValueError, match=r"init_from"):
+        inserted_block(still.size - 3, still.size, still)

@@ -81,7 +81,9 @@ class FixedSeedEvaluation(BaseCallback):
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self.path.write_text("")
         self._evaluate()  # the policy before this run's training: the curve's first point
-        self._next = self.num_timesteps + self.every  # a loaded model's count carries on
+        # the next multiple of `every`: a run that goes on from a saved model (whose
+        # count carries on) keeps the same grid of points as the run before it
+        self._next = (self.num_timesteps // self.every + 1) * self.every
 
     def _on_step(self) -> bool:
         if self.num_timesteps >= self._next:

@@ -382,9 +382,11 @@ def test_init_from_goes_on_training_the_saved_model(tiny_e2e_args: Any, tmp_path
         main(tiny_e2e_args(features="obs", init_from=str(first / "model.zip"), bc_steps=10))
 
 
-def test_init_from_takes_a_checkpoint_with_its_statistics(
+def test_init_from_takes_a_checkpoint_with_its_statistics_and_keeps_the_curve_grid(
     tiny_e2e_args: Any, tmp_path: Any
 ) -> None:
+    import json
+
     from stable_baselines3 import PPO
 
     from scripts.train_agent import main
@@ -397,6 +399,15 @@ def test_init_from_takes_a_checkpoint_with_its_statistics(
         tiny_e2e_args(features="obs", n_envs=1, timesteps=32, init_from=str(ckpt), out=out)
     )
     assert PPO.load(second / "model.zip", device="cpu").num_timesteps == 64
+    # a curve that goes on from a count off its grid (32, every 64) keeps the grid
+    third = main(
+        tiny_e2e_args(
+            features="obs", n_envs=1, timesteps=64, init_from=str(ckpt), curve_episodes=1,
+            curve_freq=64, out=str(tmp_path / "grid"),
+        )
+    )  # fmt: skip
+    rows = (third / "curve.jsonl").read_text().splitlines()
+    assert [json.loads(r)["agent_steps"] for r in rows] == [32, 64, 96]
 
 
 def test_init_from_carries_a_still_air_agent_over_to_the_wind_block(

@@ -427,7 +427,10 @@ def main(args: Args) -> Path:
 
 
 def _meta(
-    args: Args, bc: dict[str, float], wall_time_s: float | None, init: Any = None
+    args: Args,
+    bc: dict[str, float],
+    wall_time_s: float | None,
+    init: tuple[Path, Path, slice | None] | None = None,
 ) -> dict[str, Any]:
     """The training record (``train.json``); ``wall_time_s`` None while training;
     ``init``: :func:`_init_files`' answer (a run with ``init_from``)."""

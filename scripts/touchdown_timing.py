@@ -52,15 +52,9 @@ class Args:
 
 def touchdown_ratios(env: Any, time_s: float) -> tuple[float, float, float]:
     """Largest (roll, pitch, pad vz) rest ratios of the true deck over the securing
-    time from a touchdown at ``time_s`` (s since the episode's start)."""
-    from ship_landing_env.rest import rest_ratios
-
-    u = env.unwrapped
-    ts = u.t0 + time_s + np.linspace(0.0, u.rest.securing_time_s, 61)
-    motion = np.asarray(u.model.motion(ts))
-    vz = u.model.pad_vertical_velocity(ts, u.lever_arm)
-    r = rest_ratios(motion[:, 2], motion[:, 1], vz, u.rest)
-    return (float(np.max(r[0])), float(np.max(r[1])), float(np.max(r[2])))
+    time from a touchdown at ``time_s`` (the env's own judge of the touchdown,
+    ``LandingEnv.touchdown_rest_ratios``)."""
+    return env.unwrapped.touchdown_rest_ratios(time_s)
 
 
 def nearest_rest_offset(env: Any, time_s: float, max_offset_s: float) -> float | None:

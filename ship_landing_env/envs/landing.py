@@ -284,13 +284,19 @@ class LandingEnv(ShipLandingBase):
             self._rest_excess = sum(max(r - 1.0, 0.0) for r in ratios)
         return outcome, rec
 
-    def _touchdown_rest_excess(self, time_s: float) -> float:
-        """Largest rest ratio over the touchdown and securing time, minus 1 (true model)."""
+    def touchdown_rest_ratios(self, time_s: float) -> tuple[float, float, float]:
+        """Largest (roll, pitch, pad vertical speed) rest ratios of the true deck over
+        a touchdown at ``time_s`` (s into the episode) and the securing time after it;
+        the deck is at rest there where all three are ≤ 1."""
         ts = self.t0 + time_s + np.linspace(0.0, self.rest.securing_time_s, 101)
         motion = np.asarray(self.model.motion(ts))
         vz = self.model.pad_vertical_velocity(ts, self.lever_arm)
-        ratios = rest_ratios(motion[:, 2], motion[:, 1], vz, self.rest)
-        return float(max(np.max(r) for r in ratios)) - 1.0
+        roll, pitch, pad = rest_ratios(motion[:, 2], motion[:, 1], vz, self.rest)
+        return float(np.max(roll)), float(np.max(pitch)), float(np.max(pad))
+
+    def _touchdown_rest_excess(self, time_s: float) -> float:
+        """Largest rest ratio over the touchdown and securing time, minus 1 (true model)."""
+        return max(self.touchdown_rest_ratios(time_s)) - 1.0
 
     def _terminal_reward(self, outcome: str | None) -> float:
         if self._rest_excess is not None and outcome in self.GRADED:

@@ -16,7 +16,8 @@ Examples (from the repository root; ``--help`` lists every flag)::
 
 With ``--wrapper end_to_end`` (:class:`agents.features.end_to_end.EndToEnd`) the agent
 flies the Landing ids itself: its action is the env's 4-D velocity command, held for
-one decision (``--decision-hz``), and ``--features`` is ``obs`` or ``obs_row_margins``.
+one decision (``--decision-hz``), and ``--features`` is ``obs``, ``obs_row_margins`` or
+``obs_touchdown_margins``.
 ``--curve-episodes N`` evaluates the policy every ``--curve-freq`` agent steps on the
 same N seas (seeds ``--curve-seed`` …, full-length episodes of the env id) and writes
 the learning curve to ``curve.jsonl`` (:mod:`agents.training.curves`).

@@ -94,7 +94,10 @@ def feature_set(name: str) -> str:
 
 
 def rest_window_features(
-    forecast: NDArray[np.float64], facts: EnvFacts, features: str = "obs_row_margins"
+    forecast: NDArray[np.float64],
+    facts: EnvFacts,
+    features: str = "obs_row_margins",
+    profiles: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None,
 ) -> NDArray[np.float32]:
     """Rest features of one forecast. Entry k (per channel with three values per row:
     roll, pitch, pad vertical speed, ``3 × horizon`` values; their maximum with
@@ -102,9 +105,12 @@ def rest_window_features(
     forecast spline over the securing window that starts at row ``k``; windows
     reaching past the horizon count as :data:`FEATURE_CLIP`. Clipped to
     ``[0, FEATURE_CLIP]``. Each window is widened by the feature set's
-    :data:`FEATURE_TOLERANCE_S` on both sides."""
+    :data:`FEATURE_TOLERANCE_S` on both sides. ``profiles``: the forecast's
+    :func:`rest_channel_profiles`, when the caller has them already."""
     features = feature_set(features)
-    t, prof = rest_channel_profiles(forecast, facts.forecast_dt_s, facts.criteria, facts.lever_arm)
+    t, prof = profiles or rest_channel_profiles(
+        forecast, facts.forecast_dt_s, facts.criteria, facts.lever_arm
+    )
     return _row_features(t, prof, facts, features)
 
 

@@ -23,6 +23,12 @@ The observation is a fixed function of the env's own observation, chosen by
   there (:func:`agents.features.decisions.rest_window_features`: ``≤ 1`` means the
   forecast has that quantity inside its rest limit). These are computed from the
   forecast block only; nothing of the scripted rules' flight or decisions enters.
+* ``"obs_touchdown_margins"``: ``"obs_row_margins"`` followed by the three margins
+  over the securing window of a descent started *now* at the nominal 1-m/s sink
+  rate (:func:`agents.features.decisions.touchdown_window_features`: the touchdown
+  time from the observed height and sink rate, the forecast's age accounted for).
+  It answers "would the deck be at rest if I went down now?" from the observation;
+  the agent still flies every command itself and may descend at any speed.
 
 Named in an rl-zoo3 ``env_wrapper`` as ``agents.features.end_to_end.EndToEnd``.
 """
@@ -37,7 +43,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from agents.envinfo import EnvFacts, env_facts
-from agents.features.decisions import rest_window_features
+from agents.features.decisions import rest_window_features, touchdown_window_features
+from agents.policies.rest_forecast import rest_channel_profiles
 from ship_landing_env.obs import unpack_observation
 from ship_landing_env.validation import check_number, check_vector
 
@@ -53,7 +60,7 @@ __all__ = [
 
 DEFAULT_DECISION_HZ = 5.0
 """Agent decisions per simulated second (5 Hz: the action is held 0.2 s)."""
-E2E_FEATURES: tuple[str, ...] = ("obs", "obs_row_margins")
+E2E_FEATURES: tuple[str, ...] = ("obs", "obs_row_margins", "obs_touchdown_margins")
 """Observation sets of :class:`EndToEnd` (see the module docstring)."""
 
 
@@ -91,8 +98,8 @@ def steps_per_decision(control_hz: float, decision_hz: float) -> int:
 
 def end_to_end_size(facts: EnvFacts, features: str) -> int:
     """Length of :func:`end_to_end_observation` for an env and a feature set."""
-    extra = 3 * facts.layout.horizon if _check_features(features) == "obs_row_margins" else 0
-    return facts.layout.size + extra
+    extra = {"obs": 0, "obs_row_margins": 3 * facts.layout.horizon}
+    return facts.layout.size + extra.get(_check_features(features), 3 * facts.layout.horizon + 3)
 
 
 def end_to_end_observation(
@@ -103,8 +110,11 @@ def end_to_end_observation(
     if _check_features(features) == "obs":
         return raw.copy()
     o = unpack_observation(np.asarray(obs), facts.layout)
-    margins = rest_window_features(o.forecast, facts, "obs_row_margins")
-    return np.concatenate([raw, margins]).astype(np.float32)
+    prof = rest_channel_profiles(o.forecast, facts.forecast_dt_s, facts.criteria, facts.lever_arm)
+    parts = [raw, rest_window_features(o.forecast, facts, "obs_row_margins", profiles=prof)]
+    if features == "obs_touchdown_margins":
+        parts.append(touchdown_window_features(o, facts, profiles=prof))
+    return np.concatenate(parts).astype(np.float32)
 
 
 class EndToEnd(gym.Wrapper):

@@ -13,12 +13,15 @@ import pytest
 
 import ship_landing_env
 from agents.envinfo import env_facts
+from agents.features.decisions import touchdown_window_features
 from agents.features.end_to_end import (
     EndToEnd,
     end_to_end_observation,
     end_to_end_size,
     steps_per_decision,
 )
+from agents.policies.scripted import descent_touchdown_in_s
+from ship_landing_env.obs import unpack_observation
 
 DOWN = np.array([0.0, 0.0, -0.5, 0.0], dtype=np.float32)
 
@@ -253,3 +256,22 @@ def test_the_curriculum_agent_lands_where_its_curriculum_started(name: str) -> N
             done = term or trunc
         outcomes.append(info["outcome"])
     assert outcomes.count("success") >= 5, outcomes
+
+
+def test_touchdown_margins_say_whether_a_descent_now_meets_the_rest_limits() -> None:
+    env = EndToEnd(gym.make("ShipLanding/Landing-v1"), features="obs_touchdown_margins")
+    obs, _ = env.reset(seed=3)
+    facts = env_facts(env)
+    n, h = facts.layout.size, facts.layout.horizon
+    assert env.observation_space.shape == obs.shape == (n + 3 * h + 3,)
+    rows = end_to_end_observation(env.unwrapped._obs, facts, "obs_row_margins")
+    np.testing.assert_array_equal(obs[: n + 3 * h], rows)
+    o = unpack_observation(env.unwrapped._obs, facts.layout)
+    np.testing.assert_array_equal(obs[n + 3 * h :], touchdown_window_features(o, facts))
+    # the window is where a descent from the observed height touches: from higher up, later
+    o.pos_rel_pad_m[2] = 6.0
+    high = touchdown_window_features(o, facts)
+    later = descent_touchdown_in_s(o, facts)
+    o.pos_rel_pad_m[2] = 1.0
+    assert later > descent_touchdown_in_s(o, facts) + 4.0
+    assert not np.array_equal(high, touchdown_window_features(o, facts))

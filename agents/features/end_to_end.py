@@ -98,8 +98,9 @@ def steps_per_decision(control_hz: float, decision_hz: float) -> int:
 
 def end_to_end_size(facts: EnvFacts, features: str) -> int:
     """Length of :func:`end_to_end_observation` for an env and a feature set."""
-    extra = {"obs": 0, "obs_row_margins": 3 * facts.layout.horizon}
-    return facts.layout.size + extra.get(_check_features(features), 3 * facts.layout.horizon + 3)
+    rows = 3 * facts.layout.horizon  # roll, pitch and pad-vz margins per forecast row
+    extra = {"obs": 0, "obs_row_margins": rows, "obs_touchdown_margins": rows + 3}
+    return facts.layout.size + extra[_check_features(features)]
 
 
 def end_to_end_observation(

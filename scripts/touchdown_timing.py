@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 import tyro
 
-__all__ = ["Args", "main", "nearest_rest_offset", "touchdown_ratios"]
+__all__ = ["Args", "main", "nearest_rest_offset"]
 
 CHANNELS = ("roll", "pitch", "vz")
 
@@ -50,19 +50,12 @@ class Args:
     """Write one JSON line per episode here (and a summary JSON beside it)."""
 
 
-def touchdown_ratios(env: Any, time_s: float) -> tuple[float, float, float]:
-    """Largest (roll, pitch, pad vz) rest ratios of the true deck over the securing
-    time from a touchdown at ``time_s`` (the env's own judge of the touchdown,
-    ``LandingEnv.touchdown_rest_ratios``)."""
-    return env.unwrapped.touchdown_rest_ratios(time_s)
-
-
 def nearest_rest_offset(env: Any, time_s: float, max_offset_s: float) -> float | None:
     """The smallest shift ``s`` (0.1-s steps, the earlier one first on a tie) with a
     touchdown at ``time_s + s`` inside a rest period; None within ±``max_offset_s``."""
     for d in np.arange(0.0, max_offset_s + 1e-9, 0.1):
         for s in (-d, d):
-            if time_s + s >= 0 and max(touchdown_ratios(env, time_s + s)) <= 1.0:
+            if time_s + s >= 0 and max(env.unwrapped.touchdown_rest_ratios(time_s + s)) <= 1.0:
                 return round(float(s), 1)
     return None
 
@@ -101,6 +94,7 @@ def main(args: Args) -> dict[str, Any]:
             f"env_id: a Landing id (the policy flies the touchdown), got {args.env_id}"
         )
     env = gym.make(args.env_id)
+    judge: Any = env.unwrapped  # the LandingEnv, whose touchdown_rest_ratios judges
     policy = make_policy(args.policy, env)
     rows: list[dict[str, Any]] = []
     for i in range(args.episodes):
@@ -109,7 +103,7 @@ def main(args: Args) -> dict[str, Any]:
         t = result.touchdown.get("time_s")
         if t is not None:
             row["touchdown_s"] = round(t, 2)
-            row["ratios"] = [round(x, 3) for x in touchdown_ratios(env, t)]
+            row["ratios"] = [round(x, 3) for x in judge.touchdown_rest_ratios(t)]
             row["nearest_rest_offset_s"] = nearest_rest_offset(env, t, args.max_offset_s)
         rows.append(row)
         print(f"[{i + 1}/{args.episodes}] {json.dumps(row)}", flush=True)

@@ -9,7 +9,7 @@ import gymnasium as gym
 import pytest
 
 import ship_landing_env  # noqa: F401
-from scripts.touchdown_timing import Args, main, nearest_rest_offset, touchdown_ratios
+from scripts.touchdown_timing import Args, main, nearest_rest_offset
 
 
 def test_the_nearest_rest_shift_is_the_smallest_one_at_rest() -> None:
@@ -20,12 +20,12 @@ def test_the_nearest_rest_shift_is_the_smallest_one_at_rest() -> None:
     for t, s in shifts.items():
         if s is None:  # no rest period within 8 s either way
             near = [t + d / 10 for d in range(-80, 81, 7) if t + d / 10 >= 0]
-            assert all(max(touchdown_ratios(env, u)) > 1.0 for u in near)
+            assert all(max(env.unwrapped.touchdown_rest_ratios(u)) > 1.0 for u in near)
             continue
-        assert max(touchdown_ratios(env, t + s)) <= 1.0
+        assert max(env.unwrapped.touchdown_rest_ratios(t + s)) <= 1.0
         for d in [k / 10 for k in range(round(abs(s) * 10))]:  # every smaller shift is not
-            assert max(touchdown_ratios(env, t - d)) > 1.0
-            assert max(touchdown_ratios(env, t + d)) > 1.0
+            assert max(env.unwrapped.touchdown_rest_ratios(t - d)) > 1.0
+            assert max(env.unwrapped.touchdown_rest_ratios(t + d)) > 1.0
     env.close()
 
 

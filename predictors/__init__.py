@@ -40,6 +40,7 @@ _NAMES = (
     "linear_direct",
     "linear_irregular",
     "lstm_sea",
+    "lstm_sea_long",
 )
 
 
@@ -87,7 +88,9 @@ def load_forecaster(name: str, **kwargs: Any) -> Forecaster:
     * ``"linear_irregular"``: the same fitted on irregular sea-state-5 seas;
     * ``"lstm_sea"``: the composite LSTM trained for real seas (irregular seas of
       sea states 3–7 and the sine seas, the data link's noise; window and history
-      in ``assets/forecaster/lstm_sea.json``) with a calibrated spread head.
+      in ``assets/forecaster/lstm_sea.json``) with a calibrated spread head;
+    * ``"lstm_sea_long"``: the same LSTM whose initial state comes from a spectral
+      summary of a long history (``assets/forecaster/lstm_sea_long.json``).
 
     An unknown name or keyword raises ``ValueError``; the classes check the
     values (numbers must be numbers: no bools, no strings).
@@ -105,6 +108,10 @@ def load_forecaster(name: str, **kwargs: Any) -> Forecaster:
         from predictors.lstm import load_lstm_sea
 
         build = load_lstm_sea
+    elif name == "lstm_sea_long":
+        from predictors.lstm import load_lstm_sea_long
+
+        build = load_lstm_sea_long
     else:
         build = _BASELINES[name]
     allowed = list(inspect.signature(build).parameters)

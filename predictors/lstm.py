@@ -54,7 +54,11 @@ EXPORT_FORMAT_VERSION = 1
 _KIND = "ship_landing_env.lstm_forecaster"
 CONFIG_KEYS = ("dt", "window", "horizon", "hidden", "layers", "chunk")
 OPTIONAL_KEYS = {"scale_window": False, "skip": False, "gaussian": False}
+CONTEXT_KEYS = {"context": 0, "bands": 32, "embed": 64, "experts": 1}
+"""Integer keys of the long-history context (``context`` = 0: none)."""
 _SCALE_EPS = 1e-4  # added to the per-window mean square (normalised units)
+_BAND_FLOOR = 1e-3  # added to the band-power fractions × bands before the log
+_WARP_HZ = 0.05  # the filterbank is uniform in log(1 + f / _WARP_HZ)
 
 
 def lstm_sea_path() -> Path:
@@ -62,6 +66,13 @@ def lstm_sea_path() -> Path:
     import assets
 
     return assets.asset_path("forecaster", "lstm_sea.npz")
+
+
+def lstm_sea_long_path() -> Path:
+    """The LSTM for real seas with a long-history context (``lstm_sea_long.npz``)."""
+    import assets
+
+    return assets.asset_path("forecaster", "lstm_sea_long.npz")
 
 
 def default_lstm_path() -> Path:
@@ -81,16 +92,74 @@ def _expected_shapes(cfg: dict[str, Any]) -> dict[str, tuple[int, ...]]:
         shapes[f"w_hh_l{layer}"] = (4 * h, h)
         shapes[f"b_ih_l{layer}"] = (4 * h,)
         shapes[f"b_hh_l{layer}"] = (4 * h,)
-    shapes["head_multi_w"] = (3 * cfg["horizon"], h)
+    e = cfg["embed"] if cfg.get("context") else 0
+    shapes["head_multi_w"] = (3 * cfg["horizon"], h + e)
     shapes["head_multi_b"] = (3 * cfg["horizon"],)
     shapes["head_one_w"] = (3, h)
     shapes["head_one_b"] = (3,)
+    experts = cfg.get("experts", 1) if e else 1
     if cfg.get("skip"):
-        shapes["head_skip_w"] = (3 * cfg["horizon"], 3 * cfg["window"])
+        shapes["head_skip_w"] = (3 * cfg["horizon"] * experts, 3 * cfg["window"])
+        if experts > 1:
+            shapes["ctx_gate_w"], shapes["ctx_gate_b"] = (experts, e), (experts,)
     if cfg.get("gaussian"):
-        shapes["head_logstd_w"] = (3 * cfg["horizon"], h)
+        shapes["head_logstd_w"] = (3 * cfg["horizon"], h + e)
         shapes["head_logstd_b"] = (3 * cfg["horizon"],)
+    if e:
+        shapes["ctx_w"], shapes["ctx_b"] = (e, context_size(cfg["bands"])), (e,)
+        for part in ("h", "c"):
+            shapes[f"ctx_{part}_w"] = (cfg["layers"] * h, e)
+            shapes[f"ctx_{part}_b"] = (cfg["layers"] * h,)
     return shapes
+
+
+def context_size(bands: int) -> int:
+    """Length of the context vector: ``bands`` band-power fractions per channel, plus
+    each channel's log RMS ratio of the long history to the recent window."""
+    return 3 * bands + 3
+
+
+def context_filterbank(
+    n: int, dt: float, bands: int
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The Hann taper ``(n,)`` and triangular band weights ``(n // 2 + 1, bands)``.
+
+    Bands are uniform in ``log(1 + f / 0.05 Hz)`` from 0 to the Nyquist frequency, so
+    they are narrow (a few periodogram bins) at ship-motion frequencies and wide
+    above; neighbouring triangles overlap by half and every bin belongs to one."""
+    freq = np.fft.rfftfreq(n, dt)
+    warp = np.log1p(freq / _WARP_HZ)
+    centres = np.linspace(0.0, warp[-1], bands)
+    width = centres[1] - centres[0] if bands > 1 else warp[-1] + 1.0
+    weights = np.clip(1.0 - np.abs(warp[:, None] - centres[None, :]) / width, 0.0, None)
+    taper = np.hanning(n + 2)[1:-1]
+    return taper, weights
+
+
+def context_features(xn: NDArray, taper: NDArray, weights: NDArray, recent: int) -> NDArray:
+    """The context vector of normalised histories ``(B, n, 3)``: ``(B, 3·bands + 3)``.
+
+    Per channel, the Hann-tapered periodogram of the de-meaned history is summed
+    into the bands and divided by its total (so the vector does not depend on the
+    amplitude, like the per-window RMS scaling); then ``log(bands · fraction + 1e-3)``.
+    The last three entries are ``log`` of the long history's RMS over the newest
+    ``recent`` rows' RMS (one per channel), how much the sea has changed."""
+    b, n = xn.shape[0], xn.shape[1]
+    x = np.ascontiguousarray(np.swapaxes(xn, 1, 2))  # (B, 3, n): each series contiguous
+    x -= x.sum(axis=2, keepdims=True) * (1.0 / n)
+    sq = x * x
+    power = np.abs(np.fft.rfft(x * taper, axis=2))
+    power *= power
+    band = power.astype(xn.dtype, copy=False) @ weights  # (B, 3, bands)
+    band *= weights.shape[1] / (band.sum(axis=2, keepdims=True) + 1e-12)
+    band += _BAND_FLOOR
+    out = np.empty((b, 3 * weights.shape[1] + 3), dtype=xn.dtype)
+    np.log(band.reshape(b, -1), out=out[:, :-3])
+    ms_all = sq.sum(axis=2) * (1.0 / n) + _SCALE_EPS
+    ms_recent = sq[:, :, -recent:].sum(axis=2) * (1.0 / recent) + _SCALE_EPS
+    np.log(ms_all / ms_recent, out=out[:, -3:])
+    out[:, -3:] *= 0.5
+    return out
 
 
 def check_config(cfg: dict[str, Any]) -> dict[str, Any]:
@@ -108,6 +177,14 @@ def check_config(cfg: dict[str, Any]) -> dict[str, Any]:
         out[key] = check_integer(f"config.{key}", cfg[key], 1)
     if out["window"] % out["chunk"]:
         raise ValueError(f"config.chunk: must divide window={out['window']}, got {out['chunk']}")
+    if int(cfg.get("context", 0) or 0):
+        out["context"] = check_integer("config.context", cfg["context"], out["window"])
+        out["bands"] = check_integer("config.bands", cfg.get("bands", 32), 2)
+        out["embed"] = check_integer("config.embed", cfg.get("embed", 64), 1)
+        out["experts"] = check_integer("config.experts", cfg.get("experts", 1), 1)
+    else:  # no context: the keys are left out, so older exports read unchanged
+        for key in CONTEXT_KEYS:
+            out.pop(key, None)
     return out
 
 
@@ -191,8 +268,12 @@ class LSTMForecaster:
         self.hidden, self.layers, self.chunk = cfg["hidden"], cfg["layers"], cfg["chunk"]
         self.scale_window, self.skip = cfg["scale_window"], cfg["skip"]
         self.steps = self.window // self.chunk
+        self.recent = self.window  # rows the LSTM and the highway read
+        self.context = int(cfg.get("context", 0))
+        if self.context:  # the forecaster consumes the long history; the LSTM its tail
+            self.window = self.context
         self._half = np.array(0.5, dtype=self.dtype)
-        self._inv_window = np.array(1.0 / self.window, dtype=self.dtype)
+        self._inv_window = np.array(1.0 / self.recent, dtype=self.dtype)
         self._eps = np.array(_SCALE_EPS, dtype=self.dtype)
         a = {k: np.asarray(v, dtype=np.float64) for k, v in arrays.items()}
         dt_ = self.dtype
@@ -217,6 +298,24 @@ class LSTMForecaster:
         self._skip_w = np.ascontiguousarray(a["head_skip_w"].T).astype(dt_) if self.skip else None
         self._one_w = np.ascontiguousarray(a["head_one_w"].T).astype(dt_)
         self._one_b = a["head_one_b"].astype(dt_)
+        if self.context:
+            self._taper, self._bands = (
+                v.astype(dt_) for v in context_filterbank(self.context, self.dt, cfg["bands"])
+            )
+            self._ctx_w = np.ascontiguousarray(a["ctx_w"].T).astype(dt_)
+            self._ctx_b = a["ctx_b"].astype(dt_)
+            self._ctx_hc = [
+                (
+                    np.ascontiguousarray(a[f"ctx_{part}_w"][k * h : (k + 1) * h].T).astype(dt_),
+                    a[f"ctx_{part}_b"][k * h : (k + 1) * h].astype(dt_),
+                )
+                for k in range(self.layers)
+                for part in ("h", "c")
+            ]
+        self.experts = int(cfg.get("experts", 1)) if self.skip else 1
+        if self.experts > 1:
+            self._gate_w = np.ascontiguousarray(a["ctx_gate_w"].T).astype(dt_)
+            self._gate_b = a["ctx_gate_b"].astype(dt_)
         self.gaussian = cfg["gaussian"]
         if self.gaussian:
             self._ls_w = np.ascontiguousarray(a["head_logstd_w"].T).astype(dt_)
@@ -227,21 +326,37 @@ class LSTMForecaster:
         arrays, cfg = load_export(path)
         return cls(arrays, cfg, dtype=dtype)
 
-    def _normalise(self, x: NDArray[np.float64]) -> tuple[NDArray, NDArray | None]:
-        """Normalised (and, with ``scale_window``, per-window rescaled) inputs and the scales."""
+    def _embed(self, xn: NDArray) -> NDArray:
+        """The context embedding ``(B, embed)`` of normalised long histories."""
+        e = context_features(xn, self._taper, self._bands, self.recent) @ self._ctx_w
+        e += self._ctx_b
+        return np.tanh(e, out=e)
+
+    def _initial_state(self, e: NDArray, layer: int) -> tuple[NDArray, NDArray]:
+        """``(h0, c0)`` of one layer from the context embedding."""
+        (wh, bh), (wc, bc) = self._ctx_hc[2 * layer], self._ctx_hc[2 * layer + 1]
+        return np.tanh(e @ wh + bh), e @ wc + bc
+
+    def _normalise(self, x: NDArray[np.float64]) -> tuple[NDArray, NDArray | None, NDArray | None]:
+        """The recent rows normalised (and, with ``scale_window``, rescaled by their RMS),
+        the scales, and the context embedding (None without a context)."""
         xn = x.astype(self.dtype)
         xn -= self._mean
         xn *= self._inv_std
+        e = None
+        if self.context:
+            e = self._embed(xn)
+            xn = np.ascontiguousarray(xn[:, -self.recent :])
         if not self.scale_window:
-            return xn, None
+            return xn, None, e
         r = np.einsum("bwc,bwc->bc", xn, xn)[:, None, :]
         r *= self._inv_window  # 0-d constants: cheaper per call than Python floats
         r += self._eps
         np.sqrt(r, out=r)
         xn /= r
-        return xn, r
+        return xn, r, e
 
-    def _last_hidden(self, xn: NDArray) -> NDArray:
+    def _last_hidden(self, xn: NDArray, e: NDArray | None = None) -> NDArray:
         """Run the stack over normalised ``(B, window, 3)``; return the last ``(B, H)``.
 
         Gate rows are fused ``[o, i, f, g]`` with the sigmoid rows pre-scaled by ½,
@@ -258,12 +373,19 @@ class LSTMForecaster:
             last = layer + 1 == self.layers
             outs = None if last else np.empty((b, self.steps, hd), dtype=self.dtype)
             run = self._layer_one if b == 1 else self._layer_batch
-            hid = run(proj, self._w_rec[layer], outs)
+            init = None if e is None else self._initial_state(e, layer)
+            hid = run(proj, self._w_rec[layer], outs, init)
             if outs is not None:
                 seq = outs
         return hid
 
-    def _layer_one(self, proj: NDArray, w_rec: NDArray, outs: NDArray | None) -> NDArray:
+    def _layer_one(
+        self,
+        proj: NDArray,
+        w_rec: NDArray,
+        outs: NDArray | None,
+        init: tuple[NDArray, NDArray] | None = None,
+    ) -> NDArray:
         """One layer at batch 1 on 1-D views, with ``np.dot`` and 0-d constants (both
         cheaper per call than their 2-D and Python-scalar forms). The cell state
         sits right after ``g`` in the gate buffer, so ``[i, f] · [g, c]`` is one
@@ -276,8 +398,11 @@ class LSTMForecaster:
         prod = np.empty(2 * hd, dtype=self.dtype)
         p_ig, p_fc = prod[:hd], prod[hd:]
         tc, hid = np.empty(hd, dtype=self.dtype), np.empty(hd, dtype=self.dtype)
+        zero = init is None  # the state starts at zero, so step 0 has no recurrent term
+        if init is not None:
+            hid[:], c[:] = init[0][0], init[1][0]
         for t in range(self.steps):
-            if t == 0:
+            if t == 0 and zero:
                 np.tanh(steps[0], out=z)
             else:
                 np.dot(hid, w_rec, out=z)
@@ -285,7 +410,7 @@ class LSTMForecaster:
                 np.tanh(z, out=z)
             np.multiply(sig, half, out=sig)
             np.add(sig, half, out=sig)
-            if t == 0:
+            if t == 0 and zero:
                 np.multiply(gi, gg, out=c)  # c starts at zero
             else:
                 np.multiply(i_f, g_c, out=prod)
@@ -296,7 +421,13 @@ class LSTMForecaster:
                 outs[0, t] = hid
         return hid[None]
 
-    def _layer_batch(self, proj: NDArray, w_rec: NDArray, outs: NDArray | None) -> NDArray:
+    def _layer_batch(
+        self,
+        proj: NDArray,
+        w_rec: NDArray,
+        outs: NDArray | None,
+        init: tuple[NDArray, NDArray] | None = None,
+    ) -> NDArray:
         """One layer on a batch: contiguous ``(B, ·)`` buffers for the gates and the cell."""
         b, hd = proj.shape[0], self.hidden
         z = np.empty((b, 4 * hd), dtype=self.dtype)
@@ -304,8 +435,11 @@ class LSTMForecaster:
         gf, gg = z[:, 2 * hd : 3 * hd], z[:, 3 * hd :]
         c, tc = np.empty((b, hd), dtype=self.dtype), np.empty((b, hd), dtype=self.dtype)
         hid = np.empty((b, hd), dtype=self.dtype)
+        zero = init is None
+        if init is not None:
+            hid[:], c[:] = init
         for t in range(self.steps):
-            if t == 0:
+            if t == 0 and zero:
                 np.tanh(proj[:, 0], out=z)
             else:
                 np.matmul(hid, w_rec, out=z)
@@ -313,7 +447,7 @@ class LSTMForecaster:
                 np.tanh(z, out=z)
             sig *= 0.5
             sig += 0.5
-            if t == 0:
+            if t == 0 and zero:
                 np.multiply(gi, gg, out=c)  # c starts at zero
             else:
                 np.multiply(gi, gg, out=tc)
@@ -330,16 +464,24 @@ class LSTMForecaster:
     ) -> tuple[NDArray[np.float64], NDArray[np.float64] | None, bool]:
         x, batched = check_history(history, self.window)
         b = x.shape[0]
-        xn, r = self._normalise(x)
-        last = self._last_hidden(xn)
-        out = last @ self._head_w
+        xn, r, e = self._normalise(x)
+        last = self._last_hidden(xn, e)
+        feat = last if e is None else np.concatenate([last, e], axis=1)
+        out = feat @ self._head_w
         out += self._head_b
         if self._skip_w is not None:
-            out += xn.reshape(b, -1) @ self._skip_w
+            lin = xn.reshape(b, -1) @ self._skip_w
+            if self.experts > 1:  # a mixture of linear highways, weighted by the context
+                assert e is not None
+                g = e @ self._gate_w + self._gate_b
+                g = np.exp(g - g.max(axis=1, keepdims=True))
+                g /= g.sum(axis=1, keepdims=True)
+                lin = np.einsum("bm,bmk->bk", g, lin.reshape(b, self.experts, -1))
+            out += lin
         out = out.reshape(b, self.horizon, 3)
         sd = None
         if spread:
-            sd = np.exp(np.clip(last @ self._ls_w + self._ls_b, -20.0, 20.0))
+            sd = np.exp(np.clip(feat @ self._ls_w + self._ls_b, -20.0, 20.0))
             sd = sd.reshape(b, self.horizon, 3)
             if r is not None:
                 sd *= r
@@ -375,8 +517,8 @@ class LSTMForecaster:
     def predict_one_step(self, history: ArrayLike) -> NDArray[np.float64]:
         """One-step head: the sample ``dt`` after the last row; ``(3,)`` or ``(B, 3)``."""
         x, batched = check_history(history, self.window)
-        xn, r = self._normalise(x)
-        out = self._last_hidden(xn) @ self._one_w + self._one_b
+        xn, r, e = self._normalise(x)
+        out = self._last_hidden(xn, e) @ self._one_w + self._one_b
         if r is not None:
             out *= r[:, 0]
         res = (out / self._inv_std + self._mean).astype(np.float64)
@@ -397,3 +539,13 @@ def load_lstm_sea(path: str | Path | None = None) -> LSTMForecaster:
     if path is not None and not isinstance(path, (str, os.PathLike)):
         raise ArgumentTypeError(f"path: expected a file path or None, got {describe(path)}")
     return LSTMForecaster.from_file(lstm_sea_path() if path is None else path)
+
+
+def load_lstm_sea_long(path: str | Path | None = None) -> LSTMForecaster:
+    """Load the LSTM for real seas that also reads a long history: a spectral summary of
+    the last ``context`` rows sets its initial state (``config.context``), and it
+    declares that long ``window``; ``path=`` loads another export. Trained by
+    ``python -m scripts.train_sea_forecaster --context N``."""
+    if path is not None and not isinstance(path, (str, os.PathLike)):
+        raise ArgumentTypeError(f"path: expected a file path or None, got {describe(path)}")
+    return LSTMForecaster.from_file(lstm_sea_long_path() if path is None else path)

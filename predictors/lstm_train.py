@@ -29,7 +29,15 @@ from numpy.typing import NDArray
 from torch import nn
 from tqdm.auto import tqdm
 
-from predictors.lstm import _SCALE_EPS, LSTMForecaster, check_config, save_export
+from predictors.lstm import (
+    _BAND_FLOOR,
+    _SCALE_EPS,
+    LSTMForecaster,
+    check_config,
+    context_filterbank,
+    context_size,
+    save_export,
+)
 
 __all__ = [
     "CHECKPOINT_FORMAT_VERSION",
@@ -61,6 +69,10 @@ class TrainConfig:
     scale_window: bool = False
     skip: bool = False
     gaussian: bool = False
+    context: int = 0
+    bands: int = 32
+    embed: int = 64
+    experts: int = 1
     lr: float = 3e-3
     batch_size: int = 256
     steps_per_epoch: int = 200
@@ -86,13 +98,26 @@ class TrainConfig:
     def model_config(self) -> dict[str, Any]:
         keys = (
             "dt", "window", "horizon", "hidden", "layers", "chunk", "scale_window", "skip",
-            "gaussian",
+            "gaussian", "context", "bands", "embed", "experts",
         )  # fmt: skip
         return check_config({k: getattr(self, k) for k in keys})
 
+    @property
+    def history(self) -> int:
+        """Rows of history per forecast: the long context, or else the window."""
+        return max(self.window, self.context)
+
 
 class LSTMNet(nn.Module):
-    """Composite LSTM on normalised inputs ``(B, window, 3)`` → heads in normalised units."""
+    """Composite LSTM on normalised inputs ``(B, window, 3)`` → heads in normalised units.
+
+    With ``context`` the input is ``(B, context, 3)``: the whole of it is summarised
+    (:meth:`context_features`) into an embedding that sets the initial state, feeds
+    the heads and (``experts`` > 1) weights a mixture of linear highways; the LSTM
+    and the highways read its newest ``window`` rows."""
+
+    taper: torch.Tensor
+    bands: torch.Tensor
 
     def __init__(
         self,
@@ -104,19 +129,41 @@ class LSTMNet(nn.Module):
         scale_window: bool = False,
         skip: bool = False,
         gaussian: bool = False,
+        context: int = 0,
+        bands: int = 32,
+        embed: int = 64,
+        experts: int = 1,
+        dt: float = 0.5,
     ) -> None:
         super().__init__()
         if window % chunk:
             raise ValueError(f"chunk: must divide window={window}, got {chunk}")
         self.window, self.horizon, self.chunk = window, horizon, chunk
         self.scale_window = scale_window
+        self.context, self.layers, self.hidden = context, layers, hidden
+        e = embed if context else 0
         self.lstm = nn.LSTM(3 * chunk, hidden, num_layers=layers, batch_first=True)
-        self.head_multi = nn.Linear(hidden, 3 * horizon)
+        self.head_multi = nn.Linear(hidden + e, 3 * horizon)
         self.head_one = nn.Linear(hidden, 3)
-        self.head_skip = nn.Linear(3 * window, 3 * horizon, bias=False) if skip else None
+        self.experts = experts if (context and skip) else 1
+        self.head_skip = (
+            nn.Linear(3 * window, 3 * horizon * self.experts, bias=False) if skip else None
+        )
         if self.head_skip is not None:
             nn.init.zeros_(self.head_skip.weight)
-        self.head_logstd = nn.Linear(hidden, 3 * horizon) if gaussian else None
+            if self.experts > 1:  # small distinct starts, so the experts can part
+                nn.init.normal_(self.head_skip.weight, 0.0, 1e-3)
+        self.head_logstd = nn.Linear(hidden + e, 3 * horizon) if gaussian else None
+        self.ctx: nn.Linear | None = None
+        if context:
+            taper, weights = context_filterbank(context, dt, bands)
+            self.register_buffer("taper", torch.as_tensor(taper, dtype=torch.float32))
+            self.register_buffer("bands", torch.as_tensor(weights, dtype=torch.float32))
+            self.ctx = nn.Linear(context_size(bands), e)
+            self.ctx_h = nn.Linear(e, layers * hidden)
+            self.ctx_c = nn.Linear(e, layers * hidden)
+            if self.experts > 1:
+                self.ctx_gate = nn.Linear(e, self.experts)
 
     @classmethod
     def from_config(cls, cfg: dict[str, Any]) -> LSTMNet:
@@ -124,7 +171,21 @@ class LSTMNet(nn.Module):
         keys = (
             "window", "horizon", "hidden", "layers", "chunk", "scale_window", "skip", "gaussian",
         )  # fmt: skip
-        return cls(*(c[k] for k in keys))
+        extra = {k: c[k] for k in ("context", "bands", "embed", "experts") if k in c}
+        return cls(**{k: c[k] for k in keys}, **extra, dt=c["dt"])
+
+    def context_features(self, x: torch.Tensor) -> torch.Tensor:
+        """:func:`predictors.lstm.context_features` in torch (same arithmetic)."""
+        x = x - x.mean(dim=1, keepdim=True)
+        spec = torch.fft.rfft(x * self.taper[None, :, None], dim=1)
+        power = spec.real**2 + spec.imag**2
+        band = torch.einsum("bfc,fk->bck", power, self.bands)
+        k = self.bands.shape[1]
+        frac = band / (band.sum(dim=2, keepdim=True) + 1e-12)
+        feat = torch.log(k * frac + _BAND_FLOOR).reshape(x.shape[0], -1)
+        ms_all = torch.mean(x * x, dim=1) + _SCALE_EPS
+        ms_recent = torch.mean(x[:, -self.window :] ** 2, dim=1) + _SCALE_EPS
+        return torch.cat([feat, 0.5 * torch.log(ms_all / ms_recent)], dim=1)
 
     def forward(self, x: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """Return ``(multi (B, horizon, 3), one_step (B, 3))``."""
@@ -138,20 +199,32 @@ class LSTMNet(nn.Module):
         per-window units (add ``log r`` for normalised units); ``r`` (B, 1, 3) is the
         per-window RMS (ones without ``scale_window``)."""
         b = x.shape[0]
-        r = None
+        r, state, feat = None, None, None
+        if self.ctx is not None:
+            e = torch.tanh(self.ctx(self.context_features(x)))
+            shape = (b, self.layers, self.hidden)
+            h0 = torch.tanh(self.ctx_h(e)).reshape(shape).transpose(0, 1).contiguous()
+            c0 = self.ctx_c(e).reshape(shape).transpose(0, 1).contiguous()
+            state = (h0, c0)
+            x = x[:, -self.window :]
         if self.scale_window:
             r = torch.sqrt(torch.mean(x * x, dim=1, keepdim=True) + _SCALE_EPS)
             x = x / r
         seq = x.reshape(b, self.window // self.chunk, 3 * self.chunk)
-        out, _ = self.lstm(seq)
+        out, _ = self.lstm(seq, state)
         last = out[:, -1]
-        multi = self.head_multi(last)
+        feat = last if state is None else torch.cat([last, e], dim=1)
+        multi = self.head_multi(feat)
         if self.head_skip is not None:
-            multi = multi + self.head_skip(x.reshape(b, -1))
+            lin = self.head_skip(x.reshape(b, -1))
+            if self.experts > 1:  # a mixture of linear highways, weighted by the context
+                gate = torch.softmax(self.ctx_gate(e), dim=1)
+                lin = torch.einsum("bm,bmk->bk", gate, lin.reshape(b, self.experts, -1))
+            multi = multi + lin
         multi, one = multi.reshape(b, self.horizon, 3), self.head_one(last)
         log_std = None
         if self.head_logstd is not None:
-            log_std = self.head_logstd(last).reshape(b, self.horizon, 3)
+            log_std = self.head_logstd(feat).reshape(b, self.horizon, 3)
         if r is not None:
             multi, one = multi * r, one * r[:, 0]
         else:
@@ -228,7 +301,8 @@ def train_lstm(
     normalisation, per-epoch losses, epochs run and wall time.
     """
     model_cfg = cfg.model_config()
-    need = cfg.window + cfg.horizon
+    hist = cfg.history
+    need = hist + cfg.horizon
     xtr, ytr = (
         _check_series("train_inputs", train_inputs, need),
         _check_series("train_targets", train_targets, need),
@@ -246,7 +320,7 @@ def train_lstm(
     noise = np.asarray(cfg.input_noise_std, dtype=np.float32)
     noise_frac = np.asarray(cfg.input_noise_fraction, dtype=np.float32)
     norm = lambda a: ((a - mean) / std).astype(np.float32)  # noqa: E731
-    vx, vy = series_windows(xva, yva, cfg.window, cfg.horizon, stride=max(1, cfg.chunk))
+    vx, vy = series_windows(xva, yva, hist, cfg.horizon, stride=max(1, cfg.chunk))
     vx_t, vy_t = torch.from_numpy(norm(vx)), torch.from_numpy(norm(vy))
     net = LSTMNet.from_config(model_cfg)
     opt = torch.optim.Adam(net.parameters(), lr=cfg.lr)
@@ -268,8 +342,8 @@ def train_lstm(
         for _ in range(cfg.steps_per_epoch):
             si = rng.integers(0, n_series, cfg.batch_size)
             st = rng.integers(0, n_start, cfg.batch_size)[:, None]
-            xb = xtr[si[:, None], st + np.arange(cfg.window)]
-            yb = ytr[si[:, None], st + cfg.window + np.arange(cfg.horizon)]
+            xb = xtr[si[:, None], st + np.arange(hist)]
+            yb = ytr[si[:, None], st + hist + np.arange(cfg.horizon)]
             if np.any(noise) or np.any(noise_frac):
                 sd = np.maximum(noise, noise_frac * np.abs(xb)) if np.any(noise_frac) else noise
                 xb = xb + rng.normal(size=xb.shape).astype(np.float32) * sd
@@ -339,6 +413,9 @@ def _arrays(net: LSTMNet, mean: NDArray, std: NDArray) -> dict[str, NDArray]:
             sd["head_logstd.weight"],
             sd["head_logstd.bias"],
         )
+    if net.ctx is not None:
+        for name in ("ctx", "ctx_h", "ctx_c") + (("ctx_gate",) if net.experts > 1 else ()):
+            out[f"{name}_w"], out[f"{name}_b"] = sd[f"{name}.weight"], sd[f"{name}.bias"]
     return out
 
 

@@ -114,6 +114,7 @@ class Args:
         "linear_direct",
         "linear_irregular",
         "lstm_sea",
+        "lstm_sea_long",
         "persistence",
     )
     """irregular suite: registered forecasters scored (load_forecaster names)"""
@@ -318,6 +319,7 @@ _WEIGHT_FILES = {
     "linear_direct": ("linear_ss5.npz",),
     "linear_irregular": ("linear_irregular.npz",),
     "lstm_sea": ("lstm_sea.npz",),
+    "lstm_sea_long": ("lstm_sea_long.npz",),
 }
 _DIST_SUMMARY_LEADS = ("1", "2", "5", "8")
 _CODE = (
@@ -430,7 +432,9 @@ def irregular_main(args: Args) -> dict[str, Any]:
         "sea_states": states,
         "cost": costs,
     }
-    results["targets"] = real_sea_targets(results)
+    results["targets"] = {
+        model: real_sea_targets(results, model) for model in SEA_LSTMS if model in fcs
+    }
     if args.out_json_irregular:
         Path(args.out_json_irregular).parent.mkdir(parents=True, exist_ok=True)
         Path(args.out_json_irregular).write_text(json.dumps(results, indent=2) + "\n")
@@ -444,6 +448,8 @@ def irregular_main(args: Args) -> dict[str, Any]:
 
 PRACTICAL = ("lstm", "ar", "ar_long", "kalman", "linear_direct", "linear_irregular", "persistence")
 """The forecasters a ship could run (the LSTM for real seas is compared with these)."""
+SEA_LSTMS = ("lstm_sea", "lstm_sea_long")
+"""The LSTMs for real seas: the issue's targets are measured for each."""
 LIMIT_20 = "per-sea linear limit, 20 s (unattainable)"
 TARGET_LEADS = ("2", "5", "8")
 
@@ -495,7 +501,7 @@ def real_sea_targets(res: dict[str, Any], model: str = "lstm_sea") -> dict[str, 
 
 
 def _best_practical(fc: dict[str, Any], lead: str) -> list[str]:
-    names = [n for n in (*PRACTICAL, "lstm_sea") if n in fc]
+    names = [n for n in (*PRACTICAL, *SEA_LSTMS) if n in fc]
     return [min(names, key=lambda n: fc[n]["nrmse"][lead][c]) for c in range(3)]
 
 
@@ -515,9 +521,8 @@ def wins_markdown(res: dict[str, Any]) -> list[str]:
         cells = [" / ".join(_best_practical(fc, lead)) for lead in ("1", "2", "5", "8")
                  if lead in next(iter(fc.values()))["nrmse"]]  # fmt: skip
         lines.append(f"| {_set_label(row)} | " + " | ".join(cells) + " |")
-    tg = res.get("targets", {})
-    if tg:
-        lines += ["", "Targets of `lstm_sea` (issue 12), measured here:", ""]
+    for model, tg in res.get("targets", {}).items():
+        lines += ["", f"Targets of `{model}` (issue 12), measured here:", ""]
         for label, t in tg.items():
             parts = []
             if "over_limit_20s" in t:

@@ -41,7 +41,9 @@ class Args:
 
     envs: tuple[str, ...] = ("ShipLanding/Timing-v1", "ShipLanding/TimingIrregular-v1")
     """env ids flown"""
-    forecasters: tuple[str, ...] = ("lstm", "lstm_sea", "ar_long", "kalman", "linear_irregular")
+    forecasters: tuple[str, ...] = (
+        "lstm", "lstm_sea", "lstm_sea_long", "ar_long", "kalman", "linear_irregular",
+    )  # fmt: skip
     """forecasters (load_forecaster names) the rule is flown with"""
     episodes: int = 500
     """episodes per env and forecaster"""

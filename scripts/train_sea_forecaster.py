@@ -83,6 +83,14 @@ class Args:
     """LSTM hidden units"""
     chunk: int = 12
     """samples per LSTM input step (window / chunk recurrent steps)"""
+    context: int = 0
+    """long-history samples summarised into the LSTM's initial state (0: none)"""
+    bands: int = 32
+    """spectral bands per channel of the context summary"""
+    embed: int = 64
+    """width of the context embedding"""
+    experts: int = 1
+    """linear highways mixed by the context (1: one fixed highway)"""
     lr: float = 3e-3
     """Adam learning rate"""
     batch_size: int = 256
@@ -167,6 +175,8 @@ def main(args: Args) -> dict[str, Any]:
 
     if args.window % args.chunk:
         raise ValueError(f"chunk: must divide window={args.window}, got {args.chunk}")
+    if args.context and args.context < args.window:
+        raise ValueError(f"context: must be 0 or >= window={args.window}, got {args.context}")
     data = make_data(args)
     cfg = TrainConfig.from_args(
         args,
@@ -183,7 +193,8 @@ def main(args: Args) -> dict[str, Any]:
         data["train"], data["train"], data["val_inputs"], data["val_targets"], cfg
     )
     # calibrate the spread on validation windows (the same seas early stopping saw)
-    xw, yw = series_windows(data["val_inputs"], data["val_targets"], args.window, args.horizon, 4)
+    hist = max(args.window, args.context)
+    xw, yw = series_windows(data["val_inputs"], data["val_targets"], hist, args.horizon, 4)
     factor = calibrate_spread(net, xw, yw, info["mean"], info["std"])
     out = Path(args.out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -200,7 +211,7 @@ def main(args: Args) -> dict[str, Any]:
         else "python -m scripts.train_sea_forecaster",
         "args": asdict(args) | {"out_dir": str(Path(args.out_dir).name)},
         "model": info["config"],
-        "history_s": args.window * args.dt,
+        "history_s": max(args.window, args.context) * args.dt,
         "normalisation": {"mean": info["mean"].tolist(), "std": info["std"].tolist()},
         "targets": "noise-free true future motion",
         "train_seeds": {

@@ -45,7 +45,7 @@ def test_shipped_lstm_forecasts_a_held_out_sea() -> None:
     assert np.all(shifted[0] > 2 * nrmse[0])
 
 
-@pytest.mark.parametrize("name", ["lstm", "lstm_sea", "ar", "persistence"])
+@pytest.mark.parametrize("name", ["lstm", "lstm_sea", "lstm_sea_long", "ar", "persistence"])
 def test_load_and_predict_import_no_torch(name: str) -> None:
     code = (
         "import sys, numpy as np\n"
@@ -62,30 +62,35 @@ def test_load_and_predict_import_no_torch(name: str) -> None:
     assert res.stdout.strip() == "ok"
 
 
-def test_lstm_sea_is_described_and_has_a_spread_head() -> None:
-    from predictors.lstm import lstm_sea_path
+@pytest.mark.parametrize(("name", "history_s"), [("lstm_sea", 60.0), ("lstm_sea_long", 300.0)])
+def test_lstm_sea_is_described_and_has_a_spread_head(name: str, history_s: float) -> None:
+    import assets
 
-    path = lstm_sea_path()
+    path = assets.asset_path("forecaster", f"{name}.npz")
     assert path.stat().st_size < 2_000_000
     meta = json.loads(path.with_suffix(".json").read_text())
     assert meta["command"].startswith("python -m scripts.train_sea_forecaster")
     assert meta["train_seconds"] < 30 * 60
-    f = load_forecaster("lstm_sea")
+    f = load_forecaster(name)
     assert f.gaussian and (f.dt, f.horizon) == (0.5, 20)
-    assert f.window * f.dt == meta["history_s"]
+    assert f.window * f.dt == meta["history_s"] == history_s
+    assert f.recent * f.dt == 60.0  # the LSTM and the highway read the newest 60 s
     assert {"irregular sea state 3", "irregular sea state 7", "sine (Table 1)"} <= set(
         meta["validation"]
     )
 
 
-def test_lstm_sea_beats_persistence_and_is_calibrated_on_a_held_out_irregular_sea() -> None:
+@pytest.mark.parametrize("name", ["lstm_sea", "lstm_sea_long"])
+def test_lstm_sea_beats_persistence_and_is_calibrated_on_a_held_out_irregular_sea(
+    name: str,
+) -> None:
     """On one irregular sea-state-5 sea (not a training seed) the LSTM for real seas must be
     far better than persistence at 2 and 5 s, and its 90 % interval must hold roughly 90 %
     of the truth (the first release's LSTM fails the first part: it is worse than
     persistence on irregular seas)."""
     from scripts.irregular_data import irregular_sea, measure
 
-    f = load_forecaster("lstm_sea")
+    f = load_forecaster(name)
     model = irregular_sea(777_123, 5)
     n = 1400
     truth = model.motion(np.arange(n) * f.dt)

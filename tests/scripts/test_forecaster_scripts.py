@@ -196,6 +196,7 @@ def test_forecast_benchmark_irregular_tiny(tmp_path: Path) -> None:
             "kalman",
             "linear_direct",
             "lstm_sea",
+            "lstm_sea_long",
             "persistence",
         ),  # fmt: skip
         limit_windows_s=(20.0,),
@@ -213,7 +214,14 @@ def test_forecast_benchmark_irregular_tiny(tmp_path: Path) -> None:
     assert "coverage" not in rows["lstm"] and "coverage" not in rows["persistence"]
     assert "coverage" in rows["lstm_sea"]
     assert [r["sea_state"] for r in res["sea_states"]] == [5, "sine"]
-    t = res["targets"]
+    assert "coverage" in rows["lstm_sea_long"]
+    # the targets are measured for each LSTM for real seas, against the same baselines
+    assert set(res["targets"]) == {"lstm_sea", "lstm_sea_long"}
+    assert (
+        "lstm_sea"
+        not in res["targets"]["lstm_sea_long"]["sea state 5"]["beats_at_2_5_8s_every_channel"]
+    )
+    t = res["targets"]["lstm_sea"]
     assert set(t) == {"sea state 5", "sine seas"}
     assert set(t["sea state 5"]["beats_at_2_5_8s_every_channel"]) == {
         "lstm", "ar_long", "kalman", "linear_direct", "persistence",
@@ -229,6 +237,7 @@ def test_forecast_benchmark_irregular_tiny(tmp_path: Path) -> None:
         "kalman.json",
         "linear_ss5.npz",
         "lstm_sea.npz",
+        "lstm_sea_long.npz",
     }
     assert all(len(h) == 64 for h in res["weight_sha256"].values())
     assert res["cost"] == {}  # timing_calls=0 skips the cost measurement
@@ -282,3 +291,22 @@ def test_train_sea_forecaster_tiny(tmp_path: Path) -> None:
     assert mean.shape == sd.shape == (20, 3) and np.all(sd > 0)
     with pytest.raises(ValueError, match="chunk"):
         train_sea_forecaster.main(train_sea_forecaster.Args(window=25, chunk=6))
+
+
+def test_train_sea_forecaster_with_a_long_context(tmp_path: Path) -> None:
+    from predictors.lstm import load_lstm_sea_long
+    from scripts import train_sea_forecaster
+
+    args = train_sea_forecaster.Args(
+        out_dir=str(tmp_path), name="ctx", sea_states=(5,), n_irregular=3, n_sine=3, n_val=2,
+        series_s=90.0, window=24, chunk=6, hidden=8, context=80, bands=8, embed=6, experts=3,
+        steps_per_epoch=3, max_epochs=2, batch_size=16, threads=1, progress=False,
+    )  # fmt: skip
+    meta = train_sea_forecaster.main(args)
+    assert meta["history_s"] == 40.0 and meta["model"]["experts"] == 3
+    f = load_lstm_sea_long(tmp_path / "ctx.npz")
+    assert (f.window, f.recent, f.experts) == (80, 24, 3)
+    mean, sd = f.predict_distribution(np.zeros((80, 3)) + [0.3, 0.01, 0.02])
+    assert mean.shape == sd.shape == (20, 3) and np.all(sd > 0)
+    with pytest.raises(ValueError, match="context"):
+        train_sea_forecaster.main(train_sea_forecaster.Args(window=120, chunk=12, context=100))

@@ -20,6 +20,12 @@ forecast row (in the same per-window units as the mean), so
 :meth:`LSTMForecaster.predict_distribution` returns ``(mean, std)``; its bias
 holds the calibration factor fitted on validation seas.
 
+With ``context`` (rows of a longer history, e.g. 600 = 300 s) the forecaster
+reads that many rows: a spectral summary of all of them
+(:func:`context_features`) is embedded, and the embedding sets the LSTM's initial
+state, feeds the heads and, with ``experts`` > 1, weights a softmax mixture of
+linear highways; the LSTM and the highways still read the newest ``window`` rows.
+
 ``chunk`` consecutive samples form one LSTM input vector (``3·chunk``
 features), so a 40-sample window is ``40 / chunk`` recurrent steps; every
 sample is still seen. The shipped landing model uses ``chunk = 4``
@@ -182,6 +188,8 @@ def check_config(cfg: dict[str, Any]) -> dict[str, Any]:
         out["bands"] = check_integer("config.bands", cfg.get("bands", 32), 2)
         out["embed"] = check_integer("config.embed", cfg.get("embed", 64), 1)
         out["experts"] = check_integer("config.experts", cfg.get("experts", 1), 1)
+        if out["experts"] > 1 and not out["skip"]:
+            raise ValueError(f"config.experts: {out['experts']} highways need skip=true")
     else:  # no context: the keys are left out, so older exports read unchanged
         for key in CONTEXT_KEYS:
             out.pop(key, None)

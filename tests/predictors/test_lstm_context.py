@@ -114,6 +114,8 @@ def test_context_export_round_trip(tmp_path: Path) -> None:
         f.predict(np.zeros((79, 3)))  # the long history is required
     with pytest.raises(ValueError, match="config.context"):
         check_config({**cfg, "context": 10})  # shorter than the recent window
+    with pytest.raises(ValueError, match="config.experts"):
+        check_config({**cfg, "experts": 4, "skip": False})  # no highway to mix
     no_context = {k: v for k, v in cfg.items() if k not in ("bands", "embed")} | {"context": 0}
     plain = check_config(no_context)
     assert "experts" not in plain

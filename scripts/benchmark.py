@@ -10,7 +10,9 @@ from __future__ import annotations
 import json
 import os
 import platform
+import shlex
 import subprocess
+import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -130,6 +132,7 @@ def main(args: Args) -> dict[str, Any]:
     env = make(args.env_id, fc)
     res: dict[str, Any] = {
         "env_id": args.env_id,
+        "command": invoked_command(),
         "forecaster": fc,
         "control_hz": base(env).control_hz,
         "physics_substeps": base(env).substeps,
@@ -238,11 +241,30 @@ def markdown(res: dict[str, Any]) -> str:
         "|---|---|---|",
         *[f"| {a} | {b} | {c} |" for a, b, c in rows],
         "",
-        "Command: `python -m scripts.benchmark --reference-python /tmp/pyflyt-venv/bin/python` "
-        "(writes `docs/benchmark.json` and this file; the PyFlyt row needs that venv, see "
-        "`scripts/reference_benchmark.py`).",
+        _command_line(res.get("command")),
     ]
     return "\n".join(lines) + "\n"
+
+
+HEADLINE_COMMAND = "python -m scripts.benchmark --reference-python /tmp/pyflyt-venv/bin/python"
+"""The command of the README's headline table (``docs/benchmark.md``)."""
+
+
+def _command_line(command: str | None) -> str:
+    """The Markdown's last line: the command that made it (the headline one by default)."""
+    if command is None or command == HEADLINE_COMMAND:
+        return (
+            f"Command: `{HEADLINE_COMMAND}` (writes `docs/benchmark.json` and this file; the "
+            "PyFlyt row needs that venv, see `scripts/reference_benchmark.py`)."
+        )
+    return f"Command: `{command}`."
+
+
+def invoked_command() -> str | None:
+    """``python -m scripts.benchmark ARGS`` when run from the command line, else None."""
+    if Path(sys.argv[0]).stem != "benchmark":
+        return None
+    return " ".join(["python -m scripts.benchmark", *map(shlex.quote, sys.argv[1:])])
 
 
 def write(res: dict[str, Any], args: Args) -> None:

@@ -25,7 +25,11 @@ def test_benchmark_writes_json_and_markdown(tmp_path: Path) -> None:
     res = bench.main(args)
     assert res["steps_per_s"]["median"] > 0 and res["reset_ms"] > 0
     assert json.loads((tmp_path / "b.json").read_text())["env_id"] == "ShipLanding/Landing-v0"
-    assert "| Reset |" in (tmp_path / "b.md").read_text()
+    md = (tmp_path / "b.md").read_text()
+    assert "| Reset |" in md
+    assert f"Command: `{bench.HEADLINE_COMMAND}`" in md  # not run from the command line
+    other = bench.markdown({**res, "command": "python -m scripts.benchmark --steps 500"})
+    assert other.rstrip().endswith("Command: `python -m scripts.benchmark --steps 500`.")
 
 
 def test_landing_gif(tmp_path: Path) -> None:

@@ -312,13 +312,16 @@ class LSTMForecaster:
             )
             self._ctx_w = np.ascontiguousarray(a["ctx_w"].T).astype(dt_)
             self._ctx_b = a["ctx_b"].astype(dt_)
-            self._ctx_hc = [
-                (
-                    np.ascontiguousarray(a[f"ctx_{part}_w"][k * h : (k + 1) * h].T).astype(dt_),
-                    a[f"ctx_{part}_b"][k * h : (k + 1) * h].astype(dt_),
+            rows = [slice(k * h, (k + 1) * h) for k in range(self.layers)]
+            self._ctx_state = [  # per layer: ((W, b) of h0, (W, b) of c0)
+                tuple(
+                    (
+                        np.ascontiguousarray(a[f"ctx_{part}_w"][r].T).astype(dt_),
+                        a[f"ctx_{part}_b"][r].astype(dt_),
+                    )
+                    for part in ("h", "c")
                 )
-                for k in range(self.layers)
-                for part in ("h", "c")
+                for r in rows
             ]
         self.experts = int(cfg.get("experts", 1)) if self.skip else 1
         if self.experts > 1:
@@ -342,7 +345,7 @@ class LSTMForecaster:
 
     def _initial_state(self, e: NDArray, layer: int) -> tuple[NDArray, NDArray]:
         """``(h0, c0)`` of one layer from the context embedding."""
-        (wh, bh), (wc, bc) = self._ctx_hc[2 * layer], self._ctx_hc[2 * layer + 1]
+        (wh, bh), (wc, bc) = self._ctx_state[layer]
         return np.tanh(e @ wh + bh), e @ wc + bc
 
     def _normalise(self, x: NDArray[np.float64]) -> tuple[NDArray, NDArray | None, NDArray | None]:

@@ -30,10 +30,10 @@ from torch import nn
 from tqdm.auto import tqdm
 
 from predictors.lstm import (
-    _BAND_FLOOR,
     _SCALE_EPS,
     LSTMForecaster,
     check_config,
+    context_features,
     context_filterbank,
     context_size,
     save_export,
@@ -116,9 +116,6 @@ class LSTMNet(nn.Module):
     the heads and (``experts`` > 1) weights a mixture of linear highways; the LSTM
     and the highways read its newest ``window`` rows."""
 
-    taper: torch.Tensor
-    bands: torch.Tensor
-
     def __init__(
         self,
         window: int,
@@ -156,9 +153,9 @@ class LSTMNet(nn.Module):
         self.head_logstd = nn.Linear(hidden + e, 3 * horizon) if gaussian else None
         self.ctx: nn.Linear | None = None
         if context:
-            taper, weights = context_filterbank(context, dt, bands)
-            self.register_buffer("taper", torch.as_tensor(taper, dtype=torch.float32))
-            self.register_buffer("bands", torch.as_tensor(weights, dtype=torch.float32))
+            self._filterbank = tuple(
+                v.astype(np.float32) for v in context_filterbank(context, dt, bands)
+            )
             self.ctx = nn.Linear(context_size(bands), e)
             self.ctx_h = nn.Linear(e, layers * hidden)
             self.ctx_c = nn.Linear(e, layers * hidden)
@@ -175,17 +172,11 @@ class LSTMNet(nn.Module):
         return cls(**{k: c[k] for k in keys}, **extra, dt=c["dt"])
 
     def context_features(self, x: torch.Tensor) -> torch.Tensor:
-        """:func:`predictors.lstm.context_features` in torch (same arithmetic)."""
-        x = x - x.mean(dim=1, keepdim=True)
-        spec = torch.fft.rfft(x * self.taper[None, :, None], dim=1)
-        power = spec.real**2 + spec.imag**2
-        band = torch.einsum("bfc,fk->bck", power, self.bands)
-        k = self.bands.shape[1]
-        frac = band / (band.sum(dim=2, keepdim=True) + 1e-12)
-        feat = torch.log(k * frac + _BAND_FLOOR).reshape(x.shape[0], -1)
-        ms_all = torch.mean(x * x, dim=1) + _SCALE_EPS
-        ms_recent = torch.mean(x[:, -self.window :] ** 2, dim=1) + _SCALE_EPS
-        return torch.cat([feat, 0.5 * torch.log(ms_all / ms_recent)], dim=1)
+        """The numpy runtime's :func:`predictors.lstm.context_features` of ``x``: the
+        summary is an input, with no gradient, so both sides share one definition."""
+        taper, weights = self._filterbank
+        xn = x.detach().cpu().numpy().astype(np.float32, copy=False)
+        return torch.from_numpy(context_features(xn, taper, weights, self.window))
 
     def forward(self, x: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """Return ``(multi (B, horizon, 3), one_step (B, 3))``."""
@@ -199,7 +190,7 @@ class LSTMNet(nn.Module):
         per-window units (add ``log r`` for normalised units); ``r`` (B, 1, 3) is the
         per-window RMS (ones without ``scale_window``)."""
         b = x.shape[0]
-        r, state, feat = None, None, None
+        r, state, e = None, None, None
         if self.ctx is not None:
             e = torch.tanh(self.ctx(self.context_features(x)))
             shape = (b, self.layers, self.hidden)
@@ -213,7 +204,7 @@ class LSTMNet(nn.Module):
         seq = x.reshape(b, self.window // self.chunk, 3 * self.chunk)
         out, _ = self.lstm(seq, state)
         last = out[:, -1]
-        feat = last if state is None else torch.cat([last, e], dim=1)
+        feat = last if e is None else torch.cat([last, e], dim=1)
         multi = self.head_multi(feat)
         if self.head_skip is not None:
             lin = self.head_skip(x.reshape(b, -1))

@@ -11,6 +11,12 @@ table. The rule's margins are the env id's frozen ones (tuned on seed 77 with th
 env's default forecaster, ``python -m scripts.tune_margins``); they are not
 re-tuned per forecaster.
 
+Each forecaster in ``spread_forecasters`` is also flown with its spread in the
+observation (``--env-kwargs '{"forecaster": NAME, "forecast_spread": true}'``),
+where the rule takes the spread-aware margins
+(:data:`agents.policies.scripted.SPREAD_MARGIN_TABLES`: rest along the mean and
+along mean ± ``spread_z`` standard deviations, tuned on seed 77).
+
 The env's default-forecaster row and the oracle row are not flown again when a
 table in ``tables`` (the README's v1 tables in ``docs/eval/v1/``) has them for the
 same env, episode count and seed: those are the same episodes, and the env and
@@ -33,6 +39,8 @@ from typing import Any
 import tyro
 
 REPO = Path(__file__).resolve().parents[1]
+SPREAD_SUFFIX = "+spread"
+"""Row and file-name suffix of a forecaster flown with its spread in the observation."""
 
 
 @dataclass
@@ -45,6 +53,8 @@ class Args:
         "lstm", "lstm_sea", "lstm_sea_long", "ar_long", "kalman", "linear_irregular",
     )  # fmt: skip
     """forecasters (load_forecaster names) the rule is flown with"""
+    spread_forecasters: tuple[str, ...] = ("lstm_sea_long", "ar_long", "linear_irregular")
+    """forecasters also flown with forecast_spread=True (the spread-aware rule)"""
     episodes: int = 500
     """episodes per env and forecaster"""
     seed: int = 2026
@@ -95,12 +105,14 @@ def _from_tables(args: Args, env_id: str, policy: str) -> dict[str, Any] | None:
     return None
 
 
-def _run(args: Args, env_id: str, policy: str, forecaster: str | None) -> dict[str, Any]:
-    if forecaster is None or forecaster == default_forecaster(env_id):
+def _run(
+    args: Args, env_id: str, policy: str, forecaster: str | None, spread: bool = False
+) -> dict[str, Any]:
+    if not spread and (forecaster is None or forecaster == default_forecaster(env_id)):
         table = _from_tables(args, env_id, policy)
         if table is not None:
             return table
-    name = forecaster or "oracle"
+    name = (forecaster or "oracle") + (SPREAD_SUFFIX if spread else "")
     out = Path(args.runs_dir) / f"{_slug(env_id)}__{name}.json"
     if args.reuse and out.is_file():
         old = json.loads(out.read_text())
@@ -115,7 +127,10 @@ def _run(args: Args, env_id: str, policy: str, forecaster: str | None) -> dict[s
     cmd += ["--episodes", str(args.episodes), "--seed", str(args.seed)]
     cmd += ["--workers", str(args.workers), "--json", str(out)]
     if forecaster is not None:
-        cmd += ["--env-kwargs", json.dumps({"forecaster": forecaster})]
+        kwargs: dict[str, Any] = {"forecaster": forecaster}
+        if spread:
+            kwargs["forecast_spread"] = True
+        cmd += ["--env-kwargs", json.dumps(kwargs)]
     out.parent.mkdir(parents=True, exist_ok=True)
     print("$", " ".join(cmd[1:]), flush=True)
     env = {**os.environ, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
@@ -130,6 +145,8 @@ def main(args: Args) -> dict[str, Any]:
         rows[env_id] = {}
         for fc in args.forecasters:
             rows[env_id][fc] = _summary(_run(args, env_id, "forecast", fc))
+        for fc in args.spread_forecasters:
+            rows[env_id][fc + SPREAD_SUFFIX] = _summary(_run(args, env_id, "forecast", fc, True))
         rows[env_id]["oracle"] = _summary(_run(args, env_id, "oracle", None))
     result = {"args": asdict(args), "results": rows}
     if args.out_json:
@@ -164,7 +181,9 @@ def to_markdown(result: dict[str, Any]) -> str:
         "# The forecast rule with each forecaster (closed loop)",
         "",
         f"{a['episodes']} episodes per env and forecaster, seed {a['seed']} (the same seas for "
-        "every row); the rule's frozen margins. Command: `python -m scripts.forecast_closed_loop`. "
+        "every row); the rule's frozen margins (spread-aware rows: the env passes the "
+        "forecast's spread and the rule takes `SPREAD_MARGIN_TABLES`). "
+        "Command: `python -m scripts.forecast_closed_loop`. "
         "Per-run JSONs (with provenance) are in `closed_loop/`; rows marked * are the README's "
         "v1 tables (`docs/eval/v1/`, the same episodes, the env's default forecaster).",
         "",
@@ -180,7 +199,12 @@ def to_markdown(result: dict[str, Any]) -> str:
             ci_s = f" ({100 * ci[0]:.1f}–{100 * ci[1]:.1f})" if ci else ""
             star = "*" if r.get("source", "").startswith("docs/eval") else ""
             cells.append(f"{100 * r['success_rate']:.1f} %{star}{ci_s}")
-        label = "oracle (true future; the bound)" if name == "oracle" else f"forecast + `{name}`"
+        if name == "oracle":
+            label = "oracle (true future; the bound)"
+        elif name.endswith(SPREAD_SUFFIX):
+            label = f"forecast, spread-aware + `{name.removesuffix(SPREAD_SUFFIX)}`"
+        else:
+            label = f"forecast + `{name}`"
         lines.append(f"| {label} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 

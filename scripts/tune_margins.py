@@ -56,6 +56,10 @@ class Args:
     """RestMargins.lead_s = lag_s values: widening of the checked window on each side (s)."""
     vz_scales: tuple[float, ...] = ()
     """RestMargins.vz_scale values (multiplier of the pad's vz limit); empty: as scale."""
+    spread_zs: tuple[float, ...] = ()
+    """RestMargins.spread_z values (needs forecast_spread in --env-kwargs); empty: 0 only."""
+    env_kwargs: str = "{}"
+    """JSON of extra gym.make kwargs, e.g. '{"forecaster": "lstm_sea_long"}'."""
     episodes: int = 100
     """Episodes per setting."""
     seed: int = 77
@@ -79,29 +83,56 @@ class Setting:
     scale: float
     lead_s: float
     vz_scale: float | None
+    spread_z: float = 0.0
+    env_kwargs: str = "{}"
+    """JSON of the extra gym.make kwargs (a string, so a Setting hashes)."""
 
     def margins(self) -> RestMargins:
-        return RestMargins(self.scale, self.lead_s, self.lead_s, self.vz_scale)
+        return RestMargins(self.scale, self.lead_s, self.lead_s, self.vz_scale, self.spread_z)
 
     def label(self) -> str:
         vz = "= scale" if self.vz_scale is None else f"{self.vz_scale:g}"
-        return f"scale {self.scale:g}, lead/lag {self.lead_s:g} s, vz_scale {vz}"
+        z = f", spread_z {self.spread_z:g}" if self.spread_z else ""
+        kw = "" if self.env_kwargs == "{}" else f", env {self.env_kwargs}"
+        return f"scale {self.scale:g}, lead/lag {self.lead_s:g} s, vz_scale {vz}{z}{kw}"
 
 
 def grid(args: Args) -> list[Setting]:
     """Every setting, env by env and rule by rule."""
     vzs: tuple[float | None, ...] = args.vz_scales or (None,)
+    kwargs = json.dumps(parse_env_kwargs(args.env_kwargs), sort_keys=True)
     return [
-        Setting(env, rule, s, lead, vz)
-        for env, rule, s, lead, vz in itertools.product(
-            args.envs, args.rules, args.scales, args.leads_s, vzs
+        Setting(env, rule, s, lead, vz, z, kwargs)
+        for env, rule, s, lead, vz, z in itertools.product(
+            args.envs, args.rules, args.scales, args.leads_s, vzs, args.spread_zs or (0.0,)
         )
     ]
 
 
+def parse_env_kwargs(text: str) -> dict[str, Any]:
+    """``--env-kwargs``: a JSON object; ``ValueError`` naming the field otherwise."""
+    try:
+        kwargs = json.loads(text)
+    except json.JSONDecodeError as e:
+        raise ValueError(f"env_kwargs: not valid JSON ({e}): {text!r}") from None
+    if not isinstance(kwargs, dict):
+        raise ValueError(f"env_kwargs: expected a JSON object, got {text!r}")
+    return kwargs
+
+
 # --- worker side ------------------------------------------------------------------
 
-_ENVS: dict[tuple[str, str], Any] = {}
+
+def tuning_env(env_id: str, rule: str, env_kwargs: dict[str, Any] | None = None) -> Any:
+    """The env a setting flies: the id's own registered sea (an Irregular id flies
+    irregular seas) with ``env_kwargs`` on top, as ``ship-landing evaluate`` does."""
+    from agents.evaluation.run import EvalSpec, make_eval_env, registered_sea
+
+    spec = EvalSpec(rule, env_id, registered_sea(env_id), dict(env_kwargs or {}))
+    return make_eval_env(spec)
+
+
+_ENVS: dict[tuple[str, str, str], Any] = {}
 
 
 def _init_worker() -> None:
@@ -113,12 +144,12 @@ def _init_worker() -> None:
 
 def _run_job(setting: Setting, episodes: list[int], seed: int) -> list[EpisodeResult]:
     from agents.envinfo import env_facts
-    from agents.evaluation.run import EvalSpec, episode_seed, make_eval_env, run_episode
+    from agents.evaluation.run import episode_seed, run_episode
     from agents.policies.scripted import ScriptedPolicy
 
-    key = (setting.env, setting.rule)
+    key = (setting.env, setting.rule, setting.env_kwargs)
     if key not in _ENVS:
-        _ENVS[key] = make_eval_env(EvalSpec(setting.rule, setting.env))
+        _ENVS[key] = tuning_env(setting.env, setting.rule, json.loads(setting.env_kwargs))
     env = _ENVS[key]
     policy = ScriptedPolicy(setting.rule, env_facts(env), margins=setting.margins())
     return [run_episode(env, policy, i, episode_seed(seed, i)) for i in episodes]
@@ -146,12 +177,46 @@ def score(setting: Setting, results: list[EpisodeResult], seed: int) -> dict[str
     }
 
 
-def choose(records: list[dict[str, Any]]) -> dict[tuple[str, str], dict[str, Any]]:
-    """The chosen record per (env, rule): most successes, then fewest unsafe
-    touchdowns, then shortest median time to land."""
-    best: dict[tuple[str, str], dict[str, Any]] = {}
+def _rank(successes: int, unsafe: int, median_s: float | None) -> tuple[float, float, float]:
+    return (-successes, unsafe, median_s or float("inf"))
+
+
+def choose_joint(records: list[dict[str, Any]]) -> dict[tuple[str, str], dict[str, Any]]:
+    """One setting per (rule, env kwargs) for every env of the grid together (the
+    margin tables are shared by a family's ids): the most successes summed over
+    the envs, then the fewest unsafe touchdowns, then the shortest mean of the
+    median times to land. Only settings flown on every env compete."""
+    groups: dict[tuple[Any, ...], list[dict[str, Any]]] = {}
     for r in records:
-        key = (r["env"], r["rule"])
+        key = (r["rule"], r.get("env_kwargs", "{}"), r["scale"], r["lead_s"], r["vz_scale"],
+               r.get("spread_z", 0.0), r["episodes"], r["seed"])  # fmt: skip
+        groups.setdefault(key, []).append(r)
+    envs = {r["env"] for r in records}
+    best: dict[tuple[str, str], dict[str, Any]] = {}
+    for key, rows in groups.items():
+        if {r["env"] for r in rows} != envs:
+            continue
+        times = [r["median_time_to_land_s"] for r in rows if r["median_time_to_land_s"]]
+        joint = {
+            "rule": key[0], "env_kwargs": key[1], "scale": key[2], "lead_s": key[3],
+            "lag_s": key[3], "vz_scale": key[4], "spread_z": key[5],
+            "envs": sorted(envs), "successes": sum(r["successes"] for r in rows),
+            "episodes": sum(r["episodes"] for r in rows), "unsafe": sum(r["unsafe"] for r in rows),
+            "mean_median_time_to_land_s": sum(times) / len(times) if times else None,
+        }  # fmt: skip
+        b = best.get(key[:2])
+        rank = _rank(joint["successes"], joint["unsafe"], joint["mean_median_time_to_land_s"])
+        if b is None or rank < _rank(b["successes"], b["unsafe"], b["mean_median_time_to_land_s"]):
+            best[key[:2]] = joint
+    return best
+
+
+def choose(records: list[dict[str, Any]]) -> dict[tuple[str, str, str], dict[str, Any]]:
+    """The chosen record per (env, rule, env kwargs): most successes, then fewest
+    unsafe touchdowns, then shortest median time to land."""
+    best: dict[tuple[str, str, str], dict[str, Any]] = {}
+    for r in records:
+        key = (r["env"], r["rule"], r.get("env_kwargs", "{}"))
         rank = (-r["successes"], r["unsafe"], r["median_time_to_land_s"] or float("inf"))
         b = best.get(key)
         if b is None or rank < (
@@ -167,9 +232,9 @@ def format_grid(records: list[dict[str, Any]]) -> str:
     """Markdown table of every setting (chosen ones in bold)."""
     chosen = {id(r) for r in choose(records).values()}
     lines = [
-        "| env | rule | scale | lead = lag s | vz_scale | success | 95 % CI | outcomes "
-        "| median time to land s |",
-        "|---|---|---:|---:|---:|---:|---|---|---:|",
+        "| env | rule | scale | lead = lag s | vz_scale | spread_z | success | 95 % CI "
+        "| outcomes | median time to land s |",
+        "|---|---|---:|---:|---:|---:|---:|---|---|---:|",
     ]
     for r in records:
         lo, hi = r["success_ci95"]
@@ -179,9 +244,13 @@ def format_grid(records: list[dict[str, Any]]) -> str:
         cell = f"{100 * r['success_rate']:.0f} %"
         if id(r) in chosen:
             cell = f"**{cell}**"
+        env = r["env"].split("/")[-1]
+        if r.get("env_kwargs", "{}") != "{}":
+            env += f" `{r['env_kwargs']}`"
         lines.append(
-            f"| {r['env'].split('/')[-1]} | {r['rule']} | {r['scale']:g} | {r['lead_s']:g} "
-            f"| {vz} | {cell} | {100 * lo:.0f}–{100 * hi:.0f} % | {outs} "
+            f"| {env} | {r['rule']} | {r['scale']:g} | {r['lead_s']:g} "
+            f"| {vz} | {r.get('spread_z', 0.0):g} | {cell} | {100 * lo:.0f}–{100 * hi:.0f} % "
+            f"| {outs} "
             f"| {'–' if t is None else f'{t:.1f}'} |"
         )
     return "\n".join(lines)
@@ -191,9 +260,9 @@ def seas_without_usable_rest(env_id: str, episodes: int, seed: int) -> int:
     """How many of the tuning seas offer no usable rest period inside the time
     limit (no rule can land there); read from the sea model, nothing is flown."""
     from agents.envinfo import sea_has_usable_rest
-    from agents.evaluation.run import EvalSpec, episode_seed, make_eval_env
+    from agents.evaluation.run import episode_seed
 
-    env = make_eval_env(EvalSpec("naive", env_id))
+    env = tuning_env(env_id, "naive")
     n = 0
     for i in range(episodes):
         env.reset(seed=episode_seed(seed, i))
@@ -206,13 +275,22 @@ def _write(
     args: Args, records: list[dict[str, Any]], wall_s: float, seas: dict[str, int] | None = None
 ) -> None:
     args.out.parent.mkdir(parents=True, exist_ok=True)
+    keys = ("scale", "lead_s", "lag_s", "vz_scale")
     chosen = [
-        {"env": env, "rule": rule, **{k: r[k] for k in ("scale", "lead_s", "lag_s", "vz_scale")}}
-        for (env, rule), r in choose(records).items()
+        {
+            "env": env,
+            "rule": rule,
+            **{k: r[k] for k in keys},
+            "spread_z": r.get("spread_z", 0.0),
+            "env_kwargs": kwargs,
+        }  # fmt: skip
+        for (env, rule, kwargs), r in choose(records).items()
     ]
     doc: dict[str, Any] = {"args": {k: str(v) for k, v in asdict(args).items()}}
     doc |= {"wall_s_this_run": wall_s, "seas_without_usable_rest": seas or {}}
     doc |= {"records": records, "chosen": chosen}
+    if len({r["env"] for r in records}) > 1:
+        doc["chosen_joint"] = list(choose_joint(records).values())
     tmp = args.out.with_name(f".{args.out.name}.tmp")
     tmp.write_text(json.dumps(doc, indent=2) + "\n")
     os.replace(tmp, args.out)
@@ -224,6 +302,7 @@ def _same(r: dict[str, Any], s: Setting, args: Args) -> bool:
         and r["seed"] == args.seed
         and (r["env"], r["rule"], r["scale"], r["lead_s"], r["vz_scale"])
         == (s.env, s.rule, s.scale, s.lead_s, s.vz_scale)
+        and (r.get("spread_z", 0.0), r.get("env_kwargs", "{}")) == (s.spread_z, s.env_kwargs)
     )
 
 
@@ -273,9 +352,18 @@ def main(args: Args) -> list[dict[str, Any]]:
     seas = {env: seas_without_usable_rest(env, args.episodes, args.seed) for env in envs}
     _write(args, out, time.perf_counter() - start, seas)
     print(format_grid(out))
-    for (env, rule), r in choose(out).items():
-        chosen = Setting(env, rule, r["scale"], r["lead_s"], r["vz_scale"])
+    for (env, rule, kwargs), r in choose(out).items():
+        chosen = Setting(
+            env, rule, r["scale"], r["lead_s"], r["vz_scale"], r.get("spread_z", 0.0), kwargs
+        )
         print(f"chosen {env} {rule}: {chosen.label()}")
+    if len({r["env"] for r in out}) > 1:
+        for j in choose_joint(out).values():
+            both = Setting("", j["rule"], j["scale"], j["lead_s"], j["vz_scale"], j["spread_z"])
+            print(
+                f"chosen for {', '.join(j['envs'])} together, {j['rule']}: {both.label()} "
+                f"({j['successes']} of {j['episodes']}, {j['unsafe']} unsafe)"
+            )
     for env, n in seas.items():
         print(f"{env}: {n} of {args.episodes} tuning seas offer no usable rest period")
     print(f"wall time {time.perf_counter() - start:.0f} s")

@@ -19,6 +19,9 @@ indices   block                           content
                                           ``(k+1)·forecast_dt − forecast_age_s`` from
                                           now, channels [heave, pitch, roll] divided by
                                           :data:`FORECAST_SCALE`
+…         ``forecast_spread=True`` only   ``forecast_std``: the forecaster's standard
+                                          deviation of each forecast entry, same rows
+                                          and scaling (:attr:`ObservationLayout.spread`)
 …         Timing-v0 only                  ``committed`` (0/1), ``descent_elapsed_s``
 ========  ==============================  =========================================
 
@@ -92,10 +95,24 @@ class ObservationLayout:
     """Whether the Timing-v0 phase entries follow the forecast."""
     wind: bool = False
     """Whether the anemometer's three entries come last (envs with ``wind``)."""
+    spread: bool = False
+    """Whether the forecast's standard deviations follow the forecast (envs built
+    with ``forecast_spread=True``)."""
 
     @property
     def forecast(self) -> slice:
         return slice(BASE_SIZE, BASE_SIZE + 3 * self.horizon)
+
+    @property
+    def forecast_std(self) -> slice:
+        """The forecast's standard deviations (``horizon × 3``, scaled as the forecast)."""
+        if not self.spread:
+            raise AttributeError("forecast_std: only envs built with forecast_spread=True have it")
+        return slice(self.forecast.stop, self.forecast.stop + 3 * self.horizon)
+
+    @property
+    def _forecast_end(self) -> int:
+        return BASE_SIZE + 3 * self.horizon * (2 if self.spread else 1)
 
     @property
     def committed(self) -> int:
@@ -108,7 +125,7 @@ class ObservationLayout:
     def _after(self, name: str, k: int) -> int:
         if not self.timing:
             raise AttributeError(f"{name}: only Timing-v0 observations have it")
-        return BASE_SIZE + 3 * self.horizon + k
+        return self._forecast_end + k
 
     @property
     def wind_over_deck(self) -> slice:
@@ -120,7 +137,7 @@ class ObservationLayout:
 
     @property
     def size(self) -> int:
-        return BASE_SIZE + 3 * self.horizon + (2 if self.timing else 0) + (3 if self.wind else 0)
+        return self._forecast_end + (2 if self.timing else 0) + (3 if self.wind else 0)
 
     def rows(self) -> list[tuple[int, str, str, str]]:
         """(index, meaning, unit, frame) of every entry."""
@@ -130,6 +147,10 @@ class ObservationLayout:
             for c, (name, unit) in enumerate(chans):
                 scale = f"{FORECAST_SCALE[c]:.4g} {unit}"
                 out.append((len(out), f"forecast row {k} {name} / {scale}", "-", "ship"))
+        for k in range(self.horizon if self.spread else 0):
+            for c, (name, unit) in enumerate(chans):
+                scale = f"{FORECAST_SCALE[c]:.4g} {unit}"
+                out.append((len(out), f"forecast row {k} {name} std / {scale}", "-", "ship"))
         if self.timing:
             for m, u, f in _TIMING_ROWS:
                 out.append((len(out), m, u, f))
@@ -167,6 +188,9 @@ class Observation:
     wind_over_deck: NDArray[np.float64] | None = None
     """Envs with wind: the anemometer's (speed m/s, cos, sin of the direction the
     wind comes from, 0 = bow, + from port); None otherwise."""
+    forecast_std: NDArray[np.float64] | None = None
+    """Envs built with ``forecast_spread=True``: the forecast's standard deviations,
+    shaped and unscaled as :attr:`forecast`; None otherwise."""
 
 
 def unpack_observation(obs: NDArray[np.floating], layout: ObservationLayout) -> Observation:
@@ -174,7 +198,9 @@ def unpack_observation(obs: NDArray[np.floating], layout: ObservationLayout) -> 
     o = np.asarray(obs, dtype=np.float64)
     if o.shape != (layout.size,):
         raise ValueError(f"obs: expected shape ({layout.size},) for {layout}, got {o.shape}")
-    forecast = o[layout.forecast].reshape(layout.horizon, 3) * np.asarray(FORECAST_SCALE)
+    scale = np.asarray(FORECAST_SCALE)
+    forecast = o[layout.forecast].reshape(layout.horizon, 3) * scale
+    std = o[layout.forecast_std].reshape(layout.horizon, 3) * scale if layout.spread else None
     committed = bool(o[layout.committed] > 0.5) if layout.timing else None
     elapsed = float(o[layout.descent_elapsed]) if layout.timing else None
     return Observation(
@@ -189,4 +215,5 @@ def unpack_observation(obs: NDArray[np.floating], layout: ObservationLayout) -> 
         committed=committed,
         descent_elapsed_s=elapsed,
         wind_over_deck=o[layout.wind_over_deck].copy() if layout.wind else None,
+        forecast_std=std,
     )

@@ -47,12 +47,16 @@ class RestMargins:
     ``vz_scale`` the pad vertical-speed limit (``None``: ``scale``; a forecast's
     slope is less accurate than its value); ``lead_s`` and ``lag_s`` widen the
     checked window before the touchdown and after the securing time, to absorb
-    error in the predicted touchdown time."""
+    error in the predicted touchdown time. ``spread_z`` > 0 demands rest across the
+    forecast's interval: the deck must be at rest along the mean and along the
+    mean ± ``spread_z`` standard deviations (all rows shifted together; it needs
+    the forecast's spread, ``forecast_spread=True`` on the env)."""
 
     scale: float = 1.0
     lead_s: float = 0.0
     lag_s: float = 0.0
     vz_scale: float | None = None
+    spread_z: float = 0.0
 
     def __post_init__(self) -> None:
         for name in ("scale", "vz_scale"):
@@ -61,6 +65,10 @@ class RestMargins:
                 raise ValueError(f"{name}: must be in (0, 2], got {v!r}")
         if self.lead_s < 0 or self.lag_s < 0:
             raise ValueError(f"lead_s/lag_s: must be >= 0 s, got {self.lead_s}, {self.lag_s}")
+        if not (0 <= self.spread_z <= 3):
+            raise ValueError(
+                f"spread_z: must be in [0, 3] standard deviations, got {self.spread_z!r}"
+            )
 
 
 def _batched(forecast: ArrayLike) -> tuple[NDArray[np.float64], bool]:
@@ -179,17 +187,40 @@ def forecast_rest_ok(
     lever_arm: Sequence[float] = (0.0, 0.0),
     margins: RestMargins | None = None,
     age_s: ArrayLike = 0.0,
+    std: ArrayLike | None = None,
 ) -> NDArray[np.bool_] | bool:
     """True where the forecast has the deck at rest over
     ``[touchdown - lead, touchdown + securing + lag]`` (seconds from now).
 
     The spline must be at rest everywhere in that window; a window reaching
     outside the forecast (before its first row or past its horizon) is never OK.
+    With ``margins.spread_z`` > 0, ``std`` (the forecast's standard deviations,
+    shaped as ``forecast``) is required and the splines through
+    ``forecast ± spread_z · std`` must be at rest there too.
     Returns a bool for one forecast, a ``(B,)`` mask for a batch."""
     m = margins or RestMargins()
     f, batched = _batched(forecast)
     vz_scale = m.scale if m.vz_scale is None else m.vz_scale
     t, prof = rest_channel_profiles(f, dt, criteria, lever_arm)  # (F,), (B, 3, F)
+    if m.spread_z > 0:
+        if std is None:
+            raise ValueError(
+                f"std: margins.spread_z = {m.spread_z:g} needs the forecast's standard "
+                "deviations (build the env with forecast_spread=True)"
+            )
+        sd = (
+            np.asarray(std, dtype=np.float64).reshape(-1, *f.shape[1:])
+            if np.size(std) == f.size
+            else None
+        )
+        if sd is None or not np.all(np.isfinite(sd)) or np.any(sd < 0):
+            raise ValueError(
+                f"std: expected finite values >= 0 shaped as the forecast {np.shape(forecast)}, "
+                f"got shape {np.shape(std)}"
+            )
+        for sign in (1.0, -1.0):
+            _, p = rest_channel_profiles(f + sign * m.spread_z * sd, dt, criteria, lever_arm)
+            prof = np.maximum(prof, p)
     b = prof.shape[0]
     t_td = np.broadcast_to(np.asarray(touchdown_in_s, dtype=float), (b,))
     age = np.broadcast_to(np.asarray(age_s, dtype=float), (b,))

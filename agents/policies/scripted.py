@@ -50,6 +50,7 @@ __all__ = [
     "LANDING_MARGINS",
     "MARGIN_TABLES",
     "RULES",
+    "SPREAD_MARGIN_TABLES",
     "V1_LANDING_MARGINS",
     "V1_TIMING_MARGINS",
     "LandingFlight",
@@ -126,6 +127,25 @@ tables for the ``-v0`` ids, the v1 tables for every ``-v1`` id (the irregular
 ones included: they share the margins of their sine counterparts)."""
 
 
+SPREAD_MARGIN_TABLES: dict[tuple[int, bool], dict[str, RestMargins]] = {
+    (1, True): {"forecast": RestMargins(0.9, lead_s=0.3, lag_s=0.3, vz_scale=0.7, spread_z=0.5)},
+}
+"""The spread-aware margins, used instead of :data:`MARGIN_TABLES`' when the
+observation carries the forecast's spread (envs built with ``forecast_spread=True``):
+the deck must be at rest along the mean forecast and along mean ± ``spread_z``
+standard deviations. Chosen for Timing-v1 and TimingIrregular-v1 together (most
+successes summed over both, tuning seed 77, 100 episodes per setting and env,
+forecaster ``lstm_sea_long``; ``python -m scripts.tune_margins ... --spread-zs``,
+``docs/forecasters/closed_loop/tuning_spread_seed77.json``), never on seed 2026:
+scale 0.9/1.0 × vz_scale 0.7/0.85 × spread_z 0/0.25/0.5/1, lead = lag 0.3 s, then
+spread_z 1.5. On the irregular seas every (scale, vz_scale) pair landed more with
+spread_z 1 than with 0 (44–49 % against 37–42 %); on the sine seas spread_z
+costs timeouts with vz_scale 0.7 (87 % at 0, 82 % at 1). spread_z 0.5 on the
+frozen v1 margins scored 50 % + 84 % (134 of 200), tied with scale 1.0,
+vz_scale 0.85, spread_z 1 (47 % + 87 %), which had more unsafe touchdowns;
+spread_z 1.5 timed out in 5–13 % of the episodes."""
+
+
 def env_version(env_id: str) -> int:
     """The ``-vN`` version of an env id (``ShipLanding/Landing-v1`` → 1); 0 for a
     name without one (an env built from its class, not by id)."""
@@ -136,10 +156,14 @@ def env_version(env_id: str) -> int:
 def margins_for(rule: str, facts: EnvFacts) -> RestMargins:
     """The default margins of ``rule`` on the env of ``facts``: from
     :data:`MARGIN_TABLES` by the id's version (a newer version than the tables
-    know uses the newest table) and env kind; no margins (``RestMargins()``) for
-    a rule a table does not list (``naive``)."""
+    know uses the newest table) and env kind, or from :data:`SPREAD_MARGIN_TABLES`
+    when the observation carries the forecast's spread and that table lists the
+    rule; no margins (``RestMargins()``) for a rule a table does not list (``naive``)."""
     known = sorted({v for v, _ in MARGIN_TABLES})
     version = max([v for v in known if v <= env_version(facts.env_id)], default=known[0])
+    spread = SPREAD_MARGIN_TABLES.get((version, facts.timing), {}) if facts.layout.spread else {}
+    if rule in spread:
+        return spread[rule]
     return MARGIN_TABLES[(version, facts.timing)].get(rule, RestMargins())
 
 
@@ -191,6 +215,11 @@ class ScriptedPolicy:
         self.rule = rule
         self.facts = facts
         self.margins = margins or margins_for(rule, facts)
+        if self.margins.spread_z > 0 and not facts.layout.spread:
+            raise ValueError(
+                f"margins.spread_z = {self.margins.spread_z:g} reads the forecast's spread, which "
+                f"{facts.env_id}'s observation lacks: build it with forecast_spread=True"
+            )
         if flight is None:
             plain = rule == "naive" and env_version(facts.env_id) >= 1
             flight = LandingFlight(follow_deck=not plain)
@@ -257,6 +286,7 @@ class ScriptedPolicy:
                 f.lever_arm,
                 self.margins,
                 o.forecast_age_s,
+                o.forecast_std,
             )
         )
 

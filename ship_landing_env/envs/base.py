@@ -56,6 +56,7 @@ class ShipLandingBase(gym.Env[NDArray[np.float32], Any], ObserverAttributes, EzP
         sea: str | CompositeSineDeck = "sea_state_5",
         sea_options: dict[str, Any] | None = None,
         forecaster: Any = cfg.DEFAULT_FORECASTER,
+        forecast_spread: bool = False,
         sensor_noise: str | Sequence[float] | None = "mru",
         rest_criteria: Any = None,
         landing_criteria: cfg.LandingCriteria | dict[str, float] | None = None,
@@ -84,11 +85,15 @@ class ShipLandingBase(gym.Env[NDArray[np.float32], Any], ObserverAttributes, EzP
         self.failure_penalty = cfg.check_range("failure_penalty", failure_penalty, 0.0, 1e6, False)
         self.render_mode = cfg.check_render_mode(render_mode)
         self.metadata = {**self.metadata, "render_fps": self.control_hz}
-        self.observer = DeckObserver(resolve_forecaster(forecaster), self.noise_std)
+        self.observer = DeckObserver(
+            resolve_forecaster(forecaster), self.noise_std, forecast_spread
+        )
         self.sensing = SensingPipeline(sensing, self.lever_arm)
         self.wind = Wind(WindSpec.from_spec(wind))
         has_wind = self.wind.spec is not None
-        self.layout = ObservationLayout(self.forecast_horizon, timing=self._timing, wind=has_wind)
+        self.layout = ObservationLayout(
+            self.forecast_horizon, timing=self._timing, wind=has_wind, spread=self.observer.spread
+        )
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (self.layout.size,), np.float32)
         self.substeps = PHYSICS_HZ // self.control_hz
         self.control_dt = 1.0 / self.control_hz
@@ -262,6 +267,8 @@ class ShipLandingBase(gym.Env[NDArray[np.float32], Any], ObserverAttributes, EzP
         deck, age = self.observer.measured, self.observer.age(self.t0 + self.t)
         self._obs[:BASE_SIZE] = (*sn.rel, *sn.vel_rel, *sn.att, *sn.rates, *deck, age)
         self._obs[self.layout.forecast] = self.observer.forecast.ravel()
+        if self.layout.spread:
+            self._obs[self.layout.forecast_std] = self.observer.forecast_std.ravel()
         self._observe_task()
         if self.layout.wind:
             speed, frm = self.wind.anemometer(self.t0 + self.t)

@@ -34,7 +34,7 @@ from ship_landing_env.envs import config as cfg
 from ship_landing_env.obs import FORECAST_SCALE
 from ship_landing_env.sim.sensors import Measurement
 
-__all__ = ["DeckObserver", "ObserverAttributes", "resolve_forecaster"]
+__all__ = ["DeckObserver", "ObserverAttributes", "check_spread_forecaster", "resolve_forecaster"]
 
 _NO_FORECASTER_DT = 0.5
 """Sample interval of the (unused) history when the env has no forecaster (s)."""
@@ -75,6 +75,35 @@ def resolve_forecaster(value: Any) -> Forecaster | None:
     return value
 
 
+def check_spread_forecaster(forecaster: Forecaster | None, spread: Any) -> bool:
+    """``forecast_spread``: whether the env passes the forecast's spread on.
+
+    True needs a forecaster with a spread: one with ``predict_distribution``
+    (an LSTM export only with its Gaussian head, ``gaussian`` true) or the
+    oracle (spread zero). Raises ``ValueError`` naming the field otherwise."""
+    if not isinstance(spread, (bool, np.bool_)):
+        raise ValueError(f"forecast_spread: expected True or False, got {spread!r}")
+    if not spread:
+        return False
+    if forecaster is None:
+        raise ValueError("forecast_spread: True needs a forecaster (forecaster is None)")
+    if isinstance(forecaster, TruthForecaster):
+        return True
+    name = type(forecaster).__name__
+    if not callable(getattr(forecaster, "predict_distribution", None)):
+        raise ValueError(
+            f"forecast_spread: True needs a forecaster with predict_distribution; {name} has "
+            "none (ar_long, kalman, linear_direct, linear_irregular, lstm_sea and lstm_sea_long "
+            "have one)"
+        )
+    if getattr(forecaster, "gaussian", True) is False:
+        raise ValueError(
+            f"forecast_spread: True needs a forecaster with a spread; this {name} export has "
+            "no spread head (config.gaussian is false)"
+        )
+    return True
+
+
 class DeckObserver:
     """Sensor stream, history and forecast of the deck, for one environment.
 
@@ -85,11 +114,18 @@ class DeckObserver:
     noise_std:
         Sensor noise standard deviations of ``[h, θ, φ]`` (m, rad, rad); the rates
         get the same figures per second.
+    spread:
+        Also keep the forecast's standard deviations (:attr:`forecast_std`), from
+        the forecaster's ``predict_distribution`` (zero for the oracle, which
+        knows the future); :func:`check_spread_forecaster` says which qualify.
     """
 
-    def __init__(self, forecaster: Forecaster | None, noise_std: NDArray[np.float64]) -> None:
+    def __init__(
+        self, forecaster: Forecaster | None, noise_std: NDArray[np.float64], spread: bool = False
+    ) -> None:
         self.forecaster = forecaster
         self.truth = isinstance(forecaster, TruthForecaster)
+        self.spread = check_spread_forecaster(forecaster, spread)
         if forecaster is None:
             self.dt, self.window, self.horizon = _NO_FORECASTER_DT, 1, 0
         else:
@@ -102,6 +138,8 @@ class DeckObserver:
         self.measured = np.zeros(6)
         self.forecast = np.zeros((self.horizon, 3))
         """The latest forecast, scaled by :data:`~ship_landing_env.obs.FORECAST_SCALE`."""
+        self.forecast_std = np.zeros((self.horizon, 3))
+        """Its standard deviations, scaled the same (zeros unless ``spread``)."""
         self.last_sample_t = 0.0
         self._rng = np.random.default_rng(0)
 
@@ -183,11 +221,18 @@ class DeckObserver:
         fc = self.forecaster
         if fc is None:
             return
+        name = type(fc).__name__
         if self.truth:
             raw = fc.forecast_at(self.last_sample_t)  # type: ignore[attr-defined]
+        elif self.spread:
+            raw, sd = fc.predict_distribution(self.history)  # type: ignore[attr-defined]
+            sd = cfg.check_forecast(sd, self.horizon, f"{name} (predict_distribution std)")
+            if np.any(sd < 0):
+                raise ValueError(f"forecaster {name}: predict_distribution returned a std < 0")
+            self.forecast_std = sd / self._scale
         else:
             raw = fc.predict(self.history)
-        self.forecast = cfg.check_forecast(raw, self.horizon, type(fc).__name__) / self._scale
+        self.forecast = cfg.check_forecast(raw, self.horizon, name) / self._scale
 
 
 class ObserverAttributes:

@@ -64,7 +64,9 @@ class LandingEnv(ShipLandingBase):
     standard deviations per second).
 
     The last three entries (the ship's anemometer: the wind over the deck) are
-    present only with ``wind`` (the Irregular ids).
+    present only with ``wind`` (the Irregular ids). With ``forecast_spread=True``
+    the forecast's standard deviations (``3·horizon`` more entries, same rows and
+    scaling) follow the forecast.
 
     {observation_table}
 
@@ -146,6 +148,10 @@ class LandingEnv(ShipLandingBase):
       ``"knox"``, or a ``CompositeSineDeck``.
     - ``forecaster``: a name of ``predictors.forecaster_names()``, ``"oracle"``, an
       instance (``dt``, ``window``, ``horizon``, ``predict``) or ``None`` (no forecast block).
+    - ``forecast_spread``: ``False`` (default) or ``True``: add the forecast's standard
+      deviations to the observation (a forecaster with ``predict_distribution``:
+      ``ar_long``, ``kalman``, ``linear_direct``, ``linear_irregular``, ``lstm_sea``,
+      ``lstm_sea_long``; zeros for ``"oracle"``).
     - ``sensor_noise``: ``"mru"`` (default), ``"none"`` or three standard deviations.
     - ``rest_criteria``: ``RestCriteria`` or a dict of its fields; ``landing_criteria``:
       ``LandingCriteria``.

@@ -51,7 +51,9 @@ class TimingEnv(ShipLandingBase):
     ``env.unwrapped.layout``; forecast row spacing ``env.unwrapped.forecast_dt``.
 
     The last three entries (the ship's anemometer: the wind over the deck) are
-    present only with ``wind`` (the Irregular ids).
+    present only with ``wind`` (the Irregular ids). With ``forecast_spread=True``
+    the forecast's standard deviations follow the forecast (before the phase
+    entries).
 
     {observation_table}
 

@@ -184,3 +184,62 @@ def test_naive_follows_the_deck_on_v0_and_descends_over_the_sea_on_v1() -> None:
         np.testing.assert_allclose(diff, expected, atol=1e-5)  # within the command's range
     finally:
         env.close()
+
+
+def test_the_spread_aware_margins_need_and_take_the_spread() -> None:
+    from agents.envinfo import env_facts
+    from agents.policies.rest_forecast import RestMargins
+    from agents.policies.scripted import (
+        SPREAD_MARGIN_TABLES,
+        V1_LANDING_MARGINS,
+        V1_TIMING_MARGINS,
+        ScriptedPolicy,
+    )
+
+    kwargs = {"forecaster": "lstm_sea", "episode_seconds": 5.0}
+    spread = make_eval_env(EvalSpec("forecast", "ShipLanding/Timing-v1", env_kwargs=kwargs | {
+        "forecast_spread": True}))  # fmt: skip
+    plain = make_eval_env(EvalSpec("forecast", "ShipLanding/Timing-v1", env_kwargs=kwargs))
+    chosen = SPREAD_MARGIN_TABLES[(1, True)]["forecast"]
+    assert chosen.spread_z > 0 and chosen != V1_TIMING_MARGINS["forecast"]
+    assert make_policy("forecast", spread).margins == chosen  # type: ignore[attr-defined]
+    assert make_policy("forecast", plain).margins == V1_TIMING_MARGINS["forecast"]  # type: ignore[attr-defined]
+    # a rule the spread table does not list keeps its margins
+    oracle = make_eval_env(EvalSpec("oracle", "ShipLanding/Timing-v1", env_kwargs=kwargs | {
+        "forecast_spread": True}))  # fmt: skip
+    assert make_policy("oracle", oracle).margins == V1_TIMING_MARGINS["oracle"]  # type: ignore[attr-defined]
+    with pytest.raises(ValueError, match="margins.spread_z = 0.5 reads the forecast's spread"):
+        ScriptedPolicy("forecast", env_facts(plain), margins=RestMargins(spread_z=0.5))
+    # the Landing ids have no spread-aware margins: the plain v1 ones
+    land = make_eval_env(EvalSpec("forecast", "ShipLanding/Landing-v1", env_kwargs=kwargs | {
+        "forecast_spread": True}))  # fmt: skip
+    assert make_policy("forecast", land).margins == V1_LANDING_MARGINS["forecast"]  # type: ignore[attr-defined]
+    for env in (spread, plain, oracle, land):
+        env.close()
+
+
+def test_a_huge_spread_stops_every_commit_and_a_zero_one_changes_nothing() -> None:
+    """The spread-aware rule reads the spread block: the same observation with a
+    zero spread commits where the plain rule does, with a huge one never."""
+    from agents.envinfo import env_facts
+    from agents.policies.rest_forecast import RestMargins
+    from agents.policies.scripted import ScriptedPolicy
+
+    env = make_eval_env(EvalSpec("forecast", "ShipLanding/Timing-v1", env_kwargs={
+        "forecaster": "lstm_sea", "forecast_spread": True}))  # fmt: skip
+    facts = env_facts(env)
+    sl = facts.layout.forecast_std
+    base = ScriptedPolicy("forecast", facts, margins=RestMargins(0.9, 0.3, 0.3, 0.7))
+    aware = ScriptedPolicy("forecast", facts, margins=RestMargins(0.9, 0.3, 0.3, 0.7, 1.0))
+    obs, _ = env.reset(seed=4)
+    commits = zero_same = 0
+    for _ in range(900):
+        zero, huge = obs.copy(), obs.copy()
+        zero[sl], huge[sl] = 0.0, 10.0
+        d = base.decide(obs)
+        commits += d
+        zero_same += aware.decide(zero) == d
+        assert aware.decide(huge) == 0
+        obs, *_ = env.step(0)  # keep holding, to see many decisions
+    assert commits > 0 and zero_same == 900
+    env.close()

@@ -77,3 +77,43 @@ def test_window_maxima_per_channel_and_outside_the_samples() -> None:
     assert got.shape == (3, 2)
     assert np.allclose(got[0], [2.0, 9.0])  # samples 1.0, 1.5, 2.0
     assert np.all(np.isinf(got[1:]))  # starts before the first / ends past the last sample
+
+
+def _roll_rows(roll_deg: float) -> np.ndarray:
+    rows = np.zeros((20, 3))
+    rows[:, 2] = math.radians(roll_deg)
+    return rows
+
+
+def test_spread_z_demands_rest_across_the_interval() -> None:
+    crit = RestCriteria()  # roll limit 3°
+    rows = _roll_rows(2.0)
+    sd = np.zeros((20, 3))
+    sd[:, 2] = math.radians(1.5)  # 2° ± 0.5·1.5° stays inside 3°, ± 1·1.5° does not
+    plain = RestMargins(0.98, 0.3, 0.3)
+    assert forecast_rest_ok(rows, 0.5, 2.0, crit, margins=plain, std=sd) is True
+    half = RestMargins(0.98, 0.3, 0.3, spread_z=0.5)
+    one = RestMargins(0.98, 0.3, 0.3, spread_z=1.0)
+    assert forecast_rest_ok(rows, 0.5, 2.0, crit, margins=half, std=sd) is True
+    assert forecast_rest_ok(rows, 0.5, 2.0, crit, margins=one, std=sd) is False
+    # a zero spread changes nothing; a batch takes a batch of spreads
+    assert forecast_rest_ok(rows, 0.5, 2.0, crit, margins=one, std=np.zeros((20, 3))) is True
+    out = forecast_rest_ok(
+        np.stack([rows, rows]), 0.5, 2.0, crit, margins=one, std=np.stack([sd, 0 * sd])
+    )
+    assert out.tolist() == [False, True]
+
+
+def test_spread_z_needs_a_valid_spread() -> None:
+    crit = RestCriteria()
+    m = RestMargins(spread_z=0.5)
+    with pytest.raises(ValueError, match="std: margins.spread_z = 0.5 needs"):
+        forecast_rest_ok(_roll_rows(0.0), 0.5, 2.0, crit, margins=m)
+    with pytest.raises(ValueError, match="std: expected finite values >= 0"):
+        forecast_rest_ok(_roll_rows(0.0), 0.5, 2.0, crit, margins=m, std=-np.ones((20, 3)))
+    with pytest.raises(ValueError, match=r"std: .*got shape \(19, 3\)"):
+        forecast_rest_ok(_roll_rows(0.0), 0.5, 2.0, crit, margins=m, std=np.ones((19, 3)))
+    with pytest.raises(ValueError, match=r"spread_z: must be in \[0, 3\]"):
+        RestMargins(spread_z=-0.1)
+    with pytest.raises(ValueError, match="spread_z"):
+        RestMargins(spread_z=float("nan"))

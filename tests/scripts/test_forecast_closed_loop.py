@@ -12,6 +12,7 @@ def test_closed_loop_runs_evaluate_per_forecaster_and_reuses_runs(tmp_path: Path
     args = forecast_closed_loop.Args(
         envs=("ShipLanding/Timing-v1",),
         forecasters=("persistence",),
+        spread_forecasters=("ar_long",),
         episodes=1,
         seed=5,
         workers=1,
@@ -21,13 +22,16 @@ def test_closed_loop_runs_evaluate_per_forecaster_and_reuses_runs(tmp_path: Path
     )
     res = forecast_closed_loop.main(args)
     rows = res["results"]["ShipLanding/Timing-v1"]
-    assert set(rows) == {"persistence", "oracle"}
+    assert set(rows) == {"persistence", "ar_long+spread", "oracle"}
     run = json.loads((tmp_path / "runs" / "Timing-v1__persistence.json").read_text())
     assert "persistence" in str(run["provenance"]["arguments"]["env_kwargs"])
+    run = json.loads((tmp_path / "runs" / "Timing-v1__ar_long+spread.json").read_text())
+    assert "'forecast_spread': True" in str(run["provenance"]["arguments"]["env_kwargs"])
     assert rows["persistence"]["episodes"] == 1
     assert sum(rows["oracle"]["outcomes"].values()) == 1
     md = (tmp_path / "cl.md").read_text()
     assert "| forecast + `persistence` |" in md and "| oracle" in md
+    assert "| forecast, spread-aware + `ar_long` |" in md
     # a second call with the same episodes and seed reuses the runs' JSONs
     stamp = (tmp_path / "runs" / "Timing-v1__oracle.json").stat().st_mtime_ns
     forecast_closed_loop.main(args)

@@ -4,8 +4,16 @@ The digests below were computed by this same script on the first release
 (commit 294821a, before the refactor into DeckObserver, SensingPipeline, SeaSource
 and the v1 ids): every observation and reward of a few scripted episodes, bit
 for bit. Any change to the v0 dynamics, sensor stream, random draws or
-observation layout changes them. (Same platform as CI; a different BLAS or
-pybullet build could change the last bits and would need a re-pin.)"""
+observation layout changes them.
+
+The last bits depend on the CPU: the controller's allocation pseudo-inverse
+(LAPACK through OpenBLAS) takes another kernel on another kind of x86-64 CPU.
+So each case has the first release's digest on two kinds of machine: the one
+it was recorded on, and an AVX2-only AMD EPYC (no AVX-512), each computed by
+running 294821a's own code there (a git worktree of it,
+``PYTHONPATH`` pointing at it, this module's ``_digest``). A digest that matches
+neither is a change of behaviour, or a third kind of machine: re-pin only from
+294821a's code run on that machine."""
 
 from __future__ import annotations
 
@@ -18,12 +26,14 @@ import pytest
 
 import ship_landing_env  # noqa: F401
 
-CASES: list[tuple[str, dict[str, Any], str]] = [
-    ("ShipLanding/Timing-v0", {}, "35cd5254a07404e4"),
-    ("ShipLanding/Landing-v0", {}, "1fe969173c386401"),
-    ("ShipLanding/Timing-v0", {"forecaster": "oracle"}, "f360ed0607f9a615"),
-    ("ShipLanding/Landing-v0", {"sea": "knox", "lever_arm": (-20.0, 2.0)}, "abef52042f32c0a7"),
-]
+CASES: list[tuple[str, dict[str, Any], tuple[str, str]]] = [
+    # (env id, kwargs, (first release's machine, AVX2-only AMD EPYC)), both from 294821a
+    ("ShipLanding/Timing-v0", {}, ("35cd5254a07404e4", "fbf51c080d7afbc0")),
+    ("ShipLanding/Landing-v0", {}, ("1fe969173c386401", "32ef3889d84b0c12")),
+    ("ShipLanding/Timing-v0", {"forecaster": "oracle"}, ("f360ed0607f9a615", "deb2bf9171fadac0")),
+    ("ShipLanding/Landing-v0", {"sea": "knox", "lever_arm": (-20.0, 2.0)},
+     ("abef52042f32c0a7", "7bbd5b2bf6760c89")),
+]  # fmt: skip
 
 
 def _digest(env_id: str, kwargs: dict[str, Any]) -> str:
@@ -48,8 +58,8 @@ def _digest(env_id: str, kwargs: dict[str, Any]) -> str:
     return h.hexdigest()[:16]
 
 
-@pytest.mark.parametrize(("env_id", "kwargs", "digest"), CASES)
+@pytest.mark.parametrize(("env_id", "kwargs", "digests"), CASES)
 def test_v0_episodes_are_bit_identical_to_the_first_release(
-    env_id: str, kwargs: dict[str, Any], digest: str
+    env_id: str, kwargs: dict[str, Any], digests: tuple[str, str]
 ) -> None:
-    assert _digest(env_id, kwargs) == digest
+    assert _digest(env_id, kwargs) in digests

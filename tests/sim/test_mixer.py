@@ -71,14 +71,22 @@ CLIP_MIX_PINS = [
 ]
 
 
+def _same(got: list[float], pinned: list[float]) -> bool:
+    """Equal to 1e-12 relative: the pins' last bits come from the allocation matrix's
+    pseudo-inverse (LAPACK), whose last bits depend on the CPU's BLAS kernel (on an
+    AVX2-only AMD EPYC they differ from the recorded ones by ≤ 5e-13 rad/s). The
+    bit-for-bit check of the whole v0 stream is tests/envs/test_v0_frozen.py."""
+    return got == pytest.approx(pinned, rel=1e-12, abs=1e-12)
+
+
 @pytest.mark.parametrize("ctl", [InnerController(PARAMS), InnerController(PARAMS, mixer="clip")])
 def test_clip_mixer_reproduces_the_first_release_exactly(ctl: InnerController) -> None:
     assert ctl.mixer == "clip"  # the default
-    for args, expected in CLIP_COMMAND_PINS:
+    for args, (speeds_pin, tilt_pin) in CLIP_COMMAND_PINS:
         speeds, tilt = ctl.command(*args)
-        assert (speeds, tilt) == expected  # bit for bit
+        assert _same(speeds, speeds_pin) and tilt == tilt_pin
     for demand, expected_speeds in CLIP_MIX_PINS:
-        assert ctl._mix_rotors(*demand) == expected_speeds
+        assert _same(ctl._mix_rotors(*demand), expected_speeds)
 
 
 def test_mixer_is_checked() -> None:

@@ -208,16 +208,13 @@ def forecast_rest_ok(
                 f"std: margins.spread_z = {m.spread_z:g} needs the forecast's standard "
                 "deviations (build the env with forecast_spread=True)"
             )
-        sd = (
-            np.asarray(std, dtype=np.float64).reshape(-1, *f.shape[1:])
-            if np.size(std) == f.size
-            else None
-        )
-        if sd is None or not np.all(np.isfinite(sd)) or np.any(sd < 0):
+        sd = np.asarray(std, dtype=np.float64)
+        if sd.shape != np.shape(forecast) or not np.all(np.isfinite(sd)) or np.any(sd < 0):
             raise ValueError(
                 f"std: expected finite values >= 0 shaped as the forecast {np.shape(forecast)}, "
-                f"got shape {np.shape(std)}"
+                f"got shape {sd.shape}"
             )
+        sd = sd if batched else sd[None]
         for sign in (1.0, -1.0):
             _, p = rest_channel_profiles(f + sign * m.spread_z * sd, dt, criteria, lever_arm)
             prof = np.maximum(prof, p)

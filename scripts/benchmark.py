@@ -37,6 +37,8 @@ class Args:
     """Environment to time."""
     forecaster: str = "lstm"
     """Forecaster for the headline figures (the envs' default)."""
+    forecast_spread: bool = False
+    """Build the timed envs with forecast_spread=True (forecasts by predict_distribution)."""
     steps: int = 20_000
     """Single-process steps timed (after 500 warm-up steps)."""
     resets: int = 300
@@ -57,8 +59,8 @@ class Args:
     """Markdown output (the table of the README's Speed section)."""
 
 
-def make(env_id: str, forecaster: Any) -> gym.Env:
-    return gym.make(env_id, forecaster=forecaster)
+def make(env_id: str, forecaster: Any, **kwargs: Any) -> gym.Env:
+    return gym.make(env_id, forecaster=forecaster, **kwargs)
 
 
 def base(env: gym.Env) -> ShipLandingBase:
@@ -78,26 +80,32 @@ def reset_ms(env: gym.Env, resets: int, seed: int) -> float:
 
 
 def forecaster_cost_us(env: gym.Env, calls: int = 300) -> dict[str, float]:
-    """Forecast cost per call and amortised per env step (one call per new sample)."""
+    """Forecast cost per call and amortised per env step (one call per new sample):
+    ``predict``, or ``predict_distribution`` when the env passes the spread on."""
     u = base(env)
     f = u.forecaster
     if f is None or f == "oracle":
         return {"per_call_us": 0.0, "per_step_us": 0.0}
     hist = np.array(u.history)
-    f.predict(hist)
+    call = f.predict_distribution if u.observer.spread else f.predict
+    call(hist)
     t = time.perf_counter()
     for _ in range(calls):
-        f.predict(hist)
+        call(hist)
     per_call = (time.perf_counter() - t) / calls * 1e6
     steps_per_call = u.forecast_dt / u.control_dt
     return {"per_call_us": per_call, "per_step_us": per_call / steps_per_call}
 
 
-def vec_throughput(env_id: str, forecaster: Any, n_envs: int, steps: int, seed: int) -> float:
+def vec_throughput(
+    env_id: str, forecaster: Any, n_envs: int, steps: int, seed: int, spread: bool = False
+) -> float:
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import SubprocVecEnv
 
-    kwargs = {} if env_id == "CartPole-v1" else {"forecaster": forecaster}
+    kwargs: dict[str, Any] = {} if env_id == "CartPole-v1" else {"forecaster": forecaster}
+    if spread:
+        kwargs["forecast_spread"] = True
     full_id = env_id if env_id == "CartPole-v1" else f"ship_landing_env:{env_id}"
     venv = make_vec_env(
         full_id, n_envs=n_envs, seed=seed, vec_env_cls=SubprocVecEnv, env_kwargs=kwargs
@@ -129,11 +137,13 @@ def reference(python: str, steps: int, resets: int) -> dict[str, Any] | None:
 def main(args: Args) -> dict[str, Any]:
     load = os.getloadavg()[0]
     fc = args.forecaster
-    env = make(args.env_id, fc)
+    spread = {"forecast_spread": True} if args.forecast_spread else {}
+    env = make(args.env_id, fc, **spread)
     res: dict[str, Any] = {
         "env_id": args.env_id,
         "command": invoked_command(),
         "forecaster": fc,
+        "forecast_spread": args.forecast_spread,
         "control_hz": base(env).control_hz,
         "physics_substeps": base(env).substeps,
         "steps_per_s": step_rate(env, args.steps, args.seed),
@@ -150,14 +160,15 @@ def main(args: Args) -> dict[str, Any]:
         if gym.spec(env_id).kwargs.get("wind") is not None:  # the same id in still air
             variants[f"{env_id} (wind=None)"] = {"wind": None}
         for label, kwargs in variants.items():
-            extra = gym.make(env_id, forecaster=fc, **kwargs)
+            extra = gym.make(env_id, forecaster=fc, **spread, **kwargs)
             res["extra"][label] = {
                 "steps_per_s": step_rate(extra, args.steps, args.seed),
                 "reset_ms": reset_ms(extra, args.resets, args.seed),
             }
             extra.close()
     res["subproc_steps_per_s"] = {
-        str(n): vec_throughput(args.env_id, fc, n, args.vec_steps, args.seed) for n in args.vec_envs
+        str(n): vec_throughput(args.env_id, fc, n, args.vec_steps, args.seed, args.forecast_spread)
+        for n in args.vec_envs
     }
     res["subproc_cartpole_steps_per_s"] = vec_throughput("CartPole-v1", None, 1, args.vec_steps, 0)
     res["reference"] = reference(args.reference_python, args.steps // 2, 50)
@@ -232,7 +243,9 @@ def markdown(res: dict[str, Any]) -> str:
         )
         rows.append(("Our step rate over PyFlyt's (medians)", f"{ratio:.1f}×", "≥ 5×"))
     lines = [
-        f"`{res['env_id']}`, forecaster `{res['forecaster']}`, {res['control_hz']} Hz control, "
+        f"`{res['env_id']}`, forecaster `{res['forecaster']}`"
+        f"{' with forecast_spread=True' if res.get('forecast_spread') else ''}, "
+        f"{res['control_hz']} Hz control, "
         f"{res['physics_substeps']} physics substeps at 240 Hz, no rendering; "
         f"{res['machine']['cpus']} CPU cores, Python {res['machine']['python']}, "
         f"load average {res['machine']['load_average']:.1f} at the start (a shared machine).",

@@ -30,6 +30,26 @@ def test_benchmark_writes_json_and_markdown(tmp_path: Path) -> None:
     assert f"Command: `{bench.HEADLINE_COMMAND}`" in md  # not run from the command line
     other = bench.markdown({**res, "command": "python -m scripts.benchmark --steps 500"})
     assert other.rstrip().endswith("Command: `python -m scripts.benchmark --steps 500`.")
+    assert "forecast_spread" not in md
+
+
+def test_benchmark_times_the_spread_path(tmp_path: Path) -> None:
+    """With ``forecast_spread`` the timed envs carry the spread and the forecaster's
+    cost is that of ``predict_distribution`` (the call the env makes)."""
+    env = bench.make("ShipLanding/Timing-v1", "lstm_sea", forecast_spread=True)
+    env.reset(seed=0)
+    assert bench.base(env).layout.spread
+    with_spread = bench.forecaster_cost_us(env, calls=50)["per_call_us"]
+    env.close()
+    assert with_spread > 0
+    args = bench.Args(
+        env_id="ShipLanding/Timing-v1", forecaster="lstm_sea", forecast_spread=True, steps=200,
+        resets=2, vec_steps=10, vec_envs=(1,), extra_env_ids=(), out_json=tmp_path / "s.json",
+        out_md=tmp_path / "s.md",
+    )  # fmt: skip
+    res = bench.main(args)
+    assert res["forecast_spread"] is True
+    assert "forecaster `lstm_sea` with forecast_spread=True" in (tmp_path / "s.md").read_text()
 
 
 def test_landing_gif(tmp_path: Path) -> None:

@@ -130,7 +130,7 @@ ones included: they share the margins of their sine counterparts)."""
 SPREAD_MARGIN_TABLES: dict[tuple[int, bool], dict[str, RestMargins]] = {
     (1, True): {"forecast": RestMargins(0.9, lead_s=0.3, lag_s=0.3, vz_scale=0.7, spread_z=0.5)},
 }
-"""The spread-aware margins, used instead of :data:`MARGIN_TABLES`' when the
+"""The spread-aware margins, used instead of those of :data:`MARGIN_TABLES` when the
 observation carries the forecast's spread (envs built with ``forecast_spread=True``):
 the deck must be at rest along the mean forecast and along mean ± ``spread_z``
 standard deviations. Chosen for Timing-v1 and TimingIrregular-v1 together (most

@@ -53,7 +53,7 @@ class Args:
         "lstm", "lstm_sea", "lstm_sea_long", "ar_long", "kalman", "linear_irregular",
     )  # fmt: skip
     """forecasters (load_forecaster names) the rule is flown with"""
-    spread_forecasters: tuple[str, ...] = ("lstm_sea_long", "ar_long")
+    spread_forecasters: tuple[str, ...] = ("lstm_sea_long", "ar_long", "lstm_sea")
     """forecasters also flown with forecast_spread=True (the spread-aware rule)"""
     episodes: int = 500
     """episodes per env and forecaster"""

@@ -87,6 +87,14 @@ class Setting:
     env_kwargs: str = "{}"
     """JSON of the extra gym.make kwargs (a string, so a Setting hashes)."""
 
+    @classmethod
+    def of(cls, r: dict[str, Any], env: str | None = None) -> Setting:
+        """The setting of a JSON record (older records lack spread_z and env_kwargs)."""
+        return cls(
+            r["env"] if env is None else env, r["rule"], r["scale"], r["lead_s"], r["vz_scale"],
+            r.get("spread_z", 0.0), r.get("env_kwargs", "{}"),
+        )  # fmt: skip
+
     def margins(self) -> RestMargins:
         return RestMargins(self.scale, self.lead_s, self.lead_s, self.vz_scale, self.spread_z)
 
@@ -186,28 +194,26 @@ def choose_joint(records: list[dict[str, Any]]) -> dict[tuple[str, str], dict[st
     margin tables are shared by a family's ids): the most successes summed over
     the envs, then the fewest unsafe touchdowns, then the shortest mean of the
     median times to land. Only settings flown on every env compete."""
-    groups: dict[tuple[Any, ...], list[dict[str, Any]]] = {}
-    for r in records:
-        key = (r["rule"], r.get("env_kwargs", "{}"), r["scale"], r["lead_s"], r["vz_scale"],
-               r.get("spread_z", 0.0), r["episodes"], r["seed"])  # fmt: skip
-        groups.setdefault(key, []).append(r)
+    groups: dict[tuple[Setting, int, int], list[dict[str, Any]]] = {}
+    for r in records:  # the same margins and kwargs on every env: env "" in the key
+        groups.setdefault((Setting.of(r, env=""), r["episodes"], r["seed"]), []).append(r)
     envs = {r["env"] for r in records}
     best: dict[tuple[str, str], dict[str, Any]] = {}
-    for key, rows in groups.items():
+    for (s, _, _), rows in groups.items():
         if {r["env"] for r in rows} != envs:
             continue
         times = [r["median_time_to_land_s"] for r in rows if r["median_time_to_land_s"]]
-        joint = {
-            "rule": key[0], "env_kwargs": key[1], "scale": key[2], "lead_s": key[3],
-            "lag_s": key[3], "vz_scale": key[4], "spread_z": key[5],
+        joint: dict[str, Any] = {
+            "rule": s.rule, "env_kwargs": s.env_kwargs, "scale": s.scale, "lead_s": s.lead_s,
+            "lag_s": s.lead_s, "vz_scale": s.vz_scale, "spread_z": s.spread_z,
             "envs": sorted(envs), "successes": sum(r["successes"] for r in rows),
             "episodes": sum(r["episodes"] for r in rows), "unsafe": sum(r["unsafe"] for r in rows),
             "mean_median_time_to_land_s": sum(times) / len(times) if times else None,
         }  # fmt: skip
-        b = best.get(key[:2])
+        b = best.get((s.rule, s.env_kwargs))
         rank = _rank(joint["successes"], joint["unsafe"], joint["mean_median_time_to_land_s"])
         if b is None or rank < _rank(b["successes"], b["unsafe"], b["mean_median_time_to_land_s"]):
-            best[key[:2]] = joint
+            best[(s.rule, s.env_kwargs)] = joint
     return best
 
 
@@ -217,13 +223,9 @@ def choose(records: list[dict[str, Any]]) -> dict[tuple[str, str, str], dict[str
     best: dict[tuple[str, str, str], dict[str, Any]] = {}
     for r in records:
         key = (r["env"], r["rule"], r.get("env_kwargs", "{}"))
-        rank = (-r["successes"], r["unsafe"], r["median_time_to_land_s"] or float("inf"))
         b = best.get(key)
-        if b is None or rank < (
-            -b["successes"],
-            b["unsafe"],
-            b["median_time_to_land_s"] or float("inf"),
-        ):
+        rank = _rank(r["successes"], r["unsafe"], r["median_time_to_land_s"])
+        if b is None or rank < _rank(b["successes"], b["unsafe"], b["median_time_to_land_s"]):
             best[key] = r
     return best
 
@@ -297,13 +299,7 @@ def _write(
 
 
 def _same(r: dict[str, Any], s: Setting, args: Args) -> bool:
-    return (
-        r["episodes"] == args.episodes
-        and r["seed"] == args.seed
-        and (r["env"], r["rule"], r["scale"], r["lead_s"], r["vz_scale"])
-        == (s.env, s.rule, s.scale, s.lead_s, s.vz_scale)
-        and (r.get("spread_z", 0.0), r.get("env_kwargs", "{}")) == (s.spread_z, s.env_kwargs)
-    )
+    return r["episodes"] == args.episodes and r["seed"] == args.seed and Setting.of(r) == s
 
 
 def main(args: Args) -> list[dict[str, Any]]:
@@ -352,14 +348,11 @@ def main(args: Args) -> list[dict[str, Any]]:
     seas = {env: seas_without_usable_rest(env, args.episodes, args.seed) for env in envs}
     _write(args, out, time.perf_counter() - start, seas)
     print(format_grid(out))
-    for (env, rule, kwargs), r in choose(out).items():
-        chosen = Setting(
-            env, rule, r["scale"], r["lead_s"], r["vz_scale"], r.get("spread_z", 0.0), kwargs
-        )
-        print(f"chosen {env} {rule}: {chosen.label()}")
+    for (env, rule, _), r in choose(out).items():
+        print(f"chosen {env} {rule}: {Setting.of(r).label()}")
     if len({r["env"] for r in out}) > 1:
         for j in choose_joint(out).values():
-            both = Setting("", j["rule"], j["scale"], j["lead_s"], j["vz_scale"], j["spread_z"])
+            both = Setting.of({**j, "env_kwargs": "{}"}, env="")
             print(
                 f"chosen for {', '.join(j['envs'])} together, {j['rule']}: {both.label()} "
                 f"({j['successes']} of {j['episodes']}, {j['unsafe']} unsafe)"

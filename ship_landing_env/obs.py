@@ -143,14 +143,11 @@ class ObservationLayout:
         """(index, meaning, unit, frame) of every entry."""
         out = [(i, m, u, f) for i, (m, u, f) in enumerate(_BASE_ROWS)]
         chans = (("heave", "m"), ("pitch", "rad"), ("roll", "rad"))
-        for k in range(self.horizon):
-            for c, (name, unit) in enumerate(chans):
-                scale = f"{FORECAST_SCALE[c]:.4g} {unit}"
-                out.append((len(out), f"forecast row {k} {name} / {scale}", "-", "ship"))
-        for k in range(self.horizon if self.spread else 0):
-            for c, (name, unit) in enumerate(chans):
-                scale = f"{FORECAST_SCALE[c]:.4g} {unit}"
-                out.append((len(out), f"forecast row {k} {name} std / {scale}", "-", "ship"))
+        for block in ("", " std") if self.spread else ("",):  # the forecast, then its spread
+            for k in range(self.horizon):
+                for c, (name, unit) in enumerate(chans):
+                    scale = f"{FORECAST_SCALE[c]:.4g} {unit}"
+                    out.append((len(out), f"forecast row {k} {name}{block} / {scale}", "-", "ship"))
         if self.timing:
             for m, u, f in _TIMING_ROWS:
                 out.append((len(out), m, u, f))

@@ -102,7 +102,13 @@ class LandingEnv(ShipLandingBase):
     limit is a full failure). Every limit missed adds to it, so getting any one of
     them right pays.
     A near miss thus costs less than a crash, a bounce or a timeout, which gives an
-    agent a gradient towards soft, centred landings in the rest periods. The terms use the
+    agent a gradient towards soft, centred landings in the rest periods. With
+    ``rest_weight`` > 0 (default 0, off) a fifth term, ``rest``, is the change of
+    ``Φ_rest = −rest_weight · clip(1 − height / rest_zone_m, 0, 1) · clip(r − 1, 0, 1)``,
+    where ``r`` is the deck's largest rest ratio now (|roll|, |pitch| and |pad
+    vertical speed| over their limits): being low over a deck that is not at rest
+    costs at once, not only at touchdown, and climbing away pays it back. A landing
+    in a rest period collects 0 from it in all. The terms use the
     simulator's truth (the reward is the designer's, not the agent's), at the end
     of the step (after the securing time when one was flown). Starting 8–12 m
     above the pad and up to 4.2 m off it, a landing on the pad collects about
@@ -162,7 +168,8 @@ class LandingEnv(ShipLandingBase):
     - ``reward``: ``"v0"`` (default, the ``-v0`` ids) or ``"shaped"`` (the ``-v1`` ids).
     - ``distance_weight`` (0.05), ``speed_weight`` (0.02) (``"v0"`` only),
       ``horizontal_weight`` (2.0), ``height_weight`` (1.0), ``approach_speed_weight``
-      (1.0), ``rest_excess_scale`` (1.0) (``"shaped"`` only), ``success_bonus`` (100),
+      (1.0), ``rest_excess_scale`` (1.0), ``rest_weight`` (0.0, 0–1000), ``rest_zone_m``
+      (2.0, 0.1–20) (``"shaped"`` only), ``success_bonus`` (100),
       ``failure_penalty`` (50).
 
     Read-only attributes for policies and evaluators (on ``env.unwrapped``):
@@ -193,6 +200,8 @@ class LandingEnv(ShipLandingBase):
     reward_terms: tuple[str, ...] = ("distance", "speed", "terminal")
     REWARDS = ("v0", "shaped")
     SHAPED_TERMS = ("horizontal", "height", "speed", "terminal")
+    POTENTIAL_TERMS = ("horizontal", "height", "speed", "rest")
+    """The parts of Φ, in order (``rest`` only with ``rest_weight`` > 0)."""
     GRADED = ("hard_landing", "tipped", "off_pad", "outside_rest_period")
     """Touchdown outcomes whose shaped terminal penalty is graded by the excess."""
 
@@ -206,6 +215,8 @@ class LandingEnv(ShipLandingBase):
         height_weight: float = 1.0,
         approach_speed_weight: float = 1.0,
         rest_excess_scale: float = 1.0,
+        rest_weight: float = 0.0,
+        rest_zone_m: float = 2.0,
         **kwargs: Any,
     ) -> None:
         self.distance_weight = cfg.check_range("distance_weight", distance_weight, 0.0, 1e3, False)
@@ -220,9 +231,19 @@ class LandingEnv(ShipLandingBase):
             )
         )
         self.rest_excess_scale = cfg.check_range("rest_excess_scale", rest_excess_scale, 0.01, 1e3)
+        self.rest_weight = cfg.check_range("rest_weight", rest_weight, 0.0, 1e3, False)
+        self.rest_zone_m = cfg.check_range("rest_zone_m", rest_zone_m, 0.1, 20.0, False)
+        if self.rest_weight and self.reward != "shaped":
+            raise ValueError(
+                f"rest_weight: needs reward='shaped' (got reward={self.reward!r}); "
+                "leave it at 0 for the 'v0' reward"
+            )
         self._rest_excess: float | None = None
+        self._n_potential = 4 if self.rest_weight else 3
         if self.reward == "shaped":
             self.reward_terms = self.SHAPED_TERMS
+            if self.rest_weight:
+                self.reward_terms = (*self.SHAPED_TERMS[:3], "rest", "terminal")
         super().__init__(**kwargs)
         extra: dict[str, Any] = {}
         if reward != "v0":  # the -v0 ids keep their pickled keywords exactly
@@ -233,11 +254,13 @@ class LandingEnv(ShipLandingBase):
                 approach_speed_weight=approach_speed_weight,
                 rest_excess_scale=rest_excess_scale,
             )
+            if rest_weight:  # the v1 ids keep their pickled keywords too
+                extra.update(rest_weight=rest_weight, rest_zone_m=rest_zone_m)
         EzPickle.__init__(
             self, distance_weight=distance_weight, speed_weight=speed_weight, **extra, **kwargs
         )
         self.action_space = gym.spaces.Box(-1.0, 1.0, (4,), np.float32)
-        self._potential_parts = (0.0, 0.0, 0.0)
+        self._potential_parts: tuple[float, ...] = (0.0,) * self._n_potential
         self._start_scale = 1.0
 
     def reset(
@@ -310,19 +333,36 @@ class LandingEnv(ShipLandingBase):
             return -self.failure_penalty * graded
         return super()._terminal_reward(outcome)
 
-    def _potential(self) -> tuple[float, float, float]:
-        """The three parts of Φ (horizontal, height, speed) at the current truth."""
+    def _potential(self) -> tuple[float, ...]:
+        """The parts of Φ (horizontal, height, speed, and with ``rest_weight`` rest) at
+        the current truth."""
         (dx, dy, dz), v = self._rel, self._vel_rel
         wh, wz, wv = self.potential_weights
         height = max(dz - self.params.gear_height_m, 0.0)
         speed = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
-        return -wh * math.hypot(dx, dy), -wz * height, -wv * speed
+        parts = (-wh * math.hypot(dx, dy), -wz * height, -wv * speed)
+        if not self.rest_weight:
+            return parts
+        near = 1.0 - height / self.rest_zone_m
+        if near <= 0.0:
+            return (*parts, 0.0)
+        excess = min(max(self.deck_rest_ratio() - 1.0, 0.0), 1.0)
+        return (*parts, -self.rest_weight * near * excess)
+
+    def deck_rest_ratio(self) -> float:
+        """The true deck's largest rest ratio now (|roll|, |pitch| and |pad vertical
+        speed| over their limits, :func:`~ship_landing_env.rest.rest_ratios`)."""
+        c, s = self.rest, self._deck_state
+        return max(
+            abs(s[2]) / c.max_roll_rad,
+            abs(s[1]) / c.max_pitch_rad,
+            abs(self.deck.velocity[2]) / c.max_pad_vertical_speed_mps,
+        )
 
     def _potential_terms(self) -> dict[str, float]:
         """Potential-based shaping: each term is the step's change of its part of Φ."""
         now, before = self._potential(), self._potential_parts
         self._potential_parts = now
-        return {k: now[i] - before[i] for i, k in enumerate(("horizontal", "height", "speed"))}
-
+        return {k: now[i] - before[i] for i, k in enumerate(self.POTENTIAL_TERMS[: len(now)])}
 
 fill_docstring(LandingEnv, ObservationLayout(20, wind=True))

@@ -22,6 +22,7 @@ from agents.features.end_to_end import (
 )
 from agents.policies.scripted import descent_touchdown_in_s
 from ship_landing_env.obs import unpack_observation
+from ship_landing_env.rest import rest_ratios
 
 DOWN = np.array([0.0, 0.0, -0.5, 0.0], dtype=np.float32)
 
@@ -69,6 +70,68 @@ def test_shaped_height_term_is_its_weight_times_the_height_lost() -> None:
     _, _, _, _, info = env.step(DOWN)
     z1 = u.true_relative_state()[0][2]
     assert info["reward_height"] == pytest.approx(3.0 * (z0 - z1), rel=1e-9)
+
+
+def test_the_rest_term_is_off_by_default_and_changes_nothing() -> None:
+    runs = []
+    for kw in ({}, {"rest_weight": 0.0}):
+        env = gym.make("ShipLanding/Landing-v1", episode_seconds=3.0, **kw)
+        env.reset(seed=5)
+        runs.append([env.step(DOWN)[1:] for _ in range(30)])
+        assert "reward_rest" not in runs[-1][-1][3]
+    assert [r[0] for r in runs[0]] == [r[0] for r in runs[1]]
+
+
+def test_deck_rest_ratio_is_the_true_decks_largest_rest_ratio_now() -> None:
+    env = gym.make("ShipLanding/Landing-v1", lever_arm=(-20.0, 3.0), episode_seconds=5.0)
+    env.reset(seed=2)
+    u = env.unwrapped
+    for _ in range(20):
+        env.step(DOWN)
+    t = u.t0 + u.t
+    m = np.asarray(u.model.motion(np.array([t])))
+    vz = u.model.pad_vertical_velocity(np.array([t]), u.lever_arm)
+    expected = max(float(np.max(r)) for r in rest_ratios(m[:, 2], m[:, 1], vz, u.rest))
+    assert u.deck_rest_ratio() == pytest.approx(expected, rel=1e-6)
+
+
+def test_the_rest_term_charges_being_low_over_a_deck_not_at_rest() -> None:
+    w, zone = 30.0, 20.0  # a zone above the start, so the term acts from the first step
+    env = gym.make("ShipLanding/Landing-v1", rest_weight=w, rest_zone_m=zone, episode_seconds=20.0)
+    env.reset(seed=4)
+    u = env.unwrapped
+    assert u.reward_terms == ("horizontal", "height", "speed", "rest", "terminal")
+    phi0 = u._potential()[3]
+    total, seen_moving = 0.0, False
+    for _ in range(400):
+        _, r, term, trunc, info = env.step(DOWN)
+        terms = {k[7:]: v for k, v in info.items() if k.startswith("reward_")}
+        assert set(terms) == set(u.reward_terms)
+        assert r == pytest.approx(sum(terms.values()), abs=1e-12)
+        total += terms["rest"]
+        height = max(u.true_relative_state()[0][2] - u.params.gear_height_m, 0.0)
+        excess = min(max(u.deck_rest_ratio() - 1.0, 0.0), 1.0)
+        phi = -w * max(1.0 - height / zone, 0.0) * excess
+        assert u._potential()[3] == pytest.approx(phi, abs=1e-12)
+        seen_moving |= phi < -1.0
+        if term or trunc:
+            break
+    assert seen_moving  # seed 4's deck leaves rest while the UAV is in the zone
+    assert total == pytest.approx(u._potential()[3] - phi0, abs=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "field"),
+    [
+        ({"rest_weight": -1.0}, "rest_weight"),
+        ({"rest_weight": float("nan")}, "rest_weight"),
+        ({"rest_zone_m": 0.0}, "rest_zone_m"),
+        ({"rest_weight": 5.0, "reward": "v0"}, "rest_weight"),
+    ],
+)
+def test_bad_rest_term_settings_are_refused_by_name(kwargs: dict, field: str) -> None:
+    with pytest.raises((ValueError, TypeError), match=field):
+        gym.make("ShipLanding/Landing-v1", **kwargs)
 
 
 def test_the_wrapper_holds_the_action_and_sums_rewards() -> None:

@@ -365,4 +365,5 @@ class LandingEnv(ShipLandingBase):
         self._potential_parts = now
         return {k: now[i] - before[i] for i, k in enumerate(self.POTENTIAL_TERMS[: len(now)])}
 
+
 fill_docstring(LandingEnv, ObservationLayout(20, wind=True))

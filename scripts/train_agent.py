@@ -45,7 +45,7 @@ from typing import Annotated, Any
 
 import tyro
 
-from ship_landing_env.validation import check_number
+from ship_landing_env.validation import check_integer, check_number
 
 __all__ = ["Args", "main", "make_env"]
 
@@ -156,6 +156,8 @@ class Args:
     """Gaussian noise on the rule's commands while gathering warm-start data (end_to_end)."""
     bc_dagger_rounds: int = 0
     """DAgger rounds after the first fit: the clone flies, the rule labels (end_to_end)."""
+    critic_warmup_steps: int = 0
+    """PPO: agent steps at the start during which the actor is fixed and only the critic learns."""
     eval_freq: int = 10_000
     """Agent steps (summed over envs) between evaluations; 0 disables."""
     eval_episodes: int = 20
@@ -368,6 +370,9 @@ def main(args: Args) -> Path:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.time()
+    if args.critic_warmup_steps and args.algo != "ppo":
+        raise ValueError("critic_warmup_steps: only for algo 'ppo' (SAC has no such phase)")
+    check_integer("critic_warmup_steps", args.critic_warmup_steps, 0, 10**9)
     if args.init_from is not None and args.bc_steps > 0:
         raise ValueError("init_from, bc_steps: a warm start is either a saved model or cloning")
     raw = _vec_env(args, args.n_envs, args.seed)
@@ -401,6 +406,10 @@ def main(args: Args) -> Path:
         )
     if args.curve_episodes > 0:
         callbacks.append(_curve_callback(args, out, t0))
+    if args.critic_warmup_steps > 0:
+        from agents.training.warmup import CriticWarmup
+
+        callbacks.append(CriticWarmup(args.critic_warmup_steps, verbose=1))
     model = _make_model(args, venv, out) if init is None else _load_model(args, venv, out, init[0])
     bc: dict[str, float] = {}
     if args.bc_steps > 0:

@@ -67,6 +67,10 @@ def test_parse_args_round_trip() -> None:
         parse(Args, ["--env-kwargs", "[5]"])  # not a JSON object
     with pytest.raises(ValueError, match="algo"):
         main(Args(algo="dqn", out="/nonexistent/never"))
+    with pytest.raises(ValueError, match="critic_warmup_steps"):
+        main(Args(algo="sac", critic_warmup_steps=10, out="/nonexistent/never"))
+    with pytest.raises(ValueError, match="critic_warmup_steps"):
+        main(Args(critic_warmup_steps=-1, out="/nonexistent/never"))
 
 
 @pytest.mark.slow

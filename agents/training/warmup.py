@@ -6,7 +6,9 @@ updates then follow advantages from that critic and can undo the warm start befo
 the critic has caught up. :class:`CriticWarmup` keeps the actor's parameters
 (its network, its action head and its log-std) fixed for the first ``steps``
 agent steps of ``learn``, so only the value function learns there; then it
-releases them and PPO trains both as usual.
+releases them and PPO trains both as usual. The ``VecNormalize`` statistics of the
+training envs are held too (their ``training`` flag is off), since a drifting
+observation normalisation would change what a fixed actor does.
 """
 
 from __future__ import annotations
@@ -45,12 +47,19 @@ class CriticWarmup(BaseCallback):
         self.released = False
         self._start = 0
         self._params: list[Any] = []
+        self._normalizer: Any = None
 
     def _on_training_start(self) -> None:
         self._start = self.model.num_timesteps
         self._params = actor_parameters(self.model.policy)
         for p in self._params:
             p.requires_grad_(False)
+        from stable_baselines3.common.vec_env import VecNormalize
+
+        norm = self.model.get_env()
+        self._normalizer = norm if isinstance(norm, VecNormalize) and norm.training else None
+        if self._normalizer is not None:
+            self._normalizer.training = False
         self.released = False
 
     def _on_rollout_end(self) -> None:
@@ -68,6 +77,8 @@ class CriticWarmup(BaseCallback):
     def _release(self) -> None:
         for p in self._params:
             p.requires_grad_(True)
+        if self._normalizer is not None:
+            self._normalizer.training = True
         self.released = True
         if self.verbose:
             print(f"[critic warm-up] actor released at {self.model.num_timesteps} steps")

@@ -41,6 +41,30 @@ def test_only_the_critic_learns_during_the_warmup_then_both() -> None:
     assert warm.released and _changed(a1, actor)
 
 
+def test_the_observation_statistics_are_held_during_the_warmup() -> None:
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    venv = VecNormalize(make_vec_env("Pendulum-v1", n_envs=2, seed=0))
+    model = PPO("MlpPolicy", venv, n_steps=64, batch_size=32, n_epochs=1, seed=0, device="cpu")
+    model.learn(128)  # some statistics to start from
+    mean0, count0 = venv.obs_rms.mean.copy(), venv.obs_rms.count
+    states: list[bool] = []
+
+    class Recording(CriticWarmup):
+        def _on_step(self) -> bool:
+            states.append(venv.training)
+            return True
+
+    warm = Recording(10_000)
+    model.learn(256, callback=warm, reset_num_timesteps=False)
+    assert states and not any(states)
+    assert venv.obs_rms.count == count0 and (venv.obs_rms.mean == mean0).all()
+    assert venv.training  # restored when the actor is released
+    model.learn(128, reset_num_timesteps=False)
+    assert venv.obs_rms.count > count0
+
+
 def test_the_actor_parameters_are_the_actors_own() -> None:
     policy = _ppo().policy
     ids = {id(p) for p in actor_parameters(policy)}

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import Any
+
 import gymnasium as gym
 import pytest
 import torch
@@ -10,11 +13,11 @@ from stable_baselines3 import PPO
 from agents.training.warmup import CriticWarmup, actor_parameters
 
 
-def _snapshot(params: list[torch.Tensor]) -> list[torch.Tensor]:
+def _snapshot(params: Sequence[torch.Tensor]) -> list[torch.Tensor]:
     return [p.detach().clone() for p in params]
 
 
-def _changed(before: list[torch.Tensor], params: list[torch.Tensor]) -> bool:
+def _changed(before: Sequence[torch.Tensor], params: Sequence[torch.Tensor]) -> bool:
     return any(not torch.equal(b, p.detach()) for b, p in zip(before, params, strict=True))
 
 
@@ -48,7 +51,8 @@ def test_the_observation_statistics_are_held_during_the_warmup() -> None:
     venv = VecNormalize(make_vec_env("Pendulum-v1", n_envs=2, seed=0))
     model = PPO("MlpPolicy", venv, n_steps=64, batch_size=32, n_epochs=1, seed=0, device="cpu")
     model.learn(128)  # some statistics to start from
-    mean0, count0 = venv.obs_rms.mean.copy(), venv.obs_rms.count
+    rms: Any = venv.obs_rms  # one Box observation: one RunningMeanStd
+    mean0, count0 = rms.mean.copy(), rms.count
     states: list[bool] = []
 
     class Recording(CriticWarmup):
@@ -59,10 +63,10 @@ def test_the_observation_statistics_are_held_during_the_warmup() -> None:
     warm = Recording(10_000)
     model.learn(256, callback=warm, reset_num_timesteps=False)
     assert states and not any(states)
-    assert venv.obs_rms.count == count0 and (venv.obs_rms.mean == mean0).all()
+    assert rms.count == count0 and (rms.mean == mean0).all()
     assert venv.training  # restored when the actor is released
     model.learn(128, reset_num_timesteps=False)
-    assert venv.obs_rms.count > count0
+    assert rms.count > count0
 
 
 def test_the_actor_parameters_are_the_actors_own() -> None:

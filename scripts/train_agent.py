@@ -156,6 +156,8 @@ class Args:
     """Gaussian noise on the rule's commands while gathering warm-start data (end_to_end)."""
     bc_dagger_rounds: int = 0
     """DAgger rounds after the first fit: the clone flies, the rule labels (end_to_end)."""
+    bc_commit_weight: float = 1.0
+    """Weight of the cloning loss where the rule allows landing (its rare commits), 1 to 1000."""
     critic_warmup_steps: int = 0
     """PPO: agent steps at the start during which the actor is fixed and only the critic learns."""
     eval_freq: int = 10_000
@@ -542,6 +544,7 @@ def _warm_start(args: Args, model: Any, venv: Any) -> dict[str, float]:
         commit_prob=args.bc_commit_prob,
         action_noise=args.bc_action_noise,
         dagger_rounds=args.bc_dagger_rounds,
+        commit_weight=args.bc_commit_weight,
     )
 
 

@@ -17,6 +17,13 @@ the data are gathered with the rule's commands plus Gaussian noise
 ``dagger_rounds`` then adds DAgger (Ross et al. 2011) rounds: the fitted policy
 flies (with the same noise), the rule labels the states it reaches, and the
 actor is refitted on everything gathered so far.
+
+The rule's commits are rare: on Landing-v1 it allows a descent from station in
+about 2 % of the decisions there. An unweighted least-squares fit then learns the
+hold well and the commit poorly (the first DAgger clone held at two thirds of the
+rule's commits from station). ``commit_weight`` weighs the actor's loss on the
+samples where the rule allows landing (:meth:`ScriptedPolicy.decide` is 1) by
+that factor.
 """
 
 from __future__ import annotations
@@ -29,6 +36,7 @@ from tqdm import tqdm
 
 from agents.envinfo import EnvFacts
 from agents.policies.scripted import ScriptedPolicy
+from ship_landing_env.validation import check_number
 
 __all__ = ["behaviour_clone", "collect_expert"]
 
@@ -44,12 +52,13 @@ def collect_expert(
     seed: int = 0,
     action_noise: float = 0.1,
     learner: Callable[[np.ndarray], np.ndarray] | None = None,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Step the (VecNormalize-wrapped, decision-wrapped) ``venv`` for ``n_steps``
     agent steps with the scripted ``rule``; return the raw observations, the
-    rule's decisions and the discounted returns of the normalised rewards
-    (unfinished episodes bootstrapped with 0). VecNormalize's running statistics
-    update on the way.
+    rule's decisions, the discounted returns of the normalised rewards
+    (unfinished episodes bootstrapped with 0) and whether the rule allowed landing
+    at each sample (its :meth:`~ScriptedPolicy.decide`, 0 or 1; on the Timing ids
+    the decisions themselves). VecNormalize's running statistics update on the way.
 
     With ``commit_prob < 1`` the data are gathered by a hesitant copy of the rule:
     where the rule says 1 it acts 1 only with that probability (seeded), so a
@@ -72,18 +81,20 @@ def collect_expert(
         raise ValueError("learner: DAgger rounds need a continuous (end-to-end) action space")
     rng = np.random.default_rng(seed)
     venv.reset()
-    obs_list, act_list, rew_list, done_list = [], [], [], []
+    obs_list, act_list, rew_list, done_list, commit_list = [], [], [], [], []
     for _ in tqdm(range(n_steps), desc=f"expert {rule}", disable=not progress, leave=False):
         raw = venv.get_original_obs()
         env_obs = venv.get_attr("last_raw_obs")
         obs_list.append(raw.copy())
+        commit_list.append(np.array([expert.decide(r) for r in env_obs], dtype=np.int64))
+        acts: np.ndarray
         if continuous:
             acts = np.asarray(expert.predict(np.stack(env_obs))[0], dtype=np.float32)
             base = acts if learner is None else np.asarray(learner(venv.normalize_obs(raw)))
             noise = rng.normal(0.0, action_noise, acts.shape) if action_noise > 0 else 0.0
             taken = np.clip(base + noise, -1.0, 1.0).astype(np.float32)
         else:
-            acts = np.array([expert.decide(r) for r in env_obs], dtype=np.int64)
+            acts = commit_list[-1]
             taken = acts * (rng.random(len(acts)) < commit_prob)  # all of them at commit_prob 1
         act_list.append(acts)
         _, _, dones, _ = venv.step(taken)
@@ -95,7 +106,12 @@ def collect_expert(
     for t in range(len(rewards) - 1, -1, -1):
         g = rewards[t] + gamma * (1.0 - np.asarray(done_list[t], dtype=float)) * g
         returns[t] = g
-    return np.concatenate(obs_list), np.concatenate(act_list), returns.reshape(-1)
+    return (
+        np.concatenate(obs_list),
+        np.concatenate(act_list),
+        returns.reshape(-1),
+        np.concatenate(commit_list),
+    )
 
 
 def behaviour_clone(
@@ -110,6 +126,7 @@ def behaviour_clone(
     commit_prob: float = 1.0,
     action_noise: float = 0.1,
     dagger_rounds: int = 0,
+    commit_weight: float = 1.0,
 ) -> dict[str, float]:
     """Fit ``model.policy``'s action distribution to the rule's decisions by
     maximum likelihood (continuous actions: its mean by least squares), and its
@@ -117,11 +134,14 @@ def behaviour_clone(
     returns the final loss and the training accuracy (continuous: the mean squared
     error of the fitted mean). ``commit_prob``, ``action_noise``: see
     :func:`collect_expert`; ``dagger_rounds`` (continuous only): DAgger rounds of
-    ``n_steps`` each after the first fit, the actor refitted on all data after each."""
+    ``n_steps`` each after the first fit, the actor refitted on all data after each;
+    ``commit_weight`` (1 to 1000): the actor loss's weight on the samples where the
+    rule allows landing, against 1 elsewhere."""
     import torch as th
 
     if dagger_rounds < 0:
         raise ValueError(f"dagger_rounds: must be ≥ 0, got {dagger_rounds!r}")
+    commit_weight = check_number("commit_weight", commit_weight, 1.0, 1000.0, lo_open=False)
     seed = int(model.seed or 0)
     data = [
         collect_expert(
@@ -157,7 +177,9 @@ def behaviour_clone(
         x = th.as_tensor(venv.normalize_obs(raw.astype(np.float32)), dtype=th.float32)
         y = th.as_tensor(np.concatenate([d[1] for d in data]))
         g = th.as_tensor(np.concatenate([d[2] for d in data]), dtype=th.float32)
-        loss = _fit(model.policy, opt, gen, x, y, g, epochs, batch_size, continuous)
+        commits = np.concatenate([d[3] for d in data])
+        w = th.as_tensor(np.where(commits == 1, commit_weight, 1.0), dtype=th.float32)
+        loss = _fit(model.policy, opt, gen, x, y, g, w, epochs, batch_size, continuous)
     policy = model.policy
     with th.no_grad():
         pred = policy.get_distribution(x).mode()
@@ -167,6 +189,8 @@ def behaviour_clone(
             "bc_mse": float(((pred - y) ** 2).sum(dim=1).mean()),
             "bc_samples": float(len(x)),
             "bc_dagger_rounds": float(dagger_rounds),
+            "bc_commit_fraction": float(commits.mean()),
+            "bc_commit_weight": commit_weight,
         }
     return {
         "bc_loss": float(loss),
@@ -183,11 +207,13 @@ def _fit(
     x: Any,
     y: Any,
     g: Any,
+    w: Any,
     epochs: int,
     batch_size: int,
     continuous: bool,
 ) -> float:
-    """Minibatch epochs of the actor (likelihood or least squares) + critic loss."""
+    """Minibatch epochs of the actor (likelihood or least squares, each sample
+    weighted by ``w``) + critic loss."""
     import torch as th
 
     policy.set_training_mode(True)
@@ -201,9 +227,11 @@ def _fit(
             # actor: maximum likelihood of the expert's decisions (continuous: least
             # squares on the mean, the std left as set); critic: the returns
             if continuous:
-                actor = ((dist.distribution.mean - y[idx]) ** 2).sum(dim=1).mean()
+                per = ((dist.distribution.mean - y[idx]) ** 2).sum(dim=1)
             else:
-                actor = -dist.log_prob(y[idx]).mean()
+                per = -dist.log_prob(y[idx])
+            wi = w[idx]
+            actor = (per * wi).sum() / wi.sum()
             loss = actor + 0.5 * ((value - g[idx]) ** 2).mean()
             opt.zero_grad()
             loss.backward()

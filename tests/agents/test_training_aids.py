@@ -271,13 +271,43 @@ def test_dagger_rounds_add_the_clones_own_states_labelled_by_the_rule() -> None:
         return inner(a)
 
     venv.envs[0].step = spy  # type: ignore[method-assign]
-    _, labels, _ = collect_expert(
+    _, labels, _, commits = collect_expert(
         venv, facts, "forecast", 10, 0.99, False, action_noise=0.0, learner=lambda o: up
     )
+    assert commits.shape == (10,) and set(commits.tolist()) <= {0, 1}
     np.testing.assert_array_equal(np.stack(flown), np.repeat(up, 10, axis=0))
     assert np.all(labels[:, 2] < 1.0)  # the rule's labels, not the learner's actions
     with pytest.raises(ValueError, match="dagger_rounds"):
         behaviour_clone(model, venv, facts, n_steps=5, progress=False, dagger_rounds=-1)
+    for bad in (0.5, float("nan")):
+        with pytest.raises(ValueError, match="commit_weight"):
+            behaviour_clone(model, venv, facts, n_steps=5, progress=False, commit_weight=bad)
+
+
+@pytest.mark.parametrize(("weight", "expected"), [(1.0, 0.1), (9.0, 0.5)])
+def test_the_commit_weight_pulls_the_fit_towards_the_rules_commits(
+    weight: float, expected: float
+) -> None:
+    """One state labelled 0 nine times (holds) and 1 once (a commit): the
+    least-squares mean is the weighted mean of the labels."""
+    import torch as th
+    from stable_baselines3 import PPO
+
+    from agents.training.behaviour_cloning import _fit
+
+    model = PPO("MlpPolicy", "Pendulum-v1", seed=0, device="cpu")
+    x = th.zeros((10, 3))
+    y = th.zeros((10, 1))
+    y[9] = 1.0
+    commits = th.zeros(10)
+    commits[9] = 1.0
+    w = th.where(commits == 1, weight, 1.0)
+    opt = th.optim.Adam(model.policy.parameters(), lr=1e-2)
+    gen = th.Generator().manual_seed(0)
+    _fit(model.policy, opt, gen, x, y, th.zeros(10), w, 200, 10, True)
+    with th.no_grad():
+        mean = model.policy.get_distribution(x[:1]).distribution.mean.item()
+    assert mean == pytest.approx(expected, abs=0.02)
 
 
 def test_train_agent_starts_training_episodes_near_the_pad_but_not_the_curves(

@@ -18,12 +18,12 @@ the data are gathered with the rule's commands plus Gaussian noise
 flies (with the same noise), the rule labels the states it reaches, and the
 actor is refitted on everything gathered so far.
 
-The rule's commits are rare: on Landing-v1 it allows a descent from station in
-about 2 % of the decisions there. An unweighted least-squares fit then learns the
-hold well and the commit poorly (the first DAgger clone held at two thirds of the
-rule's commits from station). ``commit_weight`` weighs the actor's loss on the
-samples where the rule allows landing (:meth:`ScriptedPolicy.decide` is 1) by
-that factor.
+The rule's commits are rare: on Landing-v1 it allows landing in under 3 % of
+the cloning samples (``bc_commit_fraction`` in the result), so an unweighted
+least-squares fit is mostly a fit of the hold (``scripts/commit_agreement.py``
+counts where a clone's commits and the rule's differ). ``commit_weight`` weighs
+the actor's loss on the samples where the rule allows landing
+(:meth:`ScriptedPolicy.decide` is 1) by that factor.
 """
 
 from __future__ import annotations

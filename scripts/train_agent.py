@@ -368,13 +368,14 @@ def main(args: Args) -> Path:
         raise ValueError(f"vec_env: unknown {args.vec_env!r}; allowed: subproc, dummy")
     if args.target_kl is not None:
         check_number("target_kl", args.target_kl, 0.0, 10.0, lo_open=True)
+    if args.critic_warmup_steps and args.algo != "ppo":
+        raise ValueError("critic_warmup_steps: only for algo 'ppo' (SAC has no such phase)")
+    check_integer("critic_warmup_steps", args.critic_warmup_steps, 0, 10**9)
+    check_number("bc_commit_weight", args.bc_commit_weight, 1.0, 1000.0, lo_open=False)
     torch.set_num_threads(1)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.time()
-    if args.critic_warmup_steps and args.algo != "ppo":
-        raise ValueError("critic_warmup_steps: only for algo 'ppo' (SAC has no such phase)")
-    check_integer("critic_warmup_steps", args.critic_warmup_steps, 0, 10**9)
     if args.init_from is not None and args.bc_steps > 0:
         raise ValueError("init_from, bc_steps: a warm start is either a saved model or cloning")
     raw = _vec_env(args, args.n_envs, args.seed)

@@ -71,6 +71,9 @@ def test_parse_args_round_trip() -> None:
         main(Args(algo="sac", critic_warmup_steps=10, out="/nonexistent/never"))
     with pytest.raises(ValueError, match="critic_warmup_steps"):
         main(Args(critic_warmup_steps=-1, out="/nonexistent/never"))
+    with pytest.raises(ValueError, match="bc_commit_weight"):
+        main(Args(bc_commit_weight=0.5, out="/nonexistent/never"))
+    assert not Path("/nonexistent/never").exists()  # refused before anything is written
 
 
 @pytest.mark.slow

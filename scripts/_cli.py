@@ -16,11 +16,12 @@ root as ``python -m scripts.NAME --help``.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import TypeVar
 
 import tyro
 
-__all__ = ["parse"]
+__all__ = ["LandingEpisodes", "parse"]
 
 T = TypeVar("T")
 
@@ -28,3 +29,28 @@ T = TypeVar("T")
 def parse(cls: type[T], argv: Sequence[str]) -> T:
     """``cls`` from command-line flags, exactly as the script's ``tyro.cli(Args)`` reads them."""
     return tyro.cli(cls, args=list(argv))
+
+
+@dataclass
+class LandingEpisodes:
+    """The fields of a script that flies one policy over seeded Landing episodes."""
+
+    policy: str = "forecast"
+    """Policy name (scripted or shipped), SB3 zip path or run folder."""
+    env_id: str = "ShipLanding/Landing-v1"
+    """A Landing env id (the policy flies the whole episode)."""
+    episodes: int = 20
+    """Episodes, seeded seed, seed + 1, ... (1..100000)."""
+    seed: int = 20000
+    """First episode seed (keep clear of the reporting seeds' episodes)."""
+
+    def check(self) -> None:
+        """Raise ``ValueError`` naming the field for a bad count, seed or a Timing id."""
+        from ship_landing_env.validation import check_integer
+
+        check_integer("episodes", self.episodes, 1, 100_000)
+        check_integer("seed", self.seed, 0, 2**31 - 1)
+        if "Timing" in self.env_id:
+            raise ValueError(
+                f"env_id: a Landing id (the policy flies the touchdown), got {self.env_id}"
+            )

@@ -24,21 +24,17 @@ from typing import Any
 import numpy as np
 import tyro
 
+from scripts._cli import LandingEpisodes
+
 __all__ = ["Args", "main", "station_zone"]
 
 
 @dataclass
-class Args:
+class Args(LandingEpisodes):
     """Count where an agent's commits agree with the forecast rule's."""
 
     policy: str = "e2e_bc_landing_v1"
     """Policy name (scripted or shipped), SB3 zip path or run folder."""
-    env_id: str = "ShipLanding/Landing-v1"
-    """A Landing env id (the policy flies the whole episode)."""
-    episodes: int = 20
-    """Episodes, seeded seed, seed + 1, ... (1..100000)."""
-    seed: int = 20000
-    """First episode seed (keep clear of the reporting seeds' episodes)."""
     decision_hz: float = 2.0
     """How often the two are compared (Hz; a divisor of the control rate)."""
     out: str | None = None
@@ -65,12 +61,8 @@ def main(args: Args) -> dict[str, Any]:
     from agents.policies import make_policy
     from agents.policies.scripted import ScriptedPolicy, landing_command
     from ship_landing_env.obs import unpack_observation
-    from ship_landing_env.validation import check_integer
 
-    check_integer("episodes", args.episodes, 1, 100_000)
-    check_integer("seed", args.seed, 0, 2**31 - 1)
-    if "Timing" in args.env_id:
-        raise ValueError(f"env_id: a Landing id (the agent flies the descent), got {args.env_id}")
+    args.check()
     env = gym.make(args.env_id)
     facts = env_facts(env)
     every = steps_per_decision(1.0 / facts.control_dt_s, args.decision_hz)

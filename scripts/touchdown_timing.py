@@ -27,23 +27,17 @@ from typing import Any
 import numpy as np
 import tyro
 
+from scripts._cli import LandingEpisodes
+
 __all__ = ["Args", "main", "nearest_rest_offset"]
 
 CHANNELS = ("roll", "pitch", "vz")
 
 
 @dataclass
-class Args:
+class Args(LandingEpisodes):
     """Score where a policy's touchdowns fall relative to the deck's rest periods."""
 
-    policy: str = "forecast"
-    """Policy name (scripted or shipped), SB3 zip path or run folder."""
-    env_id: str = "ShipLanding/Landing-v1"
-    """A Landing env id (the policy flies the whole episode)."""
-    episodes: int = 20
-    """Episodes, seeded seed, seed + 1, ... (1..100000)."""
-    seed: int = 20000
-    """First episode seed (keep clear of the reporting seeds' episodes)."""
     max_offset_s: float = 8.0
     """Largest time shift searched for a rest period (s, 0.1..60)."""
     out: str | None = None
@@ -86,13 +80,8 @@ def main(args: Args) -> dict[str, Any]:
     from agents.policies import make_policy
     from ship_landing_env.validation import check_number
 
-    check_number("episodes", args.episodes, 1, 100_000)
-    check_number("seed", args.seed, 0, 2**31 - 1)
+    args.check()
     check_number("max_offset_s", args.max_offset_s, 0.1, 60.0)
-    if "Timing" in args.env_id:
-        raise ValueError(
-            f"env_id: a Landing id (the policy flies the touchdown), got {args.env_id}"
-        )
     env = gym.make(args.env_id)
     judge: Any = env.unwrapped  # the LandingEnv, whose touchdown_rest_ratios judges
     policy = make_policy(args.policy, env)

@@ -247,10 +247,16 @@ class ScriptedPolicy:
 
     # --- decisions ------------------------------------------------------------
     def _act(self, row: NDArray[np.float64]) -> NDArray[Any]:
-        o = unpack_observation(row, self.facts.layout)
+        return self.act_and_decide(row)[0]
+
+    def act_and_decide(self, row: NDArray[np.floating]) -> tuple[NDArray[Any], int]:
+        """The action on one raw observation and the decision it came from (the
+        rule's test evaluated once): on the Timing ids both are the decision."""
+        o = unpack_observation(np.asarray(row, dtype=np.float64), self.facts.layout)
+        decision = self._decision(o)
         if self.facts.timing:
-            return np.asarray(self._decision(o), dtype=np.int64)
-        return landing_command(o, self.facts, self.flight, self._decision(o) == 1)
+            return np.asarray(decision, dtype=np.int64), decision
+        return landing_command(o, self.facts, self.flight, decision == 1), decision
 
     def decide(self, row: NDArray[np.floating]) -> int:
         """The rule's decision on one raw observation: 1 commit/descend, 0 hold

@@ -86,10 +86,11 @@ def collect_expert(
         raw = venv.get_original_obs()
         env_obs = venv.get_attr("last_raw_obs")
         obs_list.append(raw.copy())
-        commit_list.append(np.array([expert.decide(r) for r in env_obs], dtype=np.int64))
+        pairs = [expert.act_and_decide(r) for r in env_obs]
+        commit_list.append(np.array([d for _, d in pairs], dtype=np.int64))
         acts: np.ndarray
         if continuous:
-            acts = np.asarray(expert.predict(np.stack(env_obs))[0], dtype=np.float32)
+            acts = np.stack([a for a, _ in pairs]).astype(np.float32)
             base = acts if learner is None else np.asarray(learner(venv.normalize_obs(raw)))
             noise = rng.normal(0.0, action_noise, acts.shape) if action_noise > 0 else 0.0
             taken = np.clip(base + noise, -1.0, 1.0).astype(np.float32)

@@ -239,11 +239,10 @@ class LandingEnv(ShipLandingBase):
                 "leave it at 0 for the 'v0' reward"
             )
         self._rest_excess: float | None = None
-        self._n_potential = 4 if self.rest_weight else 3
         if self.reward == "shaped":
             self.reward_terms = self.SHAPED_TERMS
             if self.rest_weight:
-                self.reward_terms = (*self.SHAPED_TERMS[:3], "rest", "terminal")
+                self.reward_terms = (*self.POTENTIAL_TERMS, "terminal")
         super().__init__(**kwargs)
         extra: dict[str, Any] = {}
         if reward != "v0":  # the -v0 ids keep their pickled keywords exactly
@@ -260,7 +259,7 @@ class LandingEnv(ShipLandingBase):
             self, distance_weight=distance_weight, speed_weight=speed_weight, **extra, **kwargs
         )
         self.action_space = gym.spaces.Box(-1.0, 1.0, (4,), np.float32)
-        self._potential_parts: tuple[float, ...] = (0.0,) * self._n_potential
+        self._potential_parts: tuple[float, ...] = (0.0,) * (4 if self.rest_weight else 3)
         self._start_scale = 1.0
 
     def reset(

@@ -4,11 +4,39 @@ from __future__ import annotations
 
 import logging
 import os
-from collections.abc import Callable, Iterator
+import signal
+import subprocess
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
 import pytest
+
+
+def _default_sigint() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
+def _popen_interruptible(cmd: Sequence[str], cwd: Path) -> subprocess.Popen[bytes]:
+    return subprocess.Popen(
+        list(cmd),
+        cwd=cwd,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        start_new_session=True,
+        preexec_fn=_default_sigint,  # runs in the child only, before exec
+    )
+
+
+@pytest.fixture
+def popen_interruptible() -> Callable[[Sequence[str], Path], subprocess.Popen[bytes]]:
+    """``popen_interruptible(cmd, cwd)`` starts ``cmd`` in its own session with pipes,
+    as a terminal's foreground job would run it: with SIGINT at its default
+    disposition. A shell that runs the suite in the background (``cmd &``,
+    ``nohup``) starts it with SIGINT ignored, and every child inherits that across
+    ``exec``: a Ctrl-C test would then time out on a command that cannot be
+    interrupted at all."""
+    return _popen_interruptible
 
 
 @pytest.fixture(scope="module")

@@ -16,6 +16,7 @@ import subprocess
 import sys
 import threading
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import IO
 
@@ -75,16 +76,14 @@ def _running(pid: int) -> bool:
 
 @pytest.mark.parametrize("target", ["process group", "command only"])
 def test_ctrl_c_stops_the_workers_and_keeps_the_finished_episodes(
-    target: str, tmp_path: Path
+    target: str, tmp_path: Path, popen_interruptible: Callable[..., subprocess.Popen[bytes]]
 ) -> None:
     out = tmp_path / "partial.json"
     cmd = [
         sys.executable, "-m", "agents.cli", "evaluate", "--policy", "forecast",
         "--episodes", str(EPISODES), "--workers", "2", "--seed", "5", "--json", str(out),
     ]  # fmt: skip
-    proc = subprocess.Popen(
-        cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True
-    )
+    proc = popen_interruptible(cmd, ROOT)
     assert proc.stderr is not None
     progress = _Progress(proc.stderr)
     try:

@@ -13,6 +13,7 @@ import subprocess
 import sys
 import threading
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import IO, Any
 
@@ -405,16 +406,16 @@ class _Progress:
 
 @pytest.mark.slow
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="process groups")
-def test_ctrl_c_of_the_command_writes_the_partial_json(tmp_path: Path) -> None:
+def test_ctrl_c_of_the_command_writes_the_partial_json(
+    tmp_path: Path, popen_interruptible: Callable[..., subprocess.Popen[bytes]]
+) -> None:
     out = tmp_path / "partial.json"
     cmd = [
         sys.executable, "-m", "agents.cli", "envelope", "--policy", "naive", "--sea-states",
         "4", "--episodes", str(EPISODES), "--episode-seconds", str(SECONDS), "--workers", "2",
         "--json", str(out),
     ]  # fmt: skip
-    proc = subprocess.Popen(
-        cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True
-    )
+    proc = popen_interruptible(cmd, ROOT)
     assert proc.stderr is not None
     progress = _Progress(proc.stderr)
     try:

@@ -7,10 +7,18 @@ recursive forecast) made fast for windows of hundreds of rows, plus
 :meth:`~LongAutoRegressive.predict_distribution`.
 
 Fit cost: the normal equations of the covariance-method fit (Box, Jenkins &
-Reinsel, *Time Series Analysis*, ch. 7) come from one Gram matrix of the
-window's lagged rows, a single batched BLAS product (a strided view, no index
-arrays), instead of the base class's gather and einsum: about 7× faster at
-240 rows and order 32.
+Reinsel, *Time Series Analysis*, ch. 7) need the Gram matrix
+``G[a, b] = Σ_{t<m} x_{t+a} x_{t+b}`` (``a, b = 0…p``, ``m = n − p`` rows) of the
+window's lagged rows. It is almost Toeplitz: each entry is the lag-``|b − a|``
+correlation of the first ``m`` samples with the series (one ``np.correlate``
+per channel), minus the products that slide out at the window's head and plus
+those that slide in at its tail, ``Σ_{t<min(a,b)} (x_{m+t} x_{m+t+d} − x_t x_{t+d})``
+— a cumulative sum over ``p`` rows. That is ``O(n p + p²)`` per channel instead
+of the ``O(n p²)`` product (the same sums, so the same matrix to rounding). At
+the validated 600 rows and order 96 that took about 0.6× the time of one batched
+BLAS product of the lagged rows, and a whole forecast with its spread
+(the solve, the residual variance from the solved system, and the recursion
+as one matrix product per lead) about 0.6× the former code's.
 
 Spread: the textbook AR forecast-error variance (Box, Jenkins & Reinsel, ch. 5),
 ``var_k = σ² Σ_{j<k} ψ_j²`` with ψ the impulse response of the fitted recursion and
@@ -74,32 +82,53 @@ class LongAutoRegressive(AutoRegressive):
     ) -> None:
         super().__init__(dt=dt, window=window, horizon=horizon, order=order, ridge=ridge)
         self.std_scale = check_std_scale(std_scale, self.horizon)
+        p = self.order
+        # where XᵀX, Xᵀy in the reversed lag order [lag 1 … lag p] sit in G: entry
+        # (u, v) is G[a, a + d] with a = p − 1 − max(u, v), d = |u − v|; Xᵀy[v] is
+        # G[p − 1 − v, p]. Flat indices into the (p + 1, p + 1) correction table [a, d].
+        u, v = np.meshgrid(np.arange(p), np.arange(p), indexing="ij")
+        a, d = (p - 1 - np.maximum(u, v)).ravel(), np.abs(u - v).ravel()
+        self._lag_xtx, self._cell_xtx = d, a * (p + 1) + d
+        self._lag_xty = np.arange(1, p + 1)
+        self._cell_xty = (p - 1 - np.arange(p)) * (p + 1) + self._lag_xty
 
     def _normal_equations(
         self, series: NDArray[np.float64]
     ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
         """``XᵀX (S, p, p)``, ``Xᵀy (S, p)`` and ``yᵀy (S,)`` of the window's AR regression."""
         p = self.order
-        # row i: [x_i, ..., x_{i+p}]; reversed, [target, lag 1, ..., lag p]
-        rows = np.ascontiguousarray(np.lib.stride_tricks.sliding_window_view(series, p + 1, axis=1))
-        gram = np.matmul(rows.transpose(0, 2, 1), rows)[:, ::-1, ::-1]
-        return gram[:, 1:, 1:], gram[:, 0, 1:], gram[:, 0, 0]
+        s, n = series.shape
+        m = n - p
+        # G[a, a + d] = first[d] + cum[a, d] (module docstring): first[d] = Σ_{t<m} x_t x_{t+d}
+        first = np.empty((s, p + 1))
+        for k in range(s):
+            first[k] = np.correlate(series[k], series[k, :m], "valid")
+        padded = np.zeros((s, n + p))  # zeros past the end: products there are never used
+        padded[:, :n] = series
+        windows = np.lib.stride_tricks.sliding_window_view
+        head = windows(padded[:, : 2 * p], p + 1, axis=1)  # head[t, d] = x_{t+d}, t < p
+        tail = windows(padded[:, m : m + 2 * p], p + 1, axis=1)  # x_{m+t+d}
+        slide = tail * tail[:, :, :1]
+        slide -= head * head[:, :, :1]
+        cum = np.zeros((s, p + 1, p + 1))
+        np.cumsum(slide, axis=1, out=cum[:, 1:])
+        flat = cum.reshape(s, -1)
+        xtx = np.take(first, self._lag_xtx, axis=1) + np.take(flat, self._cell_xtx, axis=1)
+        xty = np.take(first, self._lag_xty, axis=1) + np.take(flat, self._cell_xty, axis=1)
+        return xtx.reshape(s, p, p), xty, first[:, 0] + flat[:, p * (p + 1)]
 
     def _solve(
         self, series: NDArray[np.float64]
     ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """Coefficients ``(S, p)`` and one-step residual variances ``(S,)``."""
         p = self.order
-        xtx, xty, yty = self._normal_equations(series)
-        reg = xtx.copy()
-        scale = np.trace(xtx, axis1=1, axis2=2) / p
-        reg[:, np.arange(p), np.arange(p)] += (self.ridge * scale + 1e-300)[:, None]
-        coef = np.linalg.solve(reg, xty[..., None])[..., 0]
-        rss = (
-            yty
-            - 2.0 * np.einsum("sp,sp->s", coef, xty)
-            + np.einsum("sp,spq,sq->s", coef, xtx, coef)
-        )
+        reg, xty, yty = self._normal_equations(series)  # XᵀX, a new array: regularised in place
+        diag = reg.reshape(reg.shape[0], -1)[:, :: p + 1]
+        lam = self.ridge * diag.sum(axis=1) / p + 1e-300
+        diag += lam[:, None]
+        coef = np.linalg.solve(reg, xty[..., None])[..., 0].astype(np.float64, copy=False)
+        # rss = yᵀy − 2 aᵀXᵀy + aᵀXᵀX a, and (XᵀX + λI) a = Xᵀy gives aᵀXᵀX a = aᵀXᵀy − λ|a|²
+        rss = yty - np.einsum("sp,sp->s", coef, xty) - lam * np.einsum("sp,sp->s", coef, coef)
         var = np.maximum(rss, 0.0) / (series.shape[1] - p)
         return coef, var
 
@@ -114,27 +143,25 @@ class LongAutoRegressive(AutoRegressive):
         b = h.shape[0]
         series = h.transpose(0, 2, 1).reshape(b * 3, self.window)
         coef, var = self._solve(series)
-        p = self.order
-        lags = series[:, ::-1][:, :p].copy()  # newest first
-        out = np.empty((b * 3, self.horizon))
-        psi_lags = np.zeros_like(lags) if spread else None
-        psi_sq = np.zeros((b * 3, self.horizon)) if spread else None
-        acc = np.zeros(b * 3)
-        for k in range(self.horizon):
-            nxt = np.einsum("sp,sp->s", coef, lags)
-            out[:, k] = nxt
-            lags[:, 1:] = lags[:, :-1]
-            lags[:, 0] = nxt
-            if psi_lags is not None and psi_sq is not None:
-                psi = np.ones(b * 3) if k == 0 else np.einsum("sp,sp->s", coef, psi_lags)
-                acc += psi * psi
-                psi_sq[:, k] = acc
-                psi_lags[:, 1:] = psi_lags[:, :-1]
-                psi_lags[:, 0] = psi
-        mean = out.reshape(b, 3, self.horizon).transpose(0, 2, 1)
-        if psi_sq is None:
+        p, hz = self.order, self.horizon
+        # One buffer per series, oldest first: the last p samples, then the forecasts;
+        # with the spread, a second row runs the same recursion on an impulse (ψ₀ = 1
+        # at p − 1, zeros before), so its entries p − 1 … are ψ₀, ψ₁, … Each step is
+        # then one product of the reversed coefficients with the last p entries.
+        rows = 2 if spread else 1
+        buf = np.zeros((b * 3, rows, p + hz))
+        buf[:, 0, :p] = series[:, -p:]
+        if spread:
+            buf[:, 1, p - 1] = 1.0
+        back = np.ascontiguousarray(coef[:, ::-1])[:, :, None]  # (S, p, 1): oldest lag first
+        for k in range(hz):
+            buf[:, :, p + k] = np.matmul(buf[:, :, k : k + p], back)[..., 0]
+        mean = buf[:, 0, p:].reshape(b, 3, hz).transpose(0, 2, 1)
+        if not spread:
             return mean, None, batched
-        std = np.sqrt(var[:, None] * psi_sq).reshape(b, 3, self.horizon).transpose(0, 2, 1)
+        psi = buf[:, 1, p - 1 : p - 1 + hz]
+        psi_sq = np.cumsum(psi * psi, axis=1)
+        std = np.sqrt(var[:, None] * psi_sq).reshape(b, 3, hz).transpose(0, 2, 1)
         return mean, std * self.std_scale, batched
 
     def predict(self, history: ArrayLike) -> NDArray[np.float64]:

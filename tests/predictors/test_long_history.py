@@ -120,6 +120,42 @@ def test_long_ar_matches_the_base_class() -> None:
         np.testing.assert_allclose(b, a, rtol=1e-7, atol=1e-9 * np.abs(a).max())
 
 
+@pytest.mark.parametrize("window, order", [(600, 96), (160, 24), (40, 20), (41, 20), (10, 1)])
+def test_long_ar_normal_equations_are_the_lagged_rows_gram_matrix(window: int, order: int) -> None:
+    """The sliding-correlation Gram matrix is the plain product of the lagged rows."""
+    series = np.cumsum(np.random.default_rng(window).normal(size=(5, window)), axis=1)
+    rows = np.lib.stride_tricks.sliding_window_view(series, order + 1, axis=1)[:, :, ::-1]
+    gram = np.einsum("sia,sib->sab", rows, rows)  # [target, lag 1, ..., lag p]
+    xtx, xty, yty = LongAutoRegressive(window=window, order=order)._normal_equations(series)
+    scale = np.abs(gram).max()
+    np.testing.assert_allclose(xtx, gram[:, 1:, 1:], rtol=0, atol=1e-12 * scale)
+    np.testing.assert_allclose(xty, gram[:, 0, 1:], rtol=0, atol=1e-12 * scale)
+    np.testing.assert_allclose(yty, gram[:, 0, 0], rtol=0, atol=1e-12 * scale)
+
+
+def test_long_ar_spread_is_the_impulse_response_formula() -> None:
+    """With the fit fixed (an AR(2), σ² = 0.3), ``predict_distribution`` gives the
+    recursion's forecast and ``σ √(Σ_{j<k} ψ_j²)`` with ψ the impulse response."""
+    a1, a2, var = 1.5, -0.8, 0.3
+    f = LongAutoRegressive(window=40, order=2, horizon=6, std_scale=1.0)
+    f._solve = lambda series: (  # type: ignore[method-assign]
+        np.tile([a1, a2], (series.shape[0], 1)),
+        np.full(series.shape[0], var),
+    )
+    hist = np.cumsum(np.random.default_rng(1).normal(size=(40, 3)), axis=0)
+    mean, std = f.predict_distribution(hist)
+    x = list(hist[-2:].T)  # per channel: the last two samples, oldest first
+    psi = [1.0, a1]
+    for _ in range(4):
+        psi.append(a1 * psi[-1] + a2 * psi[-2])
+    for c in range(3):
+        xs = list(x[c])
+        for k in range(6):
+            xs.append(a1 * xs[-1] + a2 * xs[-2])
+            assert mean[k, c] == pytest.approx(xs[-1], rel=1e-12)
+            assert std[k, c] == pytest.approx(np.sqrt(var * sum(q * q for q in psi[: k + 1])))
+
+
 def test_kalman_tracks_two_modes() -> None:
     w1, w2 = 0.55, 0.95
     t_last = 321.0

@@ -44,6 +44,9 @@ class EnvFacts:
     """Timing-v0: seconds from commit to touchdown (0 on Landing-v0)."""
     velocity_scale: tuple[float, float, float, float] = (1.0, 1.0, 1.0, 1.0)
     """Landing-v0: (vx, vy, vz m/s, yaw rate rad/s) at action ±1."""
+    forecaster: str | None = None
+    """The name the env's forecaster was built from (``"ar_long"``); ``None`` for
+    a forecaster instance or none."""
 
     def scale_velocity_command(
         self, vx: float, vy: float, vz: float, yaw_rate: float
@@ -77,6 +80,7 @@ def env_facts(env: Any) -> EnvFacts:
         touchdown_height_m=float(u.params.gear_height_m),
         descent_duration_s=float(getattr(u, "descent_duration_s", 0.0)) if timing else 0.0,
         velocity_scale=scale,
+        forecaster=getattr(u, "forecaster_name", None),
     )
 
 

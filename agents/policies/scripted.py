@@ -28,6 +28,9 @@ The margins of a rule (:class:`~agents.policies.rest_forecast.RestMargins`) depe
 on the env id's version (:func:`margins_for`): the ``-v0`` ids keep the first
 release's (:data:`DEFAULT_MARGINS`, :data:`LANDING_MARGINS`), the ``-v1`` ids,
 irregular ones included, use :data:`V1_TIMING_MARGINS` and :data:`V1_LANDING_MARGINS`.
+A forecaster may have margins of its own on an env id
+(:data:`FORECASTER_MARGINS`, for an env built with that forecaster's name), and an
+observation with the forecast's spread takes :data:`SPREAD_MARGIN_TABLES`.
 """
 
 from __future__ import annotations
@@ -48,6 +51,7 @@ from ship_landing_env.rest import at_rest, pad_vertical_velocity_from_motion
 __all__ = [
     "DEFAULT_MARGINS",
     "LANDING_MARGINS",
+    "FORECASTER_MARGINS",
     "MARGIN_TABLES",
     "RULES",
     "SPREAD_MARGIN_TABLES",
@@ -146,6 +150,27 @@ vz_scale 0.85, spread_z 1 (47 % + 87 %), which had more unsafe touchdowns;
 spread_z 1.5 timed out in 5–13 % of the episodes."""
 
 
+FORECASTER_MARGINS: dict[tuple[str, str], dict[str, RestMargins]] = {
+    ("ShipLanding/Timing-v1", "ar_long"): {
+        "forecast": RestMargins(scale=0.98, lead_s=0.3, lag_s=0.3, vz_scale=0.85),
+    },
+}
+"""Margins tuned for one forecaster on one env id, by ``(env id, forecaster name)``:
+used instead of :data:`MARGIN_TABLES`' when the env was built with that
+forecaster's name (``forecaster="ar_long"``; :attr:`EnvFacts.forecaster`) and its
+observation has no spread.
+
+``ar_long`` on ``Timing-v1``: the frozen v1 margins were tuned with the sine-trained
+``lstm``, and with ``ar_long``, whose forecasts of the sine seas are 3–7× more
+accurate, they mostly wait: 85 % on the tuning seas, 15 timeouts and no landing
+outside a rest period. Chosen on seed 77 only (100 episodes per setting; scale
+0.9/0.98 × lead = lag 0.15/0.3 s × vz_scale 0.7/0.85/0.98;
+``docs/forecasters/closed_loop/tuning_ar_long_seed77.json``): 97 % (3 timeouts,
+no failed touchdown). With lead = lag 0.15 s, 84–95 %; vz_scale 0.98 let 3–15 %
+land outside a rest period. Scale 0.98 is the grid's edge. Not tuned, so not
+listed: TimingIrregular-v1, where ``ar_long`` keeps the frozen margins."""
+
+
 def env_version(env_id: str) -> int:
     """The ``-vN`` version of an env id (``ShipLanding/Landing-v1`` → 1); 0 for a
     name without one (an env built from its class, not by id)."""
@@ -154,16 +179,21 @@ def env_version(env_id: str) -> int:
 
 
 def margins_for(rule: str, facts: EnvFacts) -> RestMargins:
-    """The default margins of ``rule`` on the env of ``facts``: from
+    """The default margins of ``rule`` on the env of ``facts``, from the first table
+    that lists the rule: :data:`SPREAD_MARGIN_TABLES` when the observation carries
+    the forecast's spread; :data:`FORECASTER_MARGINS` when it does not and the env
+    was built with a forecaster's name that the table lists for its id; else
     :data:`MARGIN_TABLES` by the id's version (a newer version than the tables
-    know uses the newest table) and env kind, or from :data:`SPREAD_MARGIN_TABLES`
-    when the observation carries the forecast's spread and that table lists the
-    rule; no margins (``RestMargins()``) for a rule a table does not list (``naive``)."""
+    know uses the newest table) and env kind. No margins (``RestMargins()``) for
+    a rule no table lists (``naive``)."""
     known = sorted({v for v, _ in MARGIN_TABLES})
     version = max([v for v in known if v <= env_version(facts.env_id)], default=known[0])
-    spread = SPREAD_MARGIN_TABLES.get((version, facts.timing), {}) if facts.layout.spread else {}
-    if rule in spread:
-        return spread[rule]
+    if facts.layout.spread:
+        own = SPREAD_MARGIN_TABLES.get((version, facts.timing), {})
+    else:
+        own = FORECASTER_MARGINS.get((facts.env_id, facts.forecaster or ""), {})
+    if rule in own:
+        return own[rule]
     return MARGIN_TABLES[(version, facts.timing)].get(rule, RestMargins())
 
 

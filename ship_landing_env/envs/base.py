@@ -86,7 +86,10 @@ class ShipLandingBase(gym.Env[NDArray[np.float32], Any], ObserverAttributes, EzP
         self.render_mode = cfg.check_render_mode(render_mode)
         self.metadata = {**self.metadata, "render_fps": self.control_hz}
         self.observer = DeckObserver(
-            resolve_forecaster(forecaster), self.noise_std, forecast_spread
+            resolve_forecaster(forecaster),
+            self.noise_std,
+            forecast_spread,
+            name=forecaster if isinstance(forecaster, str) else None,
         )
         self.sensing = SensingPipeline(sensing, self.lever_arm)
         self.wind = Wind(WindSpec.from_spec(wind))

@@ -118,12 +118,21 @@ class DeckObserver:
         Also keep the forecast's standard deviations (:attr:`forecast_std`), from
         the forecaster's ``predict_distribution`` (zero for the oracle, which
         knows the future); :func:`check_spread_forecaster` says which qualify.
+    name:
+        The name the forecaster was resolved from (``"ar_long"``), or ``None``
+        for an instance or no forecaster. Policies read it to pick margins tuned
+        for that forecaster (:func:`agents.policies.scripted.margins_for`).
     """
 
     def __init__(
-        self, forecaster: Forecaster | None, noise_std: NDArray[np.float64], spread: bool = False
+        self,
+        forecaster: Forecaster | None,
+        noise_std: NDArray[np.float64],
+        spread: bool = False,
+        name: str | None = None,
     ) -> None:
         self.forecaster = forecaster
+        self.name = name
         self.truth = isinstance(forecaster, TruthForecaster)
         self.spread = check_spread_forecaster(forecaster, spread)
         if forecaster is None:
@@ -245,6 +254,12 @@ class ObserverAttributes:
     def forecaster(self) -> Any:
         """The forecaster instance (``None`` without one)."""
         return self.observer.forecaster
+
+    @property
+    def forecaster_name(self) -> str | None:
+        """The name the forecaster was given by (``forecaster="ar_long"``); ``None``
+        for a forecaster passed as an instance, or none."""
+        return self.observer.name
 
     @property
     def forecast_dt(self) -> float:

@@ -243,3 +243,40 @@ def test_a_huge_spread_stops_every_commit_and_a_zero_one_changes_nothing() -> No
         obs, *_ = env.step(0)  # keep holding, to see many decisions
     assert commits > 0 and zero_same == 900
     env.close()
+
+
+def test_a_forecaster_s_own_margins_apply_only_where_they_were_tuned() -> None:
+    """``FORECASTER_MARGINS`` holds for its env id built with that forecaster's name:
+    not on the other Timing id, not for an instance of the same forecaster, and not
+    when the observation carries the spread (the spread-aware margins win there)."""
+    from agents.envinfo import env_facts
+    from agents.policies.scripted import (
+        FORECASTER_MARGINS,
+        SPREAD_MARGIN_TABLES,
+        V1_TIMING_MARGINS,
+        margins_for,
+    )
+    from predictors import load_forecaster
+
+    own = FORECASTER_MARGINS[("ShipLanding/Timing-v1", "ar_long")]["forecast"]
+    assert own != V1_TIMING_MARGINS["forecast"]
+
+    def margins(env_id: str, **kwargs: object) -> object:
+        env = gym.make(env_id, episode_seconds=5.0, **kwargs)
+        try:
+            facts = env_facts(env)
+            return margins_for("forecast", facts), margins_for("oracle", facts)
+        finally:
+            env.close()
+
+    assert margins("ShipLanding/Timing-v1", forecaster="ar_long") == (
+        own,
+        V1_TIMING_MARGINS["oracle"],
+    )
+    plain = (V1_TIMING_MARGINS["forecast"], V1_TIMING_MARGINS["oracle"])
+    assert margins("ShipLanding/TimingIrregular-v1", forecaster="ar_long") == plain
+    assert margins("ShipLanding/Timing-v1", forecaster=load_forecaster("ar_long")) == plain
+    assert margins("ShipLanding/Timing-v1") == plain
+    spread = SPREAD_MARGIN_TABLES[(1, True)]["forecast"]
+    got = margins("ShipLanding/Timing-v1", forecaster="ar_long", forecast_spread=True)
+    assert got == (spread, V1_TIMING_MARGINS["oracle"])

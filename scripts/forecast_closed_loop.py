@@ -8,8 +8,9 @@ i of seed S is the same sea for every forecaster), plus ``--policy oracle`` once
 env; each run writes its own results JSON (with its provenance: commit, weight
 hashes, arguments) under ``runs_dir``, and this script collects them into one
 table. The rule's margins are the env id's frozen ones (tuned on seed 77 with the
-env's default forecaster, ``python -m scripts.tune_margins``); they are not
-re-tuned per forecaster.
+env's default forecaster, ``python -m scripts.tune_margins``), except where
+:data:`agents.policies.scripted.FORECASTER_MARGINS` has margins tuned (also on
+seed 77) for that forecaster on that id; the table marks those cells †.
 
 Each forecaster in ``spread_forecasters`` is also flown with its spread in the
 observation (``--env-kwargs '{"forecaster": NAME, "forecast_spread": true}'``),
@@ -181,8 +182,9 @@ def to_markdown(result: dict[str, Any]) -> str:
         "# The forecast rule with each forecaster (closed loop)",
         "",
         f"{a['episodes']} episodes per env and forecaster, seed {a['seed']} (the same seas for "
-        "every row); the rule's frozen margins (spread-aware rows: the env passes the "
-        "forecast's spread and the rule takes `SPREAD_MARGIN_TABLES`). "
+        "every row); the rule's frozen margins, or † its margins tuned for that forecaster "
+        "on that id (`FORECASTER_MARGINS`, seed 77); spread-aware rows: the env passes the "
+        "forecast's spread and the rule takes `SPREAD_MARGIN_TABLES`. "
         "Command: `python -m scripts.forecast_closed_loop`. "
         "Per-run JSONs (with provenance) are in `closed_loop/`; rows marked * are the README's "
         "v1 tables (`docs/eval/v1/`, the same episodes, the env's default forecaster).",
@@ -190,14 +192,17 @@ def to_markdown(result: dict[str, Any]) -> str:
         "| forecaster | " + " | ".join(_slug(e) for e in result["results"]) + " |",
         "|---|" + "---|" * len(result["results"]),
     ]
+    from agents.policies.scripted import FORECASTER_MARGINS
+
     names = list(next(iter(result["results"].values())))
     for name in names:
         cells = []
-        for env_rows in result["results"].values():
+        for env_id, env_rows in result["results"].items():
             r = env_rows[name]
             ci = r.get("ci95")
             ci_s = f" ({100 * ci[0]:.1f}–{100 * ci[1]:.1f})" if ci else ""
             star = "*" if r.get("source", "").startswith("docs/eval") else ""
+            star += "†" if (env_id, name) in FORECASTER_MARGINS else ""
             cells.append(f"{100 * r['success_rate']:.1f} %{star}{ci_s}")
         if name == "oracle":
             label = "oracle (true future; the bound)"

@@ -161,8 +161,8 @@ forecaster's name (``forecaster="ar_long"``; :attr:`EnvFacts.forecaster`) and it
 observation has no spread.
 
 ``ar_long`` on ``Timing-v1``: the frozen v1 margins were tuned with the sine-trained
-``lstm``, and with ``ar_long``, whose forecasts of the sine seas are 3–7× more
-accurate, they mostly wait: 85 % on the tuning seas, 15 timeouts and no landing
+``lstm``, and with ``ar_long``, whose 5-s errors on the sine seas are 3.7–6.8×
+smaller (NRMSE), they mostly wait: 85 % on the tuning seas, 15 timeouts and no landing
 outside a rest period. Chosen on seed 77 only (100 episodes per setting; scale
 0.9/0.98 × lead = lag 0.15/0.3 s × vz_scale 0.7/0.85/0.98;
 ``docs/forecasters/closed_loop/tuning_ar_long_seed77.json``): 97 % (3 timeouts,

@@ -41,3 +41,17 @@ def test_closed_loop_runs_evaluate_per_forecaster_and_reuses_runs(tmp_path: Path
 def test_summary_rejects_an_incomplete_run() -> None:
     with pytest.raises(ValueError, match="complete"):
         forecast_closed_loop._summary({"complete": False, "results": []})
+
+
+def test_markdown_marks_the_cells_flown_with_a_forecaster_s_own_margins() -> None:
+    def row(rate: float) -> dict[str, object]:
+        return {"success_rate": rate, "ci95": [rate - 0.1, rate + 0.1], "source": "closed_loop/"}
+
+    envs = ("ShipLanding/Timing-v1", "ShipLanding/TimingIrregular-v1")
+    result = {
+        "args": {"episodes": 500, "seed": 2026},
+        "results": {e: {"ar_long": row(0.5), "ar_long+spread": row(0.4)} for e in envs},
+    }
+    md = forecast_closed_loop.to_markdown(result)
+    assert "| forecast + `ar_long` | 50.0 %† (40.0–60.0) | 50.0 % (40.0–60.0) |" in md
+    assert "| forecast, spread-aware + `ar_long` | 40.0 % (30.0–50.0) | 40.0 % (30.0–50.0) |" in md

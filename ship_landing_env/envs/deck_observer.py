@@ -120,8 +120,8 @@ class DeckObserver:
         knows the future); :func:`check_spread_forecaster` says which qualify.
     name:
         The name the forecaster was resolved from (``"ar_long"``), or ``None``
-        for an instance or no forecaster. Policies read it to pick margins tuned
-        for that forecaster (:func:`agents.policies.scripted.margins_for`).
+        for an instance or no forecaster. A policy may read it, for example to
+        pick margins tuned for that forecaster.
     """
 
     def __init__(

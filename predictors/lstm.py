@@ -301,8 +301,6 @@ class LSTMForecaster:
             np.ascontiguousarray(_fuse_gates(a[f"w_hh_l{k}"], h).T).astype(dt_)
             for k in range(self.layers)
         ]
-        self._head_w = np.ascontiguousarray(a["head_multi_w"].T).astype(dt_)
-        self._head_b = a["head_multi_b"].astype(dt_)
         self._skip_w = np.ascontiguousarray(a["head_skip_w"].T).astype(dt_) if self.skip else None
         self._one_w = np.ascontiguousarray(a["head_one_w"].T).astype(dt_)
         self._one_b = a["head_one_b"].astype(dt_)
@@ -324,13 +322,20 @@ class LSTMForecaster:
                 for r in rows
             ]
         self.experts = int(cfg.get("experts", 1)) if self.skip else 1
-        if self.experts > 1:
-            self._gate_w = np.ascontiguousarray(a["ctx_gate_w"].T).astype(dt_)
-            self._gate_b = a["ctx_gate_b"].astype(dt_)
         self.gaussian = cfg["gaussian"]
+        # The heads that read [last hidden, context] side by side in one product:
+        # the mean, the log-spread (gaussian) and the highways' gate logits (which
+        # read the context only: zero rows for the hidden state).
+        w_parts, b_parts = [a["head_multi_w"]], [a["head_multi_b"]]
         if self.gaussian:
-            self._ls_w = np.ascontiguousarray(a["head_logstd_w"].T).astype(dt_)
-            self._ls_b = a["head_logstd_b"].astype(dt_)
+            w_parts.append(a["head_logstd_w"])
+            b_parts.append(a["head_logstd_b"])
+        if self.experts > 1:
+            w_parts.append(np.concatenate([np.zeros((self.experts, h)), a["ctx_gate_w"]], axis=1))
+            b_parts.append(a["ctx_gate_b"])
+        self._heads_w = np.ascontiguousarray(np.concatenate(w_parts, axis=0).T).astype(dt_)
+        self._heads_b = np.concatenate(b_parts).astype(dt_)
+        self._n_out = 3 * self.horizon
 
     @classmethod
     def from_file(cls, path: str | Path, dtype: Any = np.float32) -> LSTMForecaster:
@@ -478,21 +483,28 @@ class LSTMForecaster:
         xn, r, e = self._normalise(x)
         last = self._last_hidden(xn, e)
         feat = last if e is None else np.concatenate([last, e], axis=1)
-        out = feat @ self._head_w
-        out += self._head_b
+        z = feat @ self._heads_w  # [mean | log-spread | gate logits]
+        z += self._heads_b
+        n = self._n_out
+        out = z[:, :n]
         if self._skip_w is not None:
             lin = xn.reshape(b, -1) @ self._skip_w
             if self.experts > 1:  # a mixture of linear highways, weighted by the context
-                assert e is not None
-                g = e @ self._gate_w + self._gate_b
+                g = z[:, -self.experts :]
                 g = np.exp(g - g.max(axis=1, keepdims=True))
                 g /= g.sum(axis=1, keepdims=True)
-                lin = np.einsum("bm,bmk->bk", g, lin.reshape(b, self.experts, -1))
+                if b == 1:
+                    lin = np.dot(g[0], lin.reshape(self.experts, -1))[None]
+                else:
+                    lin = np.einsum("bm,bmk->bk", g, lin.reshape(b, self.experts, -1))
             out += lin
         out = out.reshape(b, self.horizon, 3)
         sd = None
         if spread:
-            sd = np.exp(np.clip(feat @ self._ls_w + self._ls_b, -20.0, 20.0))
+            sd = z[:, n : 2 * n]
+            np.maximum(sd, -20.0, out=sd)
+            np.minimum(sd, 20.0, out=sd)
+            np.exp(sd, out=sd)
             sd = sd.reshape(b, self.horizon, 3)
             if r is not None:
                 sd *= r

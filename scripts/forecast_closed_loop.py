@@ -75,6 +75,8 @@ class Args:
     """Markdown table ("" to skip)"""
     out_json: str = str(REPO / "docs" / "forecasters" / "closed_loop.json")
     """collected JSON ("" to skip)"""
+    env_kwargs: str = "{}"
+    """JSON object of gym.make kwargs for every run, e.g. '{"wind": null}' (no table is reused)"""
 
 
 def _slug(env_id: str) -> str:
@@ -106,10 +108,26 @@ def _from_tables(args: Args, env_id: str, policy: str) -> dict[str, Any] | None:
     return None
 
 
+def extra_env_kwargs(args: Args) -> dict[str, Any]:
+    """``args.env_kwargs`` as a dict; ``ValueError`` naming the field otherwise."""
+    try:
+        extra = json.loads(args.env_kwargs)
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"env_kwargs: not valid JSON ({exc}): {args.env_kwargs!r}") from exc
+    if not isinstance(extra, dict):
+        raise ValueError(f"env_kwargs: expected a JSON object, got {args.env_kwargs!r}")
+    for key in ("forecaster", "forecast_spread"):
+        if key in extra:
+            raise ValueError(f"env_kwargs: {key!r} is set per row by this script")
+    return extra
+
+
 def _run(
     args: Args, env_id: str, policy: str, forecaster: str | None, spread: bool = False
 ) -> dict[str, Any]:
-    if not spread and (forecaster is None or forecaster == default_forecaster(env_id)):
+    extra = extra_env_kwargs(args)
+    default = forecaster is None or forecaster == default_forecaster(env_id)
+    if not spread and not extra and default:
         table = _from_tables(args, env_id, policy)
         if table is not None:
             return table
@@ -127,10 +145,12 @@ def _run(
     cmd = [sys.executable, "-m", "agents.cli", "evaluate", "--policy", policy, "--env", env_id]
     cmd += ["--episodes", str(args.episodes), "--seed", str(args.seed)]
     cmd += ["--workers", str(args.workers), "--json", str(out)]
+    kwargs: dict[str, Any] = dict(extra)
     if forecaster is not None:
-        kwargs: dict[str, Any] = {"forecaster": forecaster}
+        kwargs["forecaster"] = forecaster
         if spread:
             kwargs["forecast_spread"] = True
+    if kwargs:
         cmd += ["--env-kwargs", json.dumps(kwargs)]
     out.parent.mkdir(parents=True, exist_ok=True)
     print("$", " ".join(cmd[1:]), flush=True)
@@ -141,6 +161,7 @@ def _run(
 
 def main(args: Args) -> dict[str, Any]:
     """Run (or reuse) every evaluation and write the collected table."""
+    extra_env_kwargs(args)  # a bad value fails before any run
     rows: dict[str, dict[str, Any]] = {}
     for env_id in args.envs:
         rows[env_id] = {}
@@ -176,6 +197,30 @@ def _summary(res: dict[str, Any]) -> dict[str, Any]:
     }
 
 
+def _rel(value: Any) -> str:
+    """A path under the repository as written from its root; anything else as is."""
+    p = Path(str(value))
+    return str(p.relative_to(REPO)) if p.is_absolute() and p.is_relative_to(REPO) else str(value)
+
+
+def command_line(a: dict[str, Any]) -> str:
+    """The command that gives these arguments: the script and its non-default options."""
+    parts = ["python -m scripts.forecast_closed_loop"]
+    for key, default in asdict(Args()).items():
+        value = a.get(key, default)
+        if value == default or (isinstance(value, list) and tuple(value) == default):
+            continue
+        flag = "--" + key.replace("_", "-")
+        if isinstance(value, bool):
+            parts.append(flag if value else "--no-" + key.replace("_", "-"))
+        elif isinstance(value, (list, tuple)):
+            parts.append(" ".join([flag, *(_rel(v) for v in value)]))
+        else:
+            text = _rel(value)
+            parts.append(f"{flag} '{text}'" if key == "env_kwargs" else f"{flag} {text}")
+    return " ".join(parts)
+
+
 def to_markdown(result: dict[str, Any]) -> str:
     a = result["args"]
     lines = [
@@ -185,9 +230,14 @@ def to_markdown(result: dict[str, Any]) -> str:
         "every row); the rule's frozen margins, or † its margins tuned for that forecaster "
         "on that id (`FORECASTER_MARGINS`, seed 77); spread-aware rows: the env passes the "
         "forecast's spread and the rule takes `SPREAD_MARGIN_TABLES`. "
-        "Command: `python -m scripts.forecast_closed_loop`. "
-        "Per-run JSONs (with provenance) are in `closed_loop/`; rows marked * are the README's "
-        "v1 tables (`docs/eval/v1/`, the same episodes, the env's default forecaster).",
+        f"Command: `{command_line(a)}`. "
+        f"Per-run JSONs (with provenance) are in `{_rel(a.get('runs_dir', Args().runs_dir))}/`; "
+        "rows marked * are the README's v1 tables (`docs/eval/v1/`, the same episodes, the "
+        "env's default forecaster).",
+    ]
+    if a.get("env_kwargs", "{}") != "{}":
+        lines[-1] += f" Every run is built with `{a['env_kwargs']}` as well."
+    lines += [
         "",
         "| forecaster | " + " | ".join(_slug(e) for e in result["results"]) + " |",
         "|---|" + "---|" * len(result["results"]),

@@ -55,3 +55,27 @@ def test_markdown_marks_the_cells_flown_with_a_forecaster_s_own_margins() -> Non
     md = forecast_closed_loop.to_markdown(result)
     assert "| forecast + `ar_long` | 50.0 %† (40.0–60.0) | 50.0 % (40.0–60.0) |" in md
     assert "| forecast, spread-aware + `ar_long` | 40.0 % (30.0–50.0) | 40.0 % (30.0–50.0) |" in md
+
+
+def test_extra_env_kwargs_are_checked_and_named_in_the_command() -> None:
+    from dataclasses import asdict
+
+    for bad, match in [
+        ("[1]", "JSON object"),
+        ("{", "valid JSON"),
+        ('{"forecaster": "x"}', "per row"),
+    ]:
+        with pytest.raises(ValueError, match=f"env_kwargs: .*{match}"):
+            forecast_closed_loop.main(forecast_closed_loop.Args(env_kwargs=bad))
+    args = forecast_closed_loop.Args(
+        envs=("ShipLanding/TimingIrregular-v1",), env_kwargs='{"wind": null}', tables=()
+    )
+    assert forecast_closed_loop.extra_env_kwargs(args) == {"wind": None}
+    cmd = forecast_closed_loop.command_line(asdict(args))
+    assert cmd == (
+        "python -m scripts.forecast_closed_loop --envs ShipLanding/TimingIrregular-v1 "
+        "--tables --env-kwargs '{\"wind\": null}'"
+    )
+    assert forecast_closed_loop.command_line(asdict(forecast_closed_loop.Args())) == (
+        "python -m scripts.forecast_closed_loop"
+    )

@@ -50,8 +50,8 @@ from ship_landing_env.rest import at_rest, pad_vertical_velocity_from_motion
 
 __all__ = [
     "DEFAULT_MARGINS",
-    "LANDING_MARGINS",
     "FORECASTER_MARGINS",
+    "LANDING_MARGINS",
     "MARGIN_TABLES",
     "RULES",
     "SPREAD_MARGIN_TABLES",
@@ -156,7 +156,7 @@ FORECASTER_MARGINS: dict[tuple[str, str], dict[str, RestMargins]] = {
     },
 }
 """Margins tuned for one forecaster on one env id, by ``(env id, forecaster name)``:
-used instead of :data:`MARGIN_TABLES`' when the env was built with that
+used instead of :data:`MARGIN_TABLES` when the env was built with that
 forecaster's name (``forecaster="ar_long"``; :attr:`EnvFacts.forecaster`) and its
 observation has no spread.
 

@@ -15,13 +15,15 @@ root as ``python -m scripts.NAME --help``.
 
 from __future__ import annotations
 
+import dataclasses
+import json
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TypeVar
+from typing import Any, TypeVar
 
 import tyro
 
-__all__ = ["LandingEpisodes", "parse"]
+__all__ = ["LandingEpisodes", "argv_of", "parse"]
 
 T = TypeVar("T")
 
@@ -29,6 +31,28 @@ T = TypeVar("T")
 def parse(cls: type[T], argv: Sequence[str]) -> T:
     """``cls`` from command-line flags, exactly as the script's ``tyro.cli(Args)`` reads them."""
     return tyro.cli(cls, args=list(argv))
+
+
+def argv_of(args: Any) -> list[str]:
+    """Flags that give the dataclass ``args`` back through ``tyro.cli`` (only the
+    fields that differ from the class's defaults): booleans as ``--flag`` or
+    ``--no-flag``, dicts as JSON, tuples as one value each."""
+    argv: list[str] = []
+    default = type(args)()
+    for f in dataclasses.fields(args):
+        v, d = getattr(args, f.name), getattr(default, f.name)
+        if v == d:
+            continue
+        flag = "--" + f.name.replace("_", "-")
+        if isinstance(v, bool):
+            argv.append(flag if v else "--no-" + f.name.replace("_", "-"))
+        elif isinstance(v, dict):
+            argv += [flag, json.dumps(v)]
+        elif isinstance(v, tuple):
+            argv += [flag, *map(str, v)]
+        else:
+            argv += [flag, str(v)]
+    return argv
 
 
 @dataclass

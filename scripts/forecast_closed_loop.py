@@ -31,13 +31,16 @@ from __future__ import annotations
 
 import json
 import os
+import shlex
 import subprocess
 import sys
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 from typing import Any
 
 import tyro
+
+from scripts._cli import argv_of
 
 REPO = Path(__file__).resolve().parents[1]
 SPREAD_SUFFIX = "+spread"
@@ -123,9 +126,13 @@ def extra_env_kwargs(args: Args) -> dict[str, Any]:
 
 
 def _run(
-    args: Args, env_id: str, policy: str, forecaster: str | None, spread: bool = False
+    args: Args,
+    extra: dict[str, Any],
+    env_id: str,
+    policy: str,
+    forecaster: str | None,
+    spread: bool = False,
 ) -> dict[str, Any]:
-    extra = extra_env_kwargs(args)
     default = forecaster is None or forecaster == default_forecaster(env_id)
     if not spread and not extra and default:
         table = _from_tables(args, env_id, policy)
@@ -161,15 +168,17 @@ def _run(
 
 def main(args: Args) -> dict[str, Any]:
     """Run (or reuse) every evaluation and write the collected table."""
-    extra_env_kwargs(args)  # a bad value fails before any run
+    extra = extra_env_kwargs(args)  # a bad value fails before any run
     rows: dict[str, dict[str, Any]] = {}
     for env_id in args.envs:
         rows[env_id] = {}
         for fc in args.forecasters:
-            rows[env_id][fc] = _summary(_run(args, env_id, "forecast", fc))
+            rows[env_id][fc] = _summary(_run(args, extra, env_id, "forecast", fc))
         for fc in args.spread_forecasters:
-            rows[env_id][fc + SPREAD_SUFFIX] = _summary(_run(args, env_id, "forecast", fc, True))
-        rows[env_id]["oracle"] = _summary(_run(args, env_id, "oracle", None))
+            rows[env_id][fc + SPREAD_SUFFIX] = _summary(
+                _run(args, extra, env_id, "forecast", fc, True)
+            )
+        rows[env_id]["oracle"] = _summary(_run(args, extra, env_id, "oracle", None))
     result = {"args": asdict(args), "results": rows}
     if args.out_json:
         Path(args.out_json).write_text(json.dumps(result, indent=2) + "\n")
@@ -204,21 +213,16 @@ def _rel(value: Any) -> str:
 
 
 def command_line(a: dict[str, Any]) -> str:
-    """The command that gives these arguments: the script and its non-default options."""
-    parts = ["python -m scripts.forecast_closed_loop"]
-    for key, default in asdict(Args()).items():
-        value = a.get(key, default)
-        if value == default or (isinstance(value, list) and tuple(value) == default):
-            continue
-        flag = "--" + key.replace("_", "-")
-        if isinstance(value, bool):
-            parts.append(flag if value else "--no-" + key.replace("_", "-"))
-        elif isinstance(value, (list, tuple)):
-            parts.append(" ".join([flag, *(_rel(v) for v in value)]))
-        else:
-            text = _rel(value)
-            parts.append(f"{flag} '{text}'" if key == "env_kwargs" else f"{flag} {text}")
-    return " ".join(parts)
+    """The command that gives these arguments (``asdict(Args)``, or as read back from
+    the JSON): the script and its non-default options, paths from the repository root."""
+    names = {f.name for f in fields(Args)}
+    given: dict[str, Any] = {
+        k: tuple(v) if isinstance(v, list) else v for k, v in a.items() if k in names
+    }
+    args = Args(**given)
+    return " ".join(
+        ["python -m scripts.forecast_closed_loop", *map(shlex.quote, map(_rel, argv_of(args)))]
+    )
 
 
 def to_markdown(result: dict[str, Any]) -> str:

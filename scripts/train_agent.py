@@ -34,9 +34,9 @@ policy before any PPO update).
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import shlex
+import sys
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -45,7 +45,12 @@ from typing import Annotated, Any
 
 import tyro
 
-from ship_landing_env.validation import check_integer, check_number
+ROOT = Path(__file__).resolve().parents[1]
+if str(ROOT) not in sys.path:  # run by path (python scripts/train_agent.py), not only -m
+    sys.path.insert(0, str(ROOT))
+
+from scripts._cli import argv_of as _argv_of  # noqa: E402
+from ship_landing_env.validation import check_integer, check_number  # noqa: E402
 
 __all__ = ["Args", "main", "make_env"]
 
@@ -556,27 +561,6 @@ def _wrapper_name(args: Args) -> str:
         return "end_to_end"
     cls = resolve_wrapper(args.wrapper, args.env_id)
     return next(k for k, v in WRAPPERS.items() if v is cls)
-
-
-def _argv_of(args: Args) -> list[str]:
-    """Flags that reproduce ``args`` through ``tyro.cli(Args)`` (only the ones that
-    differ from the defaults)."""
-    argv: list[str] = []
-    default = Args()
-    for f in dataclasses.fields(Args):
-        v, d = getattr(args, f.name), getattr(default, f.name)
-        if v == d:
-            continue
-        flag = "--" + f.name.replace("_", "-")
-        if isinstance(v, bool):
-            argv.append(flag if v else "--no-" + f.name.replace("_", "-"))
-        elif isinstance(v, dict):
-            argv += [flag, json.dumps(v)]
-        elif isinstance(v, tuple):
-            argv += [flag, *map(str, v)]
-        else:
-            argv += [flag, str(v)]
-    return argv
 
 
 if __name__ == "__main__":

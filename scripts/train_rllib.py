@@ -37,6 +37,7 @@ from typing import Any
 
 import tyro
 
+from scripts._cli import argv_of as _argv_of
 from scripts.train_agent import JsonObject
 
 __all__ = ["Args", "build_config", "main"]
@@ -193,24 +194,6 @@ def _line(s: dict[str, Any]) -> str:
         f"success rate {fmt(s['success_rate'], '.3f')} "
         f"({fmt(s['success_rate_lifetime'], '.3f')} total)"
     )
-
-
-def _argv_of(args: Args) -> list[str]:
-    """Command-line flags that give ``args`` back (non-default fields only)."""
-    argv: list[str] = []
-    for name, value in asdict(args).items():
-        if value == getattr(Args(), name):
-            continue
-        flag = "--" + name.replace("_", "-")
-        if isinstance(value, dict):
-            argv += [flag, json.dumps(value)]
-        elif isinstance(value, tuple):
-            argv += [flag, *map(str, value)]
-        elif value is None:
-            argv += [flag, "None"]
-        else:
-            argv += [flag, str(value)]
-    return argv
 
 
 def main(args: Args) -> Path:

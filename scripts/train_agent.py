@@ -147,6 +147,8 @@ class Args:
     """PPO entropy bonus."""
     net_arch: tuple[int, ...] = (64, 64)
     """Hidden layer sizes of actor and critic."""
+    commit_head: bool = False
+    """PPO, end_to_end: hold and descent heads blended by a commit logit (CommitHeadPolicy)."""
     init_from: str | None = None
     """Go on training a saved model zip or checkpoint (with its statistics; PPO: wind added)."""
     bc_steps: int = 0
@@ -286,7 +288,12 @@ def _algorithm(args: Args) -> Any:
 def _make_model(args: Args, venv: Any, out: Path) -> Any:
     policy_kwargs = {"net_arch": list(args.net_arch), "log_std_init": args.log_std_init}
     params = _hyperparameters(args, out)
-    return _algorithm(args)("MlpPolicy", venv, policy_kwargs=policy_kwargs, device="cpu", **params)
+    policy: Any = "MlpPolicy"
+    if args.commit_head:
+        from agents.policies.commit_head import CommitHeadPolicy
+
+        policy = CommitHeadPolicy
+    return _algorithm(args)(policy, venv, policy_kwargs=policy_kwargs, device="cpu", **params)
 
 
 def _init_paths(args: Args) -> tuple[Path, Path]:
@@ -377,6 +384,11 @@ def main(args: Args) -> Path:
         raise ValueError("critic_warmup_steps: only for algo 'ppo' (SAC has no such phase)")
     check_integer("critic_warmup_steps", args.critic_warmup_steps, 0, 10**9)
     check_number("bc_commit_weight", args.bc_commit_weight, 1.0, 1000.0, lo_open=False)
+    if args.commit_head and (args.algo != "ppo" or args.wrapper != "end_to_end"):
+        raise ValueError(
+            f"commit_head: only for --algo ppo with --wrapper end_to_end "
+            f"(got --algo {args.algo}, --wrapper {args.wrapper})"
+        )
     torch.set_num_threads(1)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)

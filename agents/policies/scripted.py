@@ -282,11 +282,19 @@ class ScriptedPolicy:
     def act_and_decide(self, row: NDArray[np.floating]) -> tuple[NDArray[Any], int]:
         """The action on one raw observation and the decision it came from (the
         rule's test evaluated once): on the Timing ids both are the decision."""
+        action, decision, _ = self.act_decide_descend(row)
+        return action, decision
+
+    def act_decide_descend(self, row: NDArray[np.floating]) -> tuple[NDArray[Any], int, bool]:
+        """:meth:`act_and_decide` and whether the action is the descent branch of
+        :func:`landing_command` (a commit, or the descent that follows one below the
+        decision height); on the Timing ids, whether the decision is 1."""
         o = unpack_observation(np.asarray(row, dtype=np.float64), self.facts.layout)
         decision = self._decision(o)
         if self.facts.timing:
-            return np.asarray(decision, dtype=np.int64), decision
-        return landing_command(o, self.facts, self.flight, decision == 1), decision
+            return np.asarray(decision, dtype=np.int64), decision, decision == 1
+        descends = landing_descends(o, self.facts, self.flight, decision == 1)
+        return landing_command(o, self.facts, self.flight, descends), decision, descends
 
     def decide(self, row: NDArray[np.floating]) -> int:
         """The rule's decision on one raw observation: 1 commit/descend, 0 hold
@@ -369,6 +377,13 @@ def landing_centred(o: Any, flight: LandingFlight) -> bool:
     return math.hypot(dx, dy) <= flight.lateral_ok_m
 
 
+def landing_descends(o: Any, facts: EnvFacts, flight: LandingFlight, descend: bool) -> bool:
+    """Whether :func:`landing_command` descends: when told to, or always once centred
+    below the decision height (a descent under way is not called back)."""
+    height = o.pos_rel_pad_m[2] - facts.touchdown_height_m
+    return descend or (height <= flight.decision_height_m and landing_centred(o, flight))
+
+
 def landing_command(
     o: Any, facts: EnvFacts, flight: LandingFlight, descend: bool
 ) -> NDArray[np.float32]:
@@ -382,8 +397,7 @@ def landing_command(
     lat = math.hypot(vx, vy)
     if lat > fl.max_lateral_speed_mps:
         vx, vy = vx * fl.max_lateral_speed_mps / lat, vy * fl.max_lateral_speed_mps / lat
-    committed = height <= fl.decision_height_m and landing_centred(o, fl)
-    if descend or committed:
+    if landing_descends(o, facts, flight, descend):
         vz = -fl.descent_speed_mps
         if not fl.follow_deck:
             vz -= float(

@@ -24,12 +24,19 @@ least-squares fit is mostly a fit of the hold (``scripts/commit_agreement.py``
 counts where a clone's commits and the rule's differ). ``commit_weight`` weighs
 the actor's loss on the samples where the rule allows landing
 (:meth:`ScriptedPolicy.decide` is 1) by that factor.
+
+A policy with a commit gate (:class:`agents.policies.commit_head.CommitHeadPolicy`)
+is fitted by branch instead: its commit logit by cross-entropy to whether the
+rule's command is its descent branch (a commit, or the descent under way below
+the decision height), its descent head on those samples and its hold head on the
+others, each by least squares. The jump between hold and descent is then the
+logit's, not a blur of one linear output.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from tqdm import tqdm
@@ -38,7 +45,22 @@ from agents.envinfo import EnvFacts
 from agents.policies.scripted import ScriptedPolicy
 from ship_landing_env.validation import check_number
 
-__all__ = ["behaviour_clone", "collect_expert"]
+__all__ = ["ExpertData", "behaviour_clone", "collect_expert"]
+
+
+class ExpertData(NamedTuple):
+    """What :func:`collect_expert` gathers, one row per sample."""
+
+    obs: np.ndarray
+    """Raw observations ``(n, obs_dim)``."""
+    actions: np.ndarray
+    """The rule's actions: decisions ``(n,)`` or velocity commands ``(n, 4)``."""
+    returns: np.ndarray
+    """Discounted returns of the normalised rewards ``(n,)``."""
+    commits: np.ndarray
+    """Whether the rule allowed landing (0 or 1) ``(n,)``."""
+    descends: np.ndarray
+    """Whether the rule's command is its descent branch (0 or 1) ``(n,)``."""
 
 
 def collect_expert(
@@ -52,7 +74,7 @@ def collect_expert(
     seed: int = 0,
     action_noise: float = 0.1,
     learner: Callable[[np.ndarray], np.ndarray] | None = None,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+) -> ExpertData:
     """Step the (VecNormalize-wrapped, decision-wrapped) ``venv`` for ``n_steps``
     agent steps with the scripted ``rule``; return the raw observations, the
     rule's decisions, the discounted returns of the normalised rewards
@@ -81,16 +103,17 @@ def collect_expert(
         raise ValueError("learner: DAgger rounds need a continuous (end-to-end) action space")
     rng = np.random.default_rng(seed)
     venv.reset()
-    obs_list, act_list, rew_list, done_list, commit_list = [], [], [], [], []
+    obs_list, act_list, rew_list, done_list, commit_list, descend_list = [], [], [], [], [], []
     for _ in tqdm(range(n_steps), desc=f"expert {rule}", disable=not progress, leave=False):
         raw = venv.get_original_obs()
         env_obs = venv.get_attr("last_raw_obs")
         obs_list.append(raw.copy())
-        pairs = [expert.act_and_decide(r) for r in env_obs]
-        commit_list.append(np.array([d for _, d in pairs], dtype=np.int64))
+        triples = [expert.act_decide_descend(r) for r in env_obs]
+        commit_list.append(np.array([d for _, d, _ in triples], dtype=np.int64))
+        descend_list.append(np.array([b for _, _, b in triples], dtype=np.int64))
         acts: np.ndarray
         if continuous:
-            acts = np.stack([a for a, _ in pairs]).astype(np.float32)
+            acts = np.stack([a for a, _, _ in triples]).astype(np.float32)
             base = acts if learner is None else np.asarray(learner(venv.normalize_obs(raw)))
             noise = rng.normal(0.0, action_noise, acts.shape) if action_noise > 0 else 0.0
             taken = np.clip(base + noise, -1.0, 1.0).astype(np.float32)
@@ -107,11 +130,12 @@ def collect_expert(
     for t in range(len(rewards) - 1, -1, -1):
         g = rewards[t] + gamma * (1.0 - np.asarray(done_list[t], dtype=float)) * g
         returns[t] = g
-    return (
+    return ExpertData(
         np.concatenate(obs_list),
         np.concatenate(act_list),
         returns.reshape(-1),
         np.concatenate(commit_list),
+        np.concatenate(descend_list),
     )
 
 
@@ -139,6 +163,8 @@ def behaviour_clone(
     ``commit_weight`` (1 to 1000): the actor loss's weight on the samples where the
     rule allows landing, against 1 elsewhere."""
     import torch as th
+
+    from agents.policies.commit_head import commit_parts
 
     if dagger_rounds < 0:
         raise ValueError(f"dagger_rounds: must be ≥ 0, got {dagger_rounds!r}")
@@ -178,21 +204,28 @@ def behaviour_clone(
         x = th.as_tensor(venv.normalize_obs(raw.astype(np.float32)), dtype=th.float32)
         y = th.as_tensor(np.concatenate([d[1] for d in data]))
         g = th.as_tensor(np.concatenate([d[2] for d in data]), dtype=th.float32)
-        commits = np.concatenate([d[3] for d in data])
+        commits = np.concatenate([d.commits for d in data])
         w = th.as_tensor(np.where(commits == 1, commit_weight, 1.0), dtype=th.float32)
-        loss = _fit(model.policy, opt, gen, x, y, g, w, epochs, batch_size, continuous)
+        branch = th.as_tensor(np.concatenate([d.descends for d in data]), dtype=th.float32)
+        loss = _fit(model.policy, opt, gen, x, y, g, w, epochs, batch_size, continuous, branch)
     policy = model.policy
     with th.no_grad():
         pred = policy.get_distribution(x).mode()
     if continuous:
-        return {
+        res = {
             "bc_loss": float(loss),
             "bc_mse": float(((pred - y) ** 2).sum(dim=1).mean()),
             "bc_samples": float(len(x)),
             "bc_dagger_rounds": float(dagger_rounds),
             "bc_commit_fraction": float(commits.mean()),
             "bc_commit_weight": commit_weight,
+            "bc_descend_fraction": float(branch.mean()),
         }
+        with th.no_grad():
+            parts = commit_parts(policy, x)
+        if parts is not None:  # how often the gate picks the rule's branch
+            res["bc_gate_accuracy"] = float(((parts[2] > 0).float() == branch).float().mean())
+        return res
     return {
         "bc_loss": float(loss),
         "bc_accuracy": float((pred == y).float().mean()),
@@ -212,10 +245,16 @@ def _fit(
     epochs: int,
     batch_size: int,
     continuous: bool,
+    branch: Any = None,
 ) -> float:
     """Minibatch epochs of the actor (likelihood or least squares, each sample
-    weighted by ``w``) + critic loss."""
+    weighted by ``w``) + critic loss. A :class:`CommitHead` policy is fitted by
+    branch (``branch``: 1 where the label is the descent branch; see the module
+    docstring)."""
     import torch as th
+    import torch.nn.functional as F
+
+    from agents.policies.commit_head import commit_parts
 
     policy.set_training_mode(True)
     loss = th.zeros(())
@@ -227,7 +266,14 @@ def _fit(
             value = policy.predict_values(x[idx]).flatten()
             # actor: maximum likelihood of the expert's decisions (continuous: least
             # squares on the mean, the std left as set); critic: the returns
-            if continuous:
+            parts = commit_parts(policy, x[idx]) if continuous and branch is not None else None
+            if parts is not None:
+                hold, descend, logit = parts
+                b = branch[idx]
+                own = th.where(b[:, None] > 0.5, descend, hold)
+                per = ((own - y[idx]) ** 2).sum(dim=1)
+                per = per + F.binary_cross_entropy_with_logits(logit, b, reduction="none")
+            elif continuous:
                 per = ((dist.distribution.mean - y[idx]) ** 2).sum(dim=1)
             else:
                 per = -dist.log_prob(y[idx])

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
@@ -271,10 +272,11 @@ def test_dagger_rounds_add_the_clones_own_states_labelled_by_the_rule() -> None:
         return inner(a)
 
     venv.envs[0].step = spy  # type: ignore[method-assign]
-    _, labels, _, commits = collect_expert(
+    _, labels, _, commits, descends = collect_expert(
         venv, facts, "forecast", 10, 0.99, False, action_noise=0.0, learner=lambda o: up
     )
     assert commits.shape == (10,) and set(commits.tolist()) <= {0, 1}
+    assert set(descends.tolist()) <= {0, 1} and np.all(descends >= commits)
     np.testing.assert_array_equal(np.stack(flown), np.repeat(up, 10, axis=0))
     assert np.all(labels[:, 2] < 1.0)  # the rule's labels, not the learner's actions
     with pytest.raises(ValueError, match="dagger_rounds"):
@@ -308,6 +310,51 @@ def test_the_commit_weight_pulls_the_fit_towards_the_rules_commits(
     with th.no_grad():
         mean = model.policy.get_distribution(x[:1]).distribution.mean.item()
     assert mean == pytest.approx(expected, abs=0.02)
+
+
+def test_a_commit_head_fits_each_branch_on_its_own_samples(tmp_path: Path) -> None:
+    """One state, labelled hold (command 0) eight times and descend (command 1)
+    twice: fitted by branch, the hold head gives 0, the descent head 1 and the
+    gate the descents' share, 0.2 (a least-squares fit of the blend alone would
+    leave the two heads anywhere that averages to 0.2)."""
+    import torch as th
+    from stable_baselines3 import PPO
+
+    from agents.policies.commit_head import CommitHead, CommitHeadPolicy, commit_parts
+    from agents.training.behaviour_cloning import _fit
+
+    x = th.zeros((10, 3))
+    y = th.zeros((10, 1))
+    y[8:] = 1.0
+    branch = y[:, 0].clone()
+    model = PPO(CommitHeadPolicy, "Pendulum-v1", seed=0, device="cpu")
+    assert isinstance(model.policy.action_net, CommitHead)
+    opt = th.optim.Adam(model.policy.parameters(), lr=1e-2)
+    gen = th.Generator().manual_seed(0)
+    _fit(model.policy, opt, gen, x, y, th.zeros(10), th.ones(10), 300, 10, True, branch)
+    with th.no_grad():
+        hold, descend, logit = commit_parts(model.policy, x[:1])  # type: ignore[misc]
+        mean = model.policy.get_distribution(x[:1]).distribution.mean
+    assert float(hold[0, 0]) == pytest.approx(0.0, abs=0.02)
+    assert float(descend[0, 0]) == pytest.approx(1.0, abs=0.02)
+    assert float(th.sigmoid(logit[0])) == pytest.approx(0.2, abs=0.02)
+    assert float(mean[0, 0]) == pytest.approx(0.2, abs=0.03)
+    # SB3 saves and loads it as an ordinary policy
+    model.save(tmp_path / "gated.zip")
+    again = PPO.load(tmp_path / "gated.zip", device="cpu")
+    assert isinstance(again.policy.action_net, CommitHead)
+    with th.no_grad():
+        assert float(again.policy.get_distribution(x[:1]).distribution.mean[0, 0]) == (
+            pytest.approx(float(mean[0, 0]), abs=1e-6)
+        )
+    assert commit_parts(PPO("MlpPolicy", "Pendulum-v1", device="cpu").policy, x) is None
+
+
+def test_train_agent_refuses_a_commit_head_outside_end_to_end_ppo(tiny_e2e_args: Any) -> None:
+    from scripts.train_agent import main
+
+    with pytest.raises(ValueError, match="commit_head"):
+        main(tiny_e2e_args(commit_head=True, algo="sac"))
 
 
 def test_train_agent_starts_training_episodes_near_the_pad_but_not_the_curves(

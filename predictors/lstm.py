@@ -45,6 +45,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from predictors._validation import ArgumentTypeError, check_integer, check_number, describe
 from predictors.base import check_history
+from predictors.lstm_batch1 import BatchOnePlan
 
 __all__ = [
     "EXPORT_FORMAT_VERSION",
@@ -336,6 +337,7 @@ class LSTMForecaster:
         self._heads_w = np.ascontiguousarray(np.concatenate(w_parts, axis=0).T).astype(dt_)
         self._heads_b = np.concatenate(b_parts).astype(dt_)
         self._n_out = 3 * self.horizon
+        self._one = BatchOnePlan(self, _BAND_FLOOR, _SCALE_EPS) if self.layers == 1 else None
 
     @classmethod
     def from_file(cls, path: str | Path, dtype: Any = np.float32) -> LSTMForecaster:
@@ -417,22 +419,22 @@ class LSTMForecaster:
         zero = init is None  # the state starts at zero, so step 0 has no recurrent term
         if init is not None:
             hid[:], c[:] = init[0][0], init[1][0]
-        for t in range(self.steps):
+        for t in range(self.steps):  # out= given by position: cheaper per call
             if t == 0 and zero:
-                np.tanh(steps[0], out=z)
+                np.tanh(steps[0], z)
             else:
-                np.dot(hid, w_rec, out=z)
-                z += steps[t]
-                np.tanh(z, out=z)
-            np.multiply(sig, half, out=sig)
-            np.add(sig, half, out=sig)
+                np.dot(hid, w_rec, z)
+                np.add(z, steps[t], z)
+                np.tanh(z, z)
+            np.multiply(sig, half, sig)
+            np.add(sig, half, sig)
             if t == 0 and zero:
-                np.multiply(gi, gg, out=c)  # c starts at zero
+                np.multiply(gi, gg, c)  # c starts at zero
             else:
-                np.multiply(i_f, g_c, out=prod)
-                np.add(p_ig, p_fc, out=c)
-            np.tanh(c, out=tc)
-            np.multiply(go, tc, out=hid)
+                np.multiply(i_f, g_c, prod)
+                np.add(p_ig, p_fc, c)
+            np.tanh(c, tc)
+            np.multiply(go, tc, hid)
             if outs is not None:
                 outs[0, t] = hid
         return hid[None]
@@ -479,6 +481,9 @@ class LSTMForecaster:
         self, history: ArrayLike, spread: bool
     ) -> tuple[NDArray[np.float64], NDArray[np.float64] | None, bool]:
         x, batched = check_history(history, self.window)
+        if not batched and self._one is not None:  # the env's case: fewer numpy calls
+            mean1, sd1 = self._one.run(x[0], spread)
+            return mean1[None], None if sd1 is None else sd1[None], False
         b = x.shape[0]
         xn, r, e = self._normalise(x)
         last = self._last_hidden(xn, e)

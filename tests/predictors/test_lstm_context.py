@@ -60,6 +60,11 @@ def test_context_numpy_matches_torch(layers: int, experts: int, dtype: type) -> 
     np.testing.assert_allclose(sd / ref_sd, 1.0, rtol=2e-4)
     np.testing.assert_allclose(f.predict_one_step(x), one.numpy() * STD + MEAN, atol=2e-5)
     np.testing.assert_allclose(f.predict(x[3]), mean[3], atol=2e-6)  # batch 1 = batched
+    # one layer takes the batch-1 plan (fewer numpy calls), deeper stacks the batched path
+    assert (f._one is not None) == (layers == 1)
+    mean3, sd3 = f.predict_distribution(x[3])
+    np.testing.assert_allclose(mean3, mean[3], atol=2e-6)
+    np.testing.assert_allclose(sd3 / sd[3], 1.0, rtol=2e-6 if dtype is np.float32 else 1e-12)
 
 
 def test_old_rows_reach_the_forecast_only_through_the_context() -> None:

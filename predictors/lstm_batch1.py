@@ -1,0 +1,165 @@
+"""The LSTM forecaster's forward pass for one history at a time (batch 1).
+
+The env forecasts one history at a time, and at batch 1 the cost of a numpy
+forward is the number of numpy calls (about a microsecond each), not the
+arithmetic. :class:`BatchOnePlan` runs the same model as
+:meth:`LSTMForecaster._heads <predictors.lstm.LSTMForecaster>` with fewer calls,
+using weights rearranged once at load time:
+
+* the context's periodogram is the squared real and imaginary parts of the
+  ``rfft`` output (a float view, no ``abs``), summed into the bands by one
+  product whose extra column gives the total power;
+* both mean squares of the context (all rows, the newest ``window`` rows) come
+  from one product, and their log ratio is folded into the embedding's weights
+  (``½ (log a − log b)``, two weight rows per channel);
+* the embedding's three products (the LSTM's initial ``h`` and ``c`` and the
+  heads' share of it) are one product;
+* the output is rescaled by one per-channel factor (window RMS × training std).
+
+The results are those of the batched path to float32 rounding
+(``tests/predictors/test_lstm_context.py`` and ``test_lstm.py`` compare them).
+One LSTM layer only; deeper stacks take the batched path.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["BatchOnePlan"]
+
+
+class BatchOnePlan:
+    """A one-layer :class:`~predictors.lstm.LSTMForecaster`'s batch-1 forward."""
+
+    def __init__(self, f: Any, band_floor: float, scale_eps: float) -> None:
+        if f.layers != 1:
+            raise ValueError(f"layers: the batch-1 plan runs one layer, got {f.layers}")
+        dt_ = f.dtype
+        hd = f.hidden
+        self.f, self.hidden, self.dtype = f, hd, dt_
+        self.recent, self.steps, self.n_out = f.recent, f.steps, f._n_out
+        self.horizon = f.horizon
+        self.mean_in, self.inv_std = f._mean, f._inv_std
+        self.std, self.mean_out = f._std_h[:3].copy(), f._mean_h[:3].copy()
+        self.w_in, self.b_in, self.w_rec = f._w_in[0], f._b[0], f._w_rec[0]
+        self.scale = bool(f.scale_window)
+        self.skip_w, self.experts, self.gaussian = f._skip_w, f.experts, f.gaussian
+        self.eps = np.array(scale_eps, dtype=dt_)
+        self.mean_recent = np.full(self.recent, 1.0 / self.recent, dtype=dt_)  # a row average
+        self.lo, self.hi = np.array(-20.0, dtype=dt_), np.array(20.0, dtype=dt_)
+        self.w_heads = np.ascontiguousarray(f._heads_w[:hd])
+        self.b_heads = f._heads_b
+        self.context = int(f.context)
+        if not self.context:
+            return
+        n, nb = self.context, f._bands.shape[1]
+        self.n_bands = nb
+        self.mean_all = np.full(n, 1.0 / n, dtype=dt_)
+        self.taper = f._taper
+        bands = f._bands.astype(np.float64)
+        # rows interleaved as the float view of the complex spectrum: re, im, re, ...
+        inter = np.repeat(bands, 2, axis=0)
+        self.bands = np.concatenate([inter, inter.sum(axis=1, keepdims=True)], axis=1).astype(dt_)
+        self.band_scale = np.array(nb, dtype=dt_)
+        self.band_floor = np.array(band_floor, dtype=dt_)
+        self.tiny = np.array(1e-12, dtype=dt_)
+        ms = np.zeros((n, 2))
+        ms[:, 0] = 1.0 / n
+        ms[-self.recent :, 1] = 1.0 / self.recent
+        self.ms_w = ms.astype(dt_)
+        ctx_w = f._ctx_w.astype(np.float64)  # (3·bands + 3, embed)
+        rms_rows = np.zeros((6, ctx_w.shape[1]))
+        rms_rows[0::2] = 0.5 * ctx_w[3 * nb :]
+        rms_rows[1::2] = -0.5 * ctx_w[3 * nb :]
+        self.embed_w = np.concatenate([ctx_w[: 3 * nb], rms_rows]).astype(dt_)
+        self.embed_b = f._ctx_b
+        (wh, bh), (wc, bc) = f._ctx_state[0]
+        self.from_e_w = np.ascontiguousarray(np.concatenate([wh, wc, f._heads_w[hd:]], axis=1))
+        self.from_e_b = np.concatenate([bh, bc, f._heads_b])
+        self.feat = np.empty(3 * nb + 6, dtype=dt_)
+
+    def _embedding(self, xn: NDArray) -> NDArray:
+        """``[h0 | c0 | the heads' context part + their bias]`` of a normalised
+        ``(context, 3)`` history."""
+        nb = self.n_bands
+        xt = np.ascontiguousarray(xn.T)  # (3, n): each series contiguous
+        mu = np.dot(xt, self.mean_all)
+        xt -= mu[:, None]
+        ms = np.dot(xt * xt, self.ms_w)  # (3, 2): all rows, the newest rows
+        spec = np.fft.rfft(xt * self.taper, axis=1)
+        power = spec.view(spec.real.dtype)
+        np.multiply(power, power, power)
+        band = np.dot(power.astype(self.dtype, copy=False), self.bands)  # (3, bands + 1)
+        total = band[:, -1:]
+        total += self.tiny
+        np.divide(self.band_scale, total, total)
+        frac = band[:, :-1]
+        np.multiply(frac, total, frac)
+        frac += self.band_floor
+        feat = self.feat
+        np.log(frac, feat[: 3 * nb].reshape(3, nb))
+        ms += self.eps
+        np.log(ms, feat[3 * nb :].reshape(3, 2))
+        e = np.dot(feat, self.embed_w)
+        e += self.embed_b
+        np.tanh(e, e)
+        out = np.dot(e, self.from_e_w)
+        out += self.from_e_b
+        return out
+
+    def run(
+        self, x: NDArray[np.float64], spread: bool
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
+        """``(window, 3)`` validated history → ``(horizon, 3)`` mean and spread (or None)."""
+        f, hd, n = self.f, self.hidden, self.n_out
+        xn = x.astype(self.dtype)
+        xn -= self.mean_in
+        xn *= self.inv_std
+        init = None
+        if self.context:
+            s = self._embedding(xn)
+            h0 = s[:hd]
+            np.tanh(h0, h0)
+            init = (h0[None], s[None, hd : 2 * hd])
+            head_bias = s[2 * hd :]
+            xn = xn[-self.recent :]
+        else:
+            head_bias = self.b_heads
+        if self.scale:
+            r = np.dot(self.mean_recent, xn * xn)
+            r += self.eps
+            np.sqrt(r, r)
+            xn = xn / r
+            rs = r * self.std
+        else:
+            rs = self.std
+        proj = np.dot(xn.reshape(self.steps, -1), self.w_in)
+        proj += self.b_in
+        hid = f._layer_one(proj[None], self.w_rec, None, init)[0]
+        z = np.dot(hid, self.w_heads)  # [mean | log-spread | gate logits]
+        z += head_bias
+        out = z[:n]
+        if self.skip_w is not None:
+            lin = np.dot(xn.reshape(-1), self.skip_w)
+            if self.experts > 1:  # the highways' softmax mixture
+                g = z[-self.experts :]
+                g = np.exp(g - g.max())
+                g /= g.sum()
+                lin = np.dot(g, lin.reshape(self.experts, -1))
+            out += lin
+        mean = out.reshape(self.horizon, 3)
+        mean *= rs
+        mean += self.mean_out
+        sd = None
+        if spread:
+            sd = z[n : 2 * n]
+            np.maximum(sd, self.lo, sd)
+            np.minimum(sd, self.hi, sd)
+            np.exp(sd, sd)
+            sd = sd.reshape(self.horizon, 3)
+            sd *= rs
+            sd = sd.astype(np.float64)
+        return mean.astype(np.float64), sd

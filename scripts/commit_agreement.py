@@ -8,7 +8,10 @@ when it is nearer the rule's descent command than the rule's hold command at tha
 state (:func:`agents.policies.scripted.landing_command` with and without the
 descent), else as a hold. The summary gives how often the rule commits there,
 and the two disagreements: the agent holding at a rule commit (a missed commit)
-and committing at a rule hold. Example::
+and committing at a rule hold. Each extra commit is also timed against the
+rule's own commits in that episode: ``extra_commits_near_rule`` counts those within
+``near_s`` seconds of one (the boundary learnt a little off in time), the rest
+came at states the rule did not accept anywhere near. Example::
 
     python -m scripts.commit_agreement --policy e2e_bc_landing_v1 --episodes 20 \\
         --seed 20000 --out docs/rl/probes/commit_agreement/e2e_bc_landing_v1.json
@@ -37,6 +40,8 @@ class Args(LandingEpisodes):
     """Policy name (scripted or shipped), SB3 zip path or run folder."""
     decision_hz: float = 2.0
     """How often the two are compared (Hz; a divisor of the control rate)."""
+    near_s: float = 1.0
+    """An extra commit this close (s) to one of the rule's commits counts as near it."""
     out: str | None = None
     """Write the summary JSON here."""
 
@@ -61,6 +66,7 @@ def main(args: Args) -> dict[str, Any]:
     from agents.policies import make_policy
     from agents.policies.scripted import ScriptedPolicy, landing_command
     from ship_landing_env.obs import unpack_observation
+    from ship_landing_env.validation import check_number
 
     args.check()
     env = gym.make(args.env_id)
@@ -68,12 +74,16 @@ def main(args: Args) -> dict[str, Any]:
     every = steps_per_decision(1.0 / facts.control_dt_s, args.decision_hz)
     policy = make_policy(args.policy, env)
     rule = ScriptedPolicy("forecast", facts)
+    check_number("near_s", args.near_s, 0.0)
     counts = {"decisions": 0, "rule_commits": 0, "missed_commits": 0, "extra_commits": 0}
+    near = 0
     outcomes: dict[str, int] = {}
     for i in range(args.episodes):
         obs, _ = env.reset(seed=args.seed + i)
         policy.reset()
         k, ep = 0, dict.fromkeys(counts, 0)
+        rule_t: list[float] = []  # times (s) of the rule's commits and the extra ones
+        extra_t: list[float] = []
         while True:
             action, _ = policy.predict(obs, deterministic=True)
             if k % every == 0:
@@ -88,6 +98,11 @@ def main(args: Args) -> dict[str, Any]:
                     ep["rule_commits"] += int(commit)
                     ep["missed_commits"] += int(commit and not agent_commits)
                     ep["extra_commits"] += int(agent_commits and not commit)
+                    t = k * facts.control_dt_s
+                    if commit:
+                        rule_t.append(t)
+                    elif agent_commits:
+                        extra_t.append(t)
             obs, _, term, trunc, info = env.step(action)
             k += 1
             if term or trunc:
@@ -95,6 +110,7 @@ def main(args: Args) -> dict[str, Any]:
         outcomes[info["outcome"]] = outcomes.get(info["outcome"], 0) + 1
         for key in counts:
             counts[key] += int(ep[key])
+        near += sum(any(abs(t - r) <= args.near_s + 1e-9 for r in rule_t) for t in extra_t)
         print(f"[{i + 1}/{args.episodes}] {info['outcome']} {json.dumps(ep)}", flush=True)
     env.close()
     n, c = counts["decisions"], counts["rule_commits"]
@@ -109,6 +125,8 @@ def main(args: Args) -> dict[str, Any]:
         "rule_commit_fraction": round(c / n, 4) if n else None,
         "missed_commit_fraction": round(counts["missed_commits"] / c, 4) if c else None,
         "extra_commit_fraction": round(counts["extra_commits"] / (n - c), 4) if n > c else None,
+        "near_s": args.near_s,
+        "extra_commits_near_rule": near,
     }
     print(json.dumps(summary, indent=2))
     if args.out:

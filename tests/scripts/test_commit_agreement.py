@@ -26,6 +26,11 @@ def test_a_policy_that_always_descends_commits_wherever_the_rule_holds() -> None
     # rule's descent give or take the pad's vertical speed, so nearly always a commit
     holds = n["decisions"] - n["rule_commits"]
     assert n["missed_commits"] == 0 and 0.75 * holds <= n["extra_commits"] <= holds
+    assert 0 <= n["extra_commits_near_rule"] <= n["extra_commits"]
+    # the same flights with a wider window: only more of them can count as near
+    wide = main(Args(policy="naive", episodes=2, seed=10001, near_s=1e6))
+    assert wide["extra_commits"] == n["extra_commits"]
+    assert wide["extra_commits_near_rule"] >= n["extra_commits_near_rule"]
 
 
 def test_bad_arguments_are_refused_by_name() -> None:
@@ -33,3 +38,5 @@ def test_bad_arguments_are_refused_by_name() -> None:
         main(Args(env_id="ShipLanding/Timing-v1", episodes=1))
     with pytest.raises(ValueError, match="episodes"):
         main(Args(episodes=0))
+    with pytest.raises(ValueError, match="near_s"):
+        main(Args(episodes=1, near_s=-1.0))

@@ -337,7 +337,10 @@ class LSTMForecaster:
         self._heads_w = np.ascontiguousarray(np.concatenate(w_parts, axis=0).T).astype(dt_)
         self._heads_b = np.concatenate(b_parts).astype(dt_)
         self._n_out = 3 * self.horizon
-        self._one = BatchOnePlan(self, _BAND_FLOOR, _SCALE_EPS) if self.layers == 1 else None
+        # Long-context models only: the others (the paper's `lstm`, whose -v0 episodes
+        # are frozen bit for bit, and `lstm_sea`) keep the batched path's rounding.
+        one_layer_context = self.layers == 1 and bool(self.context)
+        self._batch1 = BatchOnePlan(self, _BAND_FLOOR, _SCALE_EPS) if one_layer_context else None
 
     @classmethod
     def from_file(cls, path: str | Path, dtype: Any = np.float32) -> LSTMForecaster:
@@ -481,8 +484,8 @@ class LSTMForecaster:
         self, history: ArrayLike, spread: bool
     ) -> tuple[NDArray[np.float64], NDArray[np.float64] | None, bool]:
         x, batched = check_history(history, self.window)
-        if not batched and self._one is not None:  # the env's case: fewer numpy calls
-            mean1, sd1 = self._one.run(x[0], spread)
+        if not batched and self._batch1 is not None:  # the env's case: fewer numpy calls
+            mean1, sd1 = self._batch1.run(x[0], spread)
             return mean1[None], None if sd1 is None else sd1[None], False
         b = x.shape[0]
         xn, r, e = self._normalise(x)

@@ -18,7 +18,9 @@ using weights rearranged once at load time:
 
 The results are those of the batched path to float32 rounding
 (``tests/predictors/test_lstm_context.py`` and ``test_lstm.py`` compare them).
-One LSTM layer only; deeper stacks take the batched path.
+One LSTM layer with a long-history context only: deeper stacks, and models without
+a context (the paper's ``lstm``, whose ``-v0`` episodes are frozen bit for bit,
+and ``lstm_sea``), take the batched path.
 """
 
 from __future__ import annotations
@@ -37,6 +39,8 @@ class BatchOnePlan:
     def __init__(self, f: Any, band_floor: float, scale_eps: float) -> None:
         if f.layers != 1:
             raise ValueError(f"layers: the batch-1 plan runs one layer, got {f.layers}")
+        if not f.context:
+            raise ValueError("context: the batch-1 plan needs a long-history context, got 0")
         dt_ = f.dtype
         hd = f.hidden
         self.f, self.hidden, self.dtype = f, hd, dt_
@@ -51,10 +55,7 @@ class BatchOnePlan:
         self.mean_recent = np.full(self.recent, 1.0 / self.recent, dtype=dt_)  # a row average
         self.lo, self.hi = np.array(-20.0, dtype=dt_), np.array(20.0, dtype=dt_)
         self.w_heads = np.ascontiguousarray(f._heads_w[:hd])
-        self.b_heads = f._heads_b
         self.context = int(f.context)
-        if not self.context:
-            return
         n, nb = self.context, f._bands.shape[1]
         self.n_bands = nb
         self.mean_all = np.full(n, 1.0 / n, dtype=dt_)
@@ -118,16 +119,12 @@ class BatchOnePlan:
         xn = x.astype(self.dtype)
         xn -= self.mean_in
         xn *= self.inv_std
-        init = None
-        if self.context:
-            s = self._embedding(xn)
-            h0 = s[:hd]
-            np.tanh(h0, h0)
-            init = (h0[None], s[None, hd : 2 * hd])
-            head_bias = s[2 * hd :]
-            xn = xn[-self.recent :]
-        else:
-            head_bias = self.b_heads
+        s = self._embedding(xn)
+        h0 = s[:hd]
+        np.tanh(h0, h0)
+        init = (h0[None], s[None, hd : 2 * hd])
+        head_bias = s[2 * hd :]
+        xn = xn[-self.recent :]
         if self.scale:
             r = np.dot(self.mean_recent, xn * xn)
             r += self.eps

@@ -61,7 +61,7 @@ def test_context_numpy_matches_torch(layers: int, experts: int, dtype: type) -> 
     np.testing.assert_allclose(f.predict_one_step(x), one.numpy() * STD + MEAN, atol=2e-5)
     np.testing.assert_allclose(f.predict(x[3]), mean[3], atol=2e-6)  # batch 1 = batched
     # one layer takes the batch-1 plan (fewer numpy calls), deeper stacks the batched path
-    assert (f._one is not None) == (layers == 1)
+    assert (f._batch1 is not None) == (layers == 1)  # these models all have a context
     mean3, sd3 = f.predict_distribution(x[3])
     np.testing.assert_allclose(mean3, mean[3], atol=2e-6)
     np.testing.assert_allclose(sd3 / sd[3], 1.0, rtol=2e-6 if dtype is np.float32 else 1e-12)
@@ -125,3 +125,13 @@ def test_context_export_round_trip(tmp_path: Path) -> None:
     plain = check_config(no_context)
     assert "experts" not in plain
     assert "context" not in plain and "bands" not in plain  # older exports read unchanged
+
+
+def test_models_without_a_context_keep_the_batched_path() -> None:
+    from predictors.lstm import load_lstm
+    from predictors.lstm_batch1 import BatchOnePlan
+
+    f = load_lstm()  # the paper's LSTM: Timing-v0's episodes are frozen bit for bit
+    assert f.layers == 1 and not f.context and f._batch1 is None
+    with pytest.raises(ValueError, match="context"):
+        BatchOnePlan(f, 1e-3, 1e-4)

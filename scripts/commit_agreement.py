@@ -69,12 +69,12 @@ def main(args: Args) -> dict[str, Any]:
     from ship_landing_env.validation import check_number
 
     args.check()
+    check_number("near_s", args.near_s, 0.0)
     env = gym.make(args.env_id)
     facts = env_facts(env)
     every = steps_per_decision(1.0 / facts.control_dt_s, args.decision_hz)
     policy = make_policy(args.policy, env)
     rule = ScriptedPolicy("forecast", facts)
-    check_number("near_s", args.near_s, 0.0)
     counts = {"decisions": 0, "rule_commits": 0, "missed_commits": 0, "extra_commits": 0}
     near = 0
     outcomes: dict[str, int] = {}

@@ -501,10 +501,7 @@ class LSTMForecaster:
                 g = z[:, -self.experts :]
                 g = np.exp(g - g.max(axis=1, keepdims=True))
                 g /= g.sum(axis=1, keepdims=True)
-                if b == 1:
-                    lin = np.dot(g[0], lin.reshape(self.experts, -1))[None]
-                else:
-                    lin = np.einsum("bm,bmk->bk", g, lin.reshape(b, self.experts, -1))
+                lin = np.einsum("bm,bmk->bk", g, lin.reshape(b, self.experts, -1))
             out += lin
         out = out.reshape(b, self.horizon, 3)
         sd = None

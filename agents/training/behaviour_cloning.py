@@ -262,7 +262,6 @@ def _fit(
         perm = th.randperm(len(x), generator=gen)
         for i in range(0, len(x), batch_size):
             idx = perm[i : i + batch_size]
-            dist = policy.get_distribution(x[idx])
             value = policy.predict_values(x[idx]).flatten()
             # actor: maximum likelihood of the expert's decisions (continuous: least
             # squares on the mean, the std left as set); critic: the returns
@@ -273,10 +272,12 @@ def _fit(
                 own = th.where(b[:, None] > 0.5, descend, hold)
                 per = ((own - y[idx]) ** 2).sum(dim=1)
                 per = per + F.binary_cross_entropy_with_logits(logit, b, reduction="none")
-            elif continuous:
-                per = ((dist.distribution.mean - y[idx]) ** 2).sum(dim=1)
             else:
-                per = -dist.log_prob(y[idx])
+                dist = policy.get_distribution(x[idx])
+                if continuous:
+                    per = ((dist.distribution.mean - y[idx]) ** 2).sum(dim=1)
+                else:
+                    per = -dist.log_prob(y[idx])
             wi = w[idx]
             actor = (per * wi).sum() / wi.sum()
             loss = actor + 0.5 * ((value - g[idx]) ** 2).mean()

@@ -7,18 +7,24 @@ recursive forecast) made fast for windows of hundreds of rows, plus
 :meth:`~LongAutoRegressive.predict_distribution`.
 
 Fit cost: the normal equations of the covariance-method fit (Box, Jenkins &
-Reinsel, *Time Series Analysis*, ch. 7) need the Gram matrix
+Reinsel, *Time Series Analysis*, ch. 7) come from the Gram matrix
 ``G[a, b] = Σ_{t<m} x_{t+a} x_{t+b}`` (``a, b = 0…p``, ``m = n − p`` rows) of the
-window's lagged rows. It is almost Toeplitz: each entry is the lag-``|b − a|``
-correlation of the first ``m`` samples with the series (one ``np.correlate``
-per channel), minus the products that slide out at the window's head and plus
-those that slide in at its tail, ``Σ_{t<min(a,b)} (x_{m+t} x_{m+t+d} − x_t x_{t+d})``
-— a cumulative sum over ``p`` rows. That is ``O(n p + p²)`` per channel instead
-of the ``O(n p²)`` product (the same sums, so the same matrix to rounding). At
-the validated 600 rows and order 96 that took about 0.6× the time of one batched
-BLAS product of the lagged rows, and a whole forecast with its spread
-(the solve, the residual variance from the solved system, and the recursion
-as one matrix product per lead) about 0.6× the former code's.
+window's lagged rows ``[x_t … x_{t+p}]``, oldest first: ``XᵀX = G[:p, :p]``,
+``Xᵀy = G[:p, p]``, ``yᵀy = G[p, p]``. ``G`` is almost Toeplitz: along each
+diagonal, ``G[a + 1, b + 1] − G[a, b] = x_{m+a} x_{m+b} − x_a x_b`` (the product that
+slides in at the window's tail minus the one that slides out at its head). So its
+first row is one ``np.correlate`` per channel and each diagonal a cumulative sum over
+``p`` rows: ``O(n p + p²)`` per channel instead of the ``O(n p²)`` product (the same
+sums, so the same matrix to rounding).
+
+The env calls a forecaster with each window the last one moved on by one sample.
+Then ``G_new[a, b] = G_old[a + 1, b + 1]`` for ``a, b < p``, and only the last row
+and column are new (one ``np.correlate`` per channel), so a batch-1 call keeps its
+window's ``G`` and updates it when the next window is the same one moved on by
+one. Each entry is still a sum computed once, not a running total, so nothing
+drifts: the forecasts are those of a fresh fit to about 1e-9 relative (the fit's
+conditioning, with the validated ridge, amplifies the rounding). What is left is
+the solve (LU, ``O(p³)``) and the recursion.
 
 Spread: the textbook AR forecast-error variance (Box, Jenkins & Reinsel, ch. 5),
 ``var_k = σ² Σ_{j<k} ψ_j²`` with ψ the impulse response of the fitted recursion and
@@ -82,47 +88,83 @@ class LongAutoRegressive(AutoRegressive):
     ) -> None:
         super().__init__(dt=dt, window=window, horizon=horizon, order=order, ridge=ridge)
         self.std_scale = check_std_scale(std_scale, self.horizon)
-        p = self.order
-        # where XᵀX, Xᵀy in the reversed lag order [lag 1 … lag p] sit in G: entry
-        # (u, v) is G[a, a + d] with a = p − 1 − max(u, v), d = |u − v|; Xᵀy[v] is
-        # G[p − 1 − v, p]. Flat indices into the (p + 1, p + 1) correction table [a, d].
-        u, v = np.meshgrid(np.arange(p), np.arange(p), indexing="ij")
-        a, d = (p - 1 - np.maximum(u, v)).ravel(), np.abs(u - v).ravel()
-        self._lag_xtx, self._cell_xtx = d, a * (p + 1) + d
-        self._lag_xty = np.arange(1, p + 1)
-        self._cell_xty = (p - 1 - np.arange(p)) * (p + 1) + self._lag_xty
+        # the last batch-1 window and its Gram matrices: see _gram_of_one
+        self._last: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None
 
-    def _normal_equations(
-        self, series: NDArray[np.float64]
-    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
-        """``XᵀX (S, p, p)``, ``Xᵀy (S, p)`` and ``yᵀy (S,)`` of the window's AR regression."""
+    def __getstate__(self) -> dict[str, Any]:
+        state = self.__dict__.copy()
+        state["_last"] = None  # a cache, not part of the model
+        return state
+
+    def _gram(self, series: NDArray[np.float64]) -> NDArray[np.float64]:
+        """``G (S, p + 1, p + 1)``, ``G[a, b] = Σ_{t<m} x_{t+a} x_{t+b}``: the Gram
+        matrix of the lagged rows ``[x_t … x_{t+p}]`` (``m = n − p`` rows), oldest first.
+
+        Built along its diagonals (module docstring): ``skew[d, a] = G[a, a + d]`` is
+        ``first[d]`` plus a cumulative sum over ``t < a`` of the products that slide
+        in at the window's tail minus those that slide out at its head. ``skew`` sits
+        after ``p²`` zeros, so one strided view of the buffer reads it as the upper
+        triangle of ``G`` (and zeros below), and adding that view's transpose gives ``G``.
+        """
         p = self.order
         s, n = series.shape
-        m = n - p
-        # G[a, a + d] = first[d] + cum[a, d] (module docstring): first[d] = Σ_{t<m} x_t x_{t+d}
-        first = np.empty((s, p + 1))
+        q, m, f8 = p + 1, n - p, series.itemsize
+        x = np.zeros((s, n + p))  # zeros past the end: products there are never read
+        x[:, :n] = series
+        rs = x.strides[0]
+        head = np.ndarray((s, q, p), np.float64, x, 0, (rs, f8, f8))  # [d, t] = x_{t+d}
+        tail = np.ndarray((s, q, p), np.float64, x, m * f8, (rs, f8, f8))  # x_{m+t+d}
+        slide = tail * x[:, None, m:n]
+        slide -= head * x[:, None, :p]
+        buf = np.zeros((s, p * p + q * q))
+        skew = buf[:, p * p :].reshape(s, q, q)
+        np.cumsum(slide, axis=2, out=skew[:, :, 1:])
         for k in range(s):
-            first[k] = np.correlate(series[k], series[k, :m], "valid")
-        padded = np.zeros((s, n + p))  # zeros past the end: products there are never used
-        padded[:, :n] = series
-        windows = np.lib.stride_tricks.sliding_window_view
-        head = windows(padded[:, : 2 * p], p + 1, axis=1)  # head[t, d] = x_{t+d}, t < p
-        tail = windows(padded[:, m : m + 2 * p], p + 1, axis=1)  # x_{m+t+d}
-        slide = tail * tail[:, :, :1]
-        slide -= head * head[:, :, :1]
-        cum = np.zeros((s, p + 1, p + 1))
-        np.cumsum(slide, axis=1, out=cum[:, 1:])
-        flat = cum.reshape(s, -1)
-        xtx = np.take(first, self._lag_xtx, axis=1) + np.take(flat, self._cell_xtx, axis=1)
-        xty = np.take(first, self._lag_xty, axis=1) + np.take(flat, self._cell_xty, axis=1)
-        return xtx.reshape(s, p, p), xty, first[:, 0] + flat[:, p * (p + 1)]
+            skew[k, :, 0] = np.correlate(series[k], series[k, :m], "valid")
+        skew[:, :, 1:] += skew[:, :, :1]
+        skew[:, 0] *= 0.5  # the diagonal, counted twice below (exact in binary)
+        upper = np.ndarray(
+            (s, q, q), np.float64, buf, p * p * f8, (buf.strides[0], (1 - q) * f8, q * f8)
+        )
+        return upper + upper.transpose(0, 2, 1)
+
+    def _gram_of_one(self, series: NDArray[np.float64]) -> NDArray[np.float64]:
+        """:meth:`_gram` for one history's 3 series, updated from the previous call's
+        when the window has only moved on by new samples (as the env calls it).
+
+        When the new window is the last one moved on by one sample,
+        ``G_new[a, b] = G_old[a + 1, b + 1]`` for ``a, b < p`` (the same sums), and only
+        the last row and column are new: one ``np.correlate`` per channel. Every
+        entry is still a sum computed once, never a running total, so nothing drifts.
+        """
+        last = self._last
+        gram: NDArray[np.float64]
+        if last is not None and last[0].shape == series.shape:
+            old, g_old = last
+            if np.array_equal(series, old):
+                return g_old
+            if np.array_equal(series[:, :-1], old[:, 1:]):
+                p = self.order
+                gram = np.empty_like(g_old)
+                gram[:, :p, :p] = g_old[:, 1:, 1:]
+                for k in range(series.shape[0]):
+                    gram[k, :, p] = np.correlate(series[k], series[k, p:], "valid")
+                gram[:, p, :p] = gram[:, :p, p]
+                self._last = (series.copy(), gram)
+                return gram
+        gram = self._gram(series)
+        self._last = (series.copy(), gram)
+        return gram
 
     def _solve(
         self, series: NDArray[np.float64]
     ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """Coefficients ``(S, p)`` and one-step residual variances ``(S,)``."""
+        """Coefficients ``(S, p)`` (``[:, 0]`` weighs the newest lag) and one-step
+        residual variances ``(S,)``."""
         p = self.order
-        reg, xty, yty = self._normal_equations(series)  # XᵀX, a new array: regularised in place
+        gram = self._gram_of_one(series) if series.shape[0] == 3 else self._gram(series)
+        reg = gram[:, :p, :p].copy()  # XᵀX, oldest lag first
+        xty, yty = gram[:, :p, p], gram[:, p, p]
         diag = reg.reshape(reg.shape[0], -1)[:, :: p + 1]
         lam = self.ridge * diag.sum(axis=1) / p + 1e-300
         diag += lam[:, None]
@@ -130,7 +172,7 @@ class LongAutoRegressive(AutoRegressive):
         # rss = yᵀy − 2 aᵀXᵀy + aᵀXᵀX a, and (XᵀX + λI) a = Xᵀy gives aᵀXᵀX a = aᵀXᵀy − λ|a|²
         rss = yty - np.einsum("sp,sp->s", coef, xty) - lam * np.einsum("sp,sp->s", coef, coef)
         var = np.maximum(rss, 0.0) / (series.shape[1] - p)
-        return coef, var
+        return coef[:, ::-1], var
 
     def fit_coefficients(self, series: NDArray[np.float64]) -> NDArray[np.float64]:
         """Coefficients ``(S, p)`` for series ``(S, window)``; ``a[:, 0]`` weighs the newest lag."""

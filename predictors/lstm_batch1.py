@@ -153,8 +153,8 @@ class BatchOnePlan:
         sd = None
         if spread:
             sd = z[n : 2 * n]
-            np.maximum(sd, self.lo, sd)
-            np.minimum(sd, self.hi, sd)
+            np.maximum(sd, self.lo, out=sd)
+            np.minimum(sd, self.hi, out=sd)
             np.exp(sd, sd)
             sd = sd.reshape(self.horizon, 3)
             sd *= rs

@@ -81,17 +81,23 @@ def reset_ms(env: gym.Env, resets: int, seed: int) -> float:
 
 def forecaster_cost_us(env: gym.Env, calls: int = 300) -> dict[str, float]:
     """Forecast cost per call and amortised per env step (one call per new sample):
-    ``predict``, or ``predict_distribution`` when the env passes the spread on."""
+    ``predict``, or ``predict_distribution`` when the env passes the spread on.
+
+    The calls see what the env gives them: each window is the last one moved on by
+    one sample (here the env's own history rotated, so the new sample is one of its
+    samples). A forecaster may reuse work between such windows (``ar_long`` updates
+    its Gram matrix), so timing one window over and over would flatter it."""
     u = base(env)
     f = u.forecaster
     if f is None or f == "oracle":
         return {"per_call_us": 0.0, "per_step_us": 0.0}
     hist = np.array(u.history)
+    windows = [np.roll(hist, -k, axis=0) for k in range(calls + 1)]
     call = f.predict_distribution if u.observer.spread else f.predict
-    call(hist)
+    call(windows[0])
     t = time.perf_counter()
-    for _ in range(calls):
-        call(hist)
+    for w in windows[1:]:
+        call(w)
     per_call = (time.perf_counter() - t) / calls * 1e6
     steps_per_call = u.forecast_dt / u.control_dt
     return {"per_call_us": per_call, "per_step_us": per_call / steps_per_call}

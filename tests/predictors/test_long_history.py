@@ -3,6 +3,7 @@ the global linear direct predictors (protocol, accuracy on clean signals, spread
 
 from __future__ import annotations
 
+import pickle
 from pathlib import Path
 
 import numpy as np
@@ -121,16 +122,40 @@ def test_long_ar_matches_the_base_class() -> None:
 
 
 @pytest.mark.parametrize("window, order", [(600, 96), (160, 24), (40, 20), (41, 20), (10, 1)])
-def test_long_ar_normal_equations_are_the_lagged_rows_gram_matrix(window: int, order: int) -> None:
-    """The sliding-correlation Gram matrix is the plain product of the lagged rows."""
+def test_long_ar_gram_is_the_lagged_rows_product(window: int, order: int) -> None:
+    """The diagonal-sum Gram matrix is the plain product of the lagged rows."""
     series = np.cumsum(np.random.default_rng(window).normal(size=(5, window)), axis=1)
-    rows = np.lib.stride_tricks.sliding_window_view(series, order + 1, axis=1)[:, :, ::-1]
-    gram = np.einsum("sia,sib->sab", rows, rows)  # [target, lag 1, ..., lag p]
-    xtx, xty, yty = LongAutoRegressive(window=window, order=order)._normal_equations(series)
-    scale = np.abs(gram).max()
-    np.testing.assert_allclose(xtx, gram[:, 1:, 1:], rtol=0, atol=1e-12 * scale)
-    np.testing.assert_allclose(xty, gram[:, 0, 1:], rtol=0, atol=1e-12 * scale)
-    np.testing.assert_allclose(yty, gram[:, 0, 0], rtol=0, atol=1e-12 * scale)
+    rows = np.lib.stride_tricks.sliding_window_view(series, order + 1, axis=1)  # oldest first
+    gram = np.einsum("sia,sib->sab", rows, rows)
+    got = LongAutoRegressive(window=window, order=order)._gram(series)
+    np.testing.assert_allclose(got, gram, rtol=0, atol=1e-12 * np.abs(gram).max())
+    np.testing.assert_array_equal(got, got.transpose(0, 2, 1))
+
+
+def test_long_ar_updates_its_gram_matrix_as_the_window_moves_on() -> None:
+    """Called as the env calls it (each window the last one moved on by one
+    sample), the forecaster updates the Gram matrix instead of rebuilding it, and
+    forecasts as a fresh instance does; any other window is fitted from scratch."""
+    rng = np.random.default_rng(5)
+    t = np.arange(400) * DT
+    record = sines(t, (0.55, 0.8, 1.1), (1.0, 0.6, 0.3))
+    record += 0.01 * AMP * rng.normal(size=record.shape)
+    f = LongAutoRegressive(window=160, order=24, std_scale=1.0)
+    for k in range(30):
+        window = record[k : k + 160]
+        mean, std = f.predict_distribution(window)
+        fresh = LongAutoRegressive(window=160, order=24, std_scale=1.0)
+        m0, s0 = fresh.predict_distribution(window)
+        np.testing.assert_allclose(mean, m0, rtol=1e-7, atol=1e-9)
+        np.testing.assert_allclose(std, s0, rtol=1e-7)
+        assert f._last is not None and np.array_equal(f._last[0], window.T)
+    series = np.ascontiguousarray(record[29:189].T)  # the next window: updated ...
+    updated = f._gram_of_one(series)
+    np.testing.assert_allclose(updated, f._gram(series), rtol=0, atol=1e-12 * np.abs(updated).max())
+    assert f._gram_of_one(series) is updated  # ... the same window again: reused
+    jump = np.ascontiguousarray(record[100:260].T)  # not moved on by one: rebuilt
+    np.testing.assert_array_equal(f._gram_of_one(jump), f._gram(jump))
+    assert pickle.loads(pickle.dumps(f))._last is None  # the cache does not travel
 
 
 def test_long_ar_spread_is_the_impulse_response_formula() -> None:

@@ -74,7 +74,10 @@ class LongAutoRegressive(AutoRegressive):
     The model and fit are those of :class:`~predictors.baselines.AutoRegressive`
     (coefficients agree to rounding); only the cost differs. ``std_scale``
     multiplies the textbook forecast spread (see the module docstring) in
-    :meth:`predict_distribution`.
+    :meth:`predict_distribution`. A batch-1 call keeps its window's Gram matrix and
+    updates it when the next call's window is that one moved on by one sample
+    (module docstring); any other window is fitted from scratch. The kept matrix is
+    never modified, and it is dropped when the instance is pickled.
     """
 
     def __init__(

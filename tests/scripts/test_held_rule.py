@@ -1,0 +1,54 @@
+"""scripts/held_rule.py: the rule's command held between decisions."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from agents.evaluation.run import EvalSpec, episode_seed, make_eval_env, run_episode
+from agents.policies.registry import make_policy
+from scripts import held_rule
+
+
+class Counting:
+    """A policy whose action is the number of times it has been asked."""
+
+    def __init__(self) -> None:
+        self.calls, self.resets = 0, 0
+
+    def reset(self) -> None:
+        self.resets += 1
+
+    def predict(self, obs: Any, *args: Any, **kwargs: Any) -> tuple[np.ndarray, None]:
+        self.calls += 1
+        return np.full(4, float(self.calls)), None
+
+
+def test_held_policy_asks_every_k_steps_and_holds() -> None:
+    inner = Counting()
+    held = held_rule.HeldPolicy(inner, 3)
+    got = [float(held.predict(None)[0][0]) for _ in range(7)]
+    assert got == [1, 1, 1, 2, 2, 2, 3]
+    held.reset()  # a new episode asks again at once
+    assert float(held.predict(None)[0][0]) == 4 and inner.resets == 2
+    with pytest.raises(ValueError, match="every"):
+        held_rule.HeldPolicy(inner, 0)
+
+
+def test_held_every_step_is_the_rule_itself(tmp_path: Path) -> None:
+    """At the control rate the held rule flies the rule's own episode."""
+    out = tmp_path / "h.json"
+    res = held_rule.main(held_rule.Args(rates=(30.0,), episodes=1, seed=3, workers=1, out=out))
+    env = make_eval_env(EvalSpec("forecast", "ShipLanding/Landing-v1"))
+    plain = run_episode(env, make_policy("forecast", env), 0, episode_seed(3, 0))
+    env.close()
+    assert res["rates"]["30"]["per_episode"] == [plain.outcome]
+    assert json.loads(out.read_text())["rates"]["30"]["episodes"] == 1
+    with pytest.raises(ValueError, match="decision_hz"):
+        held_rule.run_chunk(held_rule.Args(), 7.0, [0])
+    with pytest.raises(ValueError, match="policy"):
+        held_rule.main(held_rule.Args(policy="ppo"))

@@ -8,7 +8,10 @@ the hold and one for the descent, and a logit that chooses between them:
 
     mean = hold + σ(logit) · (descend − hold)
 
-so a confident logit gives one branch's command exactly. The policy is still an
+so a confident logit gives one branch's command exactly. ``commit_bias`` (0 unless
+set; not a parameter, so not trained or saved) shifts the logit the gate reads,
+``σ(logit − commit_bias)``: a positive bias asks for more confidence before a
+descent. ``SB3Policy`` sets it from a sidecar's ``commit_bias``. The policy is still an
 ordinary diagonal-Gaussian ``ActorCriticPolicy`` (PPO fine-tunes it, SB3 saves
 and loads it); behaviour cloning can fit the logit by cross-entropy to the
 rule's branch and each head only on its own branch's samples
@@ -36,6 +39,7 @@ class CommitHead(nn.Module):
         self.hold = nn.Linear(latent_dim, action_dim)
         self.descend = nn.Linear(latent_dim, action_dim)
         self.commit = nn.Linear(latent_dim, 1)
+        self.commit_bias = 0.0
 
     def parts(self, latent: th.Tensor) -> tuple[th.Tensor, th.Tensor, th.Tensor]:
         """The hold command, the descent command ``(B, A)`` and the commit logit ``(B,)``."""
@@ -43,7 +47,7 @@ class CommitHead(nn.Module):
 
     def forward(self, latent: th.Tensor) -> th.Tensor:
         hold, descend, logit = self.parts(latent)
-        return hold + th.sigmoid(logit)[:, None] * (descend - hold)
+        return hold + th.sigmoid(logit - self.commit_bias)[:, None] * (descend - hold)
 
 
 class CommitHeadPolicy(ActorCriticPolicy):

@@ -271,7 +271,10 @@ class SB3Policy:
       :data:`~agents.features.decisions.FEATURE_ALIASES` (default ``"combined"``,
       the oldest set; ``scripts/train_agent.py`` always writes it);
     * ``flight``: Landing-v0, keyword arguments of
-      :class:`~agents.policies.scripted.LandingFlight` (default ``{}``).
+      :class:`~agents.policies.scripted.LandingFlight` (default ``{}``);
+    * ``commit_bias``: for a model whose action net is a
+      :class:`~agents.policies.commit_head.CommitHead`, the shift of its commit
+      logit (``CommitHead.commit_bias``; default 0).
 
     Any other key (``command``, ``seed``, ``code_commit``, ``notes``, ...) is a
     record for people. A minimal sidecar for a Timing-v0 agent trained through
@@ -325,6 +328,24 @@ class SB3Policy:
             )
         self._count: NDArray[np.int64] = np.zeros(0, dtype=np.int64)
         self._decision: NDArray[np.int64] = np.zeros(0, dtype=np.int64)
+        self.set_commit_bias(meta.get("commit_bias", 0.0))
+
+    def set_commit_bias(self, bias: Any) -> None:
+        """Shift the commit logit of a :class:`~agents.policies.commit_head.CommitHead`
+        model by ``bias`` (a finite number; 0 for any other model)."""
+        if isinstance(bias, bool) or not isinstance(bias, (int, float)) or not np.isfinite(bias):
+            raise ValueError(f"commit_bias: must be a finite number, got {bias!r}")
+        from agents.policies.commit_head import CommitHead
+
+        head = getattr(self.model.policy, "action_net", None)
+        if not isinstance(head, CommitHead):
+            if bias != 0:
+                raise ValueError(
+                    f"commit_bias: policy {self.path.name} has no commit head, so it must be 0, "
+                    f"got {bias!r}"
+                )
+            return
+        head.commit_bias = float(bias)
 
     def _init_end_to_end(self, path: Path, facts: EnvFacts, meta: dict[str, Any]) -> int:
         if facts.timing:

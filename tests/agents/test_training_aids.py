@@ -348,6 +348,28 @@ def test_a_commit_head_fits_each_branch_on_its_own_samples(tmp_path: Path) -> No
             pytest.approx(float(mean[0, 0]), abs=1e-6)
         )
     assert commit_parts(PPO("MlpPolicy", "Pendulum-v1", device="cpu").policy, x) is None
+    # a commit bias shifts the logit the gate reads: σ(logit − 2) instead of σ(logit)
+    assert again.policy.action_net.commit_bias == 0.0  # not saved: a loaded model has none
+    again.policy.action_net.commit_bias = 2.0
+    with th.no_grad():
+        biased = float(again.policy.get_distribution(x[:1]).distribution.mean[0, 0])
+        h, d, lg = commit_parts(again.policy, x[:1])  # type: ignore[misc]
+    want = float(h[0, 0] + th.sigmoid(lg[0] - 2.0) * (d[0, 0] - h[0, 0]))
+    assert biased == pytest.approx(want, abs=1e-6) and biased < 0.05
+
+
+def test_sb3_policy_commit_bias_needs_a_commit_head() -> None:
+    import gymnasium as gym
+
+    from agents.policies.registry import make_policy
+
+    env = gym.make("ShipLanding/Landing-v1")
+    policy = make_policy("e2e_bc_landing_v1", env)
+    policy.set_commit_bias(0.0)  # type: ignore[attr-defined]
+    for bad in (1.0, float("nan"), "1", True):
+        with pytest.raises(ValueError, match="commit_bias"):
+            policy.set_commit_bias(bad)  # type: ignore[attr-defined]
+    env.close()
 
 
 def test_train_agent_refuses_a_commit_head_outside_end_to_end_ppo(tiny_e2e_args: Any) -> None:

@@ -1,14 +1,24 @@
-"""A scripted rule with its command sampled at a decision rate and held.
+"""A policy flown in variants on the seas of ``ship-landing evaluate --seed``.
 
-An end-to-end agent (``agents.features.end_to_end.EndToEnd``) decides every
+Two kinds of variant, each on the same episodes (the evaluate command's episode
+seeds, ``agents.evaluation.run``):
+
+* ``--rates`` (a scripted rule): the rule's command sampled at a decision rate and
+  held in between;
+* ``--commit-biases`` (a saved agent with a commit head,
+  ``agents.policies.commit_head``): the shift of its commit logit
+  (``SB3Policy.set_commit_bias``), so it descends only when more (or less) sure.
+
+**Held rules.** An end-to-end agent (``agents.features.end_to_end.EndToEnd``) decides every
 ``1/decision_hz`` s and holds its velocity command in between; the clones of the
 ``forecast`` rule decide at 2 Hz. This flies the rule itself the same way: at each
 decision it is asked for a command, which is then held, so the result is what a
-perfect copy of the rule lands at that rate. The seas are those of
-``ship-landing evaluate --seed`` (the same episode seeds, ``agents.evaluation.run``).
+perfect copy of the rule lands at that rate.
 
-    python -m scripts.held_rule --env-id ShipLanding/Landing-v1 --rates 2 5 30 \
+    python -m scripts.probe_policy --env-id ShipLanding/Landing-v1 --rates 2 5 30 \
         --episodes 100 --seed 10000 --out docs/rl/probes/held_rule/landing_v1.json
+    python -m scripts.probe_policy --policy runs/ch10 --commit-biases 0 1 2 \
+        --episodes 100 --seed 20000 --out docs/rl/probes/commit_bias/ch10.json
 """
 
 from __future__ import annotations
@@ -34,16 +44,18 @@ from agents.policies.scripted import RULES
 
 @dataclass
 class Args:
-    """Fly a scripted rule with its command held between decisions."""
+    """Fly a policy in variants (held rule rates, or commit biases) on the same seas."""
 
     env_id: str = "ShipLanding/Landing-v1"
     """Landing id to fly (a velocity action)."""
     policy: str = "forecast"
-    """Scripted rule to hold."""
-    rates: tuple[float, ...] = (2.0, 5.0, 30.0)
-    """Decision rates in Hz; each must divide the control rate (30 Hz: every step)."""
+    """A scripted rule, a shipped agent's name or a saved agent's path."""
+    rates: tuple[float, ...] = ()
+    """Scripted rule: decision rates in Hz, each dividing the control rate (30: every step)."""
+    commit_biases: tuple[float, ...] = ()
+    """Saved agent with a commit head: shifts of its commit logit (0: as trained)."""
     episodes: int = 100
-    """Episodes per rate (the same seas for every rate)."""
+    """Episodes per variant (the same seas for every variant)."""
     seed: int = 10000
     """Seed of the episode seeds, as ``ship-landing evaluate --seed``."""
     workers: int = 2
@@ -79,12 +91,30 @@ class HeldPolicy:
         return self._action, None
 
 
-def run_chunk(args: Args, rate: float, episodes: list[int]) -> list[EpisodeResult]:
-    """Episodes of ``args.policy`` held at ``rate`` (one env and policy per chunk)."""
+def variants(args: Args) -> list[tuple[str, float]]:
+    """``(kind, value)`` per variant: ``("hz", rate)`` for a rule, ``("bias", b)`` for an agent."""
+    if args.policy in RULES:
+        if args.commit_biases:
+            raise ValueError(f"commit_biases: a scripted rule ({args.policy}) has no commit head")
+        return [("hz", float(r)) for r in (args.rates or (30.0,))]
+    if args.rates:
+        raise ValueError(f"rates: only a scripted rule is held; {args.policy!r} decides itself")
+    return [("bias", float(b)) for b in (args.commit_biases or (0.0,))]
+
+
+def label(kind: str, value: float) -> str:
+    return f"{value:g}" if kind == "hz" else f"bias {value:g}"
+
+
+def run_chunk(args: Args, kind: str, value: float, episodes: list[int]) -> list[EpisodeResult]:
+    """Episodes of one variant (one env and policy per chunk)."""
     env = make_eval_env(EvalSpec(args.policy, args.env_id))
     facts = env_facts(env)
-    every = steps_per_decision(1.0 / facts.control_dt_s, rate)
-    policy = HeldPolicy(make_policy(args.policy, env), every)
+    policy: Any = make_policy(args.policy, env)
+    if kind == "hz":
+        policy = HeldPolicy(policy, steps_per_decision(1.0 / facts.control_dt_s, value))
+    else:
+        policy.set_commit_bias(value)
     try:
         return [run_episode(env, policy, i, episode_seed(args.seed, i)) for i in episodes]
     finally:
@@ -108,18 +138,17 @@ def summary(results: list[EpisodeResult]) -> dict[str, Any]:
 
 
 def main(args: Args) -> dict[str, Any]:
-    if args.policy not in RULES:
-        raise ValueError(f"policy: a scripted rule ({', '.join(RULES)}), got {args.policy!r}")
     if args.episodes < 1:
         raise ValueError(f"episodes: must be >= 1, got {args.episodes!r}")
     if args.workers < 1:
         raise ValueError(f"workers: must be >= 1, got {args.workers!r}")
+    todo = variants(args)
     per = max(1, int(np.ceil(args.episodes / (2 * args.workers))))
     chunks = [list(range(i, min(args.episodes, i + per))) for i in range(0, args.episodes, per)]
-    found: dict[float, list[EpisodeResult]] = {r: [] for r in args.rates}
+    found: dict[str, list[EpisodeResult]] = {label(*v): [] for v in todo}
     t0 = time.perf_counter()
     with ProcessPoolExecutor(args.workers) as pool:
-        jobs = {pool.submit(run_chunk, args, r, c): r for r in args.rates for c in chunks}
+        jobs = {pool.submit(run_chunk, args, *v, c): label(*v) for v in todo for c in chunks}
         done = 0
         for job in as_completed(jobs):
             found[jobs[job]] += job.result()
@@ -127,16 +156,14 @@ def main(args: Args) -> dict[str, Any]:
             print(f"[{done}/{len(jobs)}] chunks, {time.perf_counter() - t0:.0f} s", flush=True)
     result = {
         "args": {k: str(v) if isinstance(v, Path) else v for k, v in asdict(args).items()},
-        "rates": {f"{r:g}": summary(found[r]) for r in args.rates},
+        "rates" if todo[0][0] == "hz" else "variants": {k: summary(v) for k, v in found.items()},
         "wall_s": time.perf_counter() - t0,
-        "provenance": provenance(),
+        "provenance": provenance([args.policy] if args.policy not in RULES else []),
     }
-    for r in args.rates:
-        s = result["rates"][f"{r:g}"]
-        print(
-            f"{args.policy} held at {r:g} Hz: {s['success_rate']:.1%} "
-            f"of {s['episodes']} {s['outcomes']}"
-        )
+    for k, v in found.items():
+        s = summary(v)
+        what = f"held at {k} Hz" if todo[0][0] == "hz" else f"with commit {k}"
+        print(f"{args.policy} {what}: {s['success_rate']:.1%} of {s['episodes']} {s['outcomes']}")
     if args.out is not None:
         args.out.parent.mkdir(parents=True, exist_ok=True)
         args.out.write_text(json.dumps(result, indent=1) + "\n")

@@ -1,4 +1,4 @@
-"""scripts/held_rule.py: the rule's command held between decisions."""
+"""scripts/probe_policy.py: a rule held between decisions, an agent's commit bias."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ import pytest
 
 from agents.evaluation.run import EvalSpec, episode_seed, make_eval_env, run_episode
 from agents.policies.registry import make_policy
-from scripts import held_rule
+from scripts import probe_policy as probe
 
 
 class Counting:
@@ -30,25 +30,27 @@ class Counting:
 
 def test_held_policy_asks_every_k_steps_and_holds() -> None:
     inner = Counting()
-    held = held_rule.HeldPolicy(inner, 3)
+    held = probe.HeldPolicy(inner, 3)
     got = [float(held.predict(None)[0][0]) for _ in range(7)]
     assert got == [1, 1, 1, 2, 2, 2, 3]
     held.reset()  # a new episode asks again at once
     assert float(held.predict(None)[0][0]) == 4 and inner.resets == 2
     with pytest.raises(ValueError, match="every"):
-        held_rule.HeldPolicy(inner, 0)
+        probe.HeldPolicy(inner, 0)
 
 
 def test_held_every_step_is_the_rule_itself(tmp_path: Path) -> None:
     """At the control rate the held rule flies the rule's own episode."""
     out = tmp_path / "h.json"
-    res = held_rule.main(held_rule.Args(rates=(30.0,), episodes=1, seed=3, workers=1, out=out))
+    res = probe.main(probe.Args(rates=(30.0,), episodes=1, seed=3, workers=1, out=out))
     env = make_eval_env(EvalSpec("forecast", "ShipLanding/Landing-v1"))
     plain = run_episode(env, make_policy("forecast", env), 0, episode_seed(3, 0))
     env.close()
     assert res["rates"]["30"]["per_episode"] == [plain.outcome]
     assert json.loads(out.read_text())["rates"]["30"]["episodes"] == 1
     with pytest.raises(ValueError, match="decision_hz"):
-        held_rule.run_chunk(held_rule.Args(), 7.0, [0])
-    with pytest.raises(ValueError, match="policy"):
-        held_rule.main(held_rule.Args(policy="ppo"))
+        probe.run_chunk(probe.Args(), "hz", 7.0, [0])
+    with pytest.raises(ValueError, match="commit_biases"):
+        probe.main(probe.Args(commit_biases=(1.0,)))
+    with pytest.raises(ValueError, match="rates"):
+        probe.main(probe.Args(policy="e2e_bc_landing_v1", rates=(2.0,)))

@@ -35,7 +35,13 @@ import tyro
 
 from agents.envinfo import env_facts
 from agents.evaluation.provenance import provenance
-from agents.evaluation.run import EvalSpec, episode_seed, make_eval_env, run_episode
+from agents.evaluation.run import (
+    EvalSpec,
+    episode_seed,
+    make_eval_env,
+    registered_sea,
+    run_episode,
+)
 from agents.evaluation.scoring import EpisodeResult, wilson_interval
 from agents.features.end_to_end import steps_per_decision
 from agents.policies.registry import make_policy
@@ -106,9 +112,14 @@ def label(kind: str, value: float) -> str:
     return f"{value:g}" if kind == "hz" else f"bias {value:g}"
 
 
+def eval_spec(args: Args) -> EvalSpec:
+    """The env of ``ship-landing evaluate --policy P --env E``: the id's own sea."""
+    return EvalSpec(args.policy, args.env_id, sea=registered_sea(args.env_id))
+
+
 def run_chunk(args: Args, kind: str, value: float, episodes: list[int]) -> list[EpisodeResult]:
     """Episodes of one variant (one env and policy per chunk)."""
-    env = make_eval_env(EvalSpec(args.policy, args.env_id))
+    env = make_eval_env(eval_spec(args))
     facts = env_facts(env)
     policy: Any = make_policy(args.policy, env)
     if kind == "hz":

@@ -48,6 +48,8 @@ def test_held_every_step_is_the_rule_itself(tmp_path: Path) -> None:
     env.close()
     assert res["rates"]["30"]["per_episode"] == [plain.outcome]
     assert json.loads(out.read_text())["rates"]["30"]["episodes"] == 1
+    irregular = probe.eval_spec(probe.Args(env_id="ShipLanding/LandingIrregular-v1"))
+    assert irregular.sea == "irregular"  # the id's own sea, as `ship-landing evaluate`
     with pytest.raises(ValueError, match="decision_hz"):
         probe.run_chunk(probe.Args(), "hz", 7.0, [0])
     with pytest.raises(ValueError, match="commit_biases"):

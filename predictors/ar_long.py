@@ -111,8 +111,9 @@ class LongAutoRegressive(AutoRegressive):
         """
         p = self.order
         s, n = series.shape
-        q, m, f8 = p + 1, n - p, series.itemsize
+        q, m = p + 1, n - p
         x = np.zeros((s, n + p))  # zeros past the end: products there are never read
+        f8 = x.itemsize
         x[:, :n] = series
         rs = x.strides[0]
         head = np.ndarray((s, q, p), np.float64, x, 0, (rs, f8, f8))  # [d, t] = x_{t+d}
@@ -133,7 +134,7 @@ class LongAutoRegressive(AutoRegressive):
 
     def _gram_of_one(self, series: NDArray[np.float64]) -> NDArray[np.float64]:
         """:meth:`_gram` for one history's 3 series, updated from the previous call's
-        when the window has only moved on by new samples (as the env calls it).
+        when the window has moved on by one sample (as the env calls it).
 
         When the new window is the last one moved on by one sample,
         ``G_new[a, b] = G_old[a + 1, b + 1]`` for ``a, b < p`` (the same sums), and only
@@ -165,6 +166,7 @@ class LongAutoRegressive(AutoRegressive):
         """Coefficients ``(S, p)`` (``[:, 0]`` weighs the newest lag) and one-step
         residual variances ``(S,)``."""
         p = self.order
+        series = np.ascontiguousarray(series, dtype=np.float64)
         gram = self._gram_of_one(series) if series.shape[0] == 3 else self._gram(series)
         reg = gram[:, :p, :p].copy()  # XᵀX, oldest lag first
         xty, yty = gram[:, :p, p], gram[:, p, p]

@@ -165,14 +165,14 @@ def main(args: Args) -> dict[str, Any]:
             found[jobs[job]] += job.result()
             done += 1
             print(f"[{done}/{len(jobs)}] chunks, {time.perf_counter() - t0:.0f} s", flush=True)
+    summaries = {k: summary(v) for k, v in found.items()}
     result = {
         "args": {k: str(v) if isinstance(v, Path) else v for k, v in asdict(args).items()},
-        "rates" if todo[0][0] == "hz" else "variants": {k: summary(v) for k, v in found.items()},
+        "rates" if todo[0][0] == "hz" else "variants": summaries,
         "wall_s": time.perf_counter() - t0,
         "provenance": provenance([args.policy] if args.policy not in RULES else []),
     }
-    for k, v in found.items():
-        s = summary(v)
+    for k, s in summaries.items():
         what = f"held at {k} Hz" if todo[0][0] == "hz" else f"with commit {k}"
         print(f"{args.policy} {what}: {s['success_rate']:.1%} of {s['episodes']} {s['outcomes']}")
     if args.out is not None:

@@ -40,7 +40,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from predictors._validation import check_number
+from predictors._validation import check_integer, check_number
 from predictors.base import check_history
 from predictors.baselines import AutoRegressive
 
@@ -88,15 +88,20 @@ class LongAutoRegressive(AutoRegressive):
         order: int = 32,
         ridge: float = 1e-8,
         std_scale: ArrayLike | float = 1.0,
+        refit_every: int = 1,
     ) -> None:
         super().__init__(dt=dt, window=window, horizon=horizon, order=order, ridge=ridge)
         self.std_scale = check_std_scale(std_scale, self.horizon)
-        # the last batch-1 window and its Gram matrices: see _gram_of_one
+        self.refit_every = check_integer("refit_every", refit_every, 1)
+        # batch-1 caches (see _gram_of_one and _model_of_one): the last fitted window
+        # and its Gram matrices; the last call's window; the fit in use and its age
         self._last: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None
+        self._prev: NDArray[np.float64] | None = None
+        self._model: tuple[int, NDArray[np.float64], NDArray[np.float64]] | None = None
 
     def __getstate__(self) -> dict[str, Any]:
         state = self.__dict__.copy()
-        state["_last"] = None  # a cache, not part of the model
+        state["_last"] = state["_prev"] = state["_model"] = None  # caches, not the model
         return state
 
     def _gram(self, series: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -183,32 +188,72 @@ class LongAutoRegressive(AutoRegressive):
         """Coefficients ``(S, p)`` for series ``(S, window)``; ``a[:, 0]`` weighs the newest lag."""
         return self._solve(series)[0]
 
+    def _forecast_model(
+        self, series: NDArray[np.float64]
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Fit ``series (S, window)``; return the forecast weights ``(S, horizon, p)``
+        (lead ``k`` is ``weights[:, k] @`` the newest ``p`` samples, newest first) and
+        the textbook spread ``(S, horizon)`` before ``std_scale``.
+
+        The recursion ``x̂_{t+k} = Σ_j a_j x̂_{t+k−j}`` is linear in the newest ``p``
+        samples: lead ``k``'s weight on ``x_{t−j}`` is ``c⁽ᵏ⁾_j = Σ_{m=1…k} ψ_{k−m}
+        a_{j+m}`` (Box, Jenkins & Reinsel, ch. 5), where ψ is the impulse response of
+        the recursion (``a_i = 0`` past ``p``). As matrices, ``C = L_ψ H``, with ``L_ψ``
+        the lower-triangular Toeplitz matrix of ψ and ``H[k, j] = a_{j+k+1}`` (a Hankel
+        view of the coefficients). ``L_ψ`` is the inverse of ``I − L_a``, the
+        recursion's own lower-triangular Toeplitz matrix, and its first column is ψ.
+        """
+        coef, var = self._solve(series)
+        s, p, hz = coef.shape[0], self.order, self.horizon
+        f8 = 8  # float64 strides of the views below (np.ndarray: no Python-level views)
+        lower = np.zeros((s, 2 * hz - 1))  # [hz − 1 + d] = a_d (1-based lags, zero for d ≤ 0)
+        n = min(p, hz - 1)
+        lower[:, hz : hz + n] = coef[:, :n]
+        toeplitz = np.ndarray(  # [k, c] = lower[hz − 1 + k − c] = a_{k−c}
+            (s, hz, hz), np.float64, lower, (hz - 1) * f8, (lower.strides[0], f8, -f8)
+        )
+        padded = np.zeros((s, p + hz))
+        padded[:, :p] = coef
+        hankel = np.ndarray(  # [k, j] = padded[k + j] = a_{j+k+1}
+            (s, hz, p), np.float64, padded, 0, (padded.strides[0], f8, f8)
+        )
+        l_psi = np.linalg.inv(np.eye(hz) - toeplitz)
+        psi_sq = np.cumsum(np.square(l_psi[:, :, 0]), axis=1)
+        return np.matmul(l_psi, hankel), np.sqrt(var[:, None] * psi_sq)
+
+    def _model_of_one(
+        self, series: NDArray[np.float64]
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """:meth:`_forecast_model` for one history's 3 series, refitted every
+        ``refit_every`` windows when each call's window is the last one moved on by
+        one sample (as the env calls it); any other window is fitted at once. Between
+        refits the newest coefficients forecast from the newest window."""
+        prev, model = self._prev, self._model
+        moved = False
+        if prev is not None and model is not None and prev.shape == series.shape:
+            if np.array_equal(series, prev):
+                return model[1], model[2]
+            moved = np.array_equal(series[:, :-1], prev[:, 1:])
+        self._prev = series.copy()
+        if moved and model is not None and model[0] + 1 < self.refit_every:
+            self._model = (model[0] + 1, model[1], model[2])
+            return model[1], model[2]
+        w, sd = self._forecast_model(series)
+        self._model = (0, w, sd)
+        return w, sd
+
     def _run(
         self, history: ArrayLike, spread: bool
     ) -> tuple[NDArray[np.float64], NDArray[np.float64] | None, bool]:
         h, batched = check_history(history, self.window)
-        b = h.shape[0]
-        series = h.transpose(0, 2, 1).reshape(b * 3, self.window)
-        coef, var = self._solve(series)
-        p, hz = self.order, self.horizon
-        # One buffer per series, oldest first: the last p samples, then the forecasts;
-        # with the spread, a second row runs the same recursion on an impulse (ψ₀ = 1
-        # at p − 1, zeros before), so its entries p − 1 … are ψ₀, ψ₁, … Each step is
-        # then one product of the reversed coefficients with the last p entries.
-        rows = 2 if spread else 1
-        buf = np.zeros((b * 3, rows, p + hz))
-        buf[:, 0, :p] = series[:, -p:]
-        if spread:
-            buf[:, 1, p - 1] = 1.0
-        back = np.ascontiguousarray(coef[:, ::-1])[:, :, None]  # (S, p, 1): oldest lag first
-        for k in range(hz):
-            buf[:, :, p + k] = np.matmul(buf[:, :, k : k + p], back)[..., 0]
-        mean = buf[:, 0, p:].reshape(b, 3, hz).transpose(0, 2, 1)
+        b, p, hz = h.shape[0], self.order, self.horizon
+        series = np.ascontiguousarray(h.transpose(0, 2, 1).reshape(b * 3, self.window))
+        w, sd = self._model_of_one(series) if b == 1 else self._forecast_model(series)
+        lags = series[:, : -p - 1 : -1, None]  # (S, p, 1): the newest p samples, newest first
+        mean = np.matmul(w, lags)[..., 0].reshape(b, 3, hz).transpose(0, 2, 1)
         if not spread:
             return mean, None, batched
-        psi = buf[:, 1, p - 1 : p - 1 + hz]
-        psi_sq = np.cumsum(psi * psi, axis=1)
-        std = np.sqrt(var[:, None] * psi_sq).reshape(b, 3, hz).transpose(0, 2, 1)
+        std = sd.reshape(b, 3, hz).transpose(0, 2, 1)
         return mean, std * self.std_scale, batched
 
     def predict(self, history: ArrayLike) -> NDArray[np.float64]:
@@ -279,10 +324,19 @@ def load_ar_long(
     ridge: float | None = None,
     std_scale: ArrayLike | float | None = None,
     path: Any = None,
+    refit_every: int | None = None,
 ) -> LongAutoRegressive:
     """The validated long-history AR (``assets/forecaster/ar_long.json``, written by
-    ``python -m scripts.forecast_validation``); keywords override the file's choices."""
-    over = {"dt": dt, "window": window, "horizon": horizon, "order": order, "ridge": ridge}
+    ``python -m scripts.forecast_validation``; its ``refit_every`` by
+    ``python -m scripts.refresh_validation``); keywords override the file's choices."""
+    over = {
+        "dt": dt,
+        "window": window,
+        "horizon": horizon,
+        "order": order,
+        "ridge": ridge,
+        "refit_every": refit_every,
+    }
     kwargs = load_choice(
         "ar_long", "ar_long.json", path, over | {"std_scale": std_scale}, _STRUCTURE
     )

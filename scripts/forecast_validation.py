@@ -1,6 +1,6 @@
 """Choose each forecaster's history length and settings on validation seas; calibrate spreads.
 
-    python -m scripts.forecast_validation     # ≈ 8 min on one core; writes the choices and docs
+    python -m scripts.forecast_validation     # ≈ 20 min on one core; writes the choices and docs
 
 Every choice of this pass is made here, on irregular sea-state-5 **validation**
 seas (seeds ``IRR_VAL_SEED0 + 50_000 + i``, :mod:`scripts.irregular_data`), never
@@ -17,6 +17,9 @@ Criterion: mean NRMSE over the three channels at 2, 5 and 8 s (the leads a
 landing decision uses). Rule: among the settings within ``tolerance`` (1 %) of
 the family's best, the cheapest (shortest history, then fewest parameters).
 Every forecaster is scored on the same origins (300 s of history available).
+
+With ``write_assets`` it then runs :mod:`scripts.refresh_validation`, which adds
+``ar_long``'s refit interval to ``ar_long.json`` on the same seas.
 
 Outputs: ``assets/forecaster/ar_long.json`` and ``kalman.json`` (read by
 ``load_forecaster``), ``assets/forecaster/linear_irregular.{npz,json}``, and the
@@ -121,6 +124,12 @@ class Args:
     """JSON report ("" to skip)"""
     out_png: str = str(REPO / "docs" / "forecasters" / "history_length.png")
     """history-length figure ("" to skip)"""
+    refit_everys: tuple[int, ...] = (1, 2, 4, 8, 16, 32)
+    """ar_long refit intervals then tried by scripts.refresh_validation (with write_assets)"""
+    refresh_out_md: str = str(REPO / "docs" / "forecasters" / "refresh.md")
+    """refresh_validation's Markdown report ("" to skip)"""
+    refresh_out_json: str = str(REPO / "docs" / "forecasters" / "refresh.json")
+    """refresh_validation's JSON report ("" to skip)"""
     progress: bool = True
     """show tqdm progress bars"""
 
@@ -325,6 +334,22 @@ def main(args: Args) -> dict[str, Any]:
                 series_s=args.linear_series_s,
                 ridge=args.linear_ridge,
                 stride=2,
+            )
+        )
+        from scripts import refresh_validation  # it imports this module
+
+        refresh_validation.main(
+            refresh_validation.Args(
+                n_seas=args.n_seas,
+                sea_state=args.sea_state,
+                series_s=args.series_s,
+                refit_everys=args.refit_everys,
+                tolerance=args.tolerance,
+                criterion_leads=args.criterion_leads,
+                choice_file=str(out / "ar_long.json"),
+                out_md=args.refresh_out_md,
+                out_json=args.refresh_out_json,
+                progress=args.progress,
             )
         )
     results: dict[str, Any] = {

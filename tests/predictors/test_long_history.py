@@ -158,6 +158,53 @@ def test_long_ar_updates_its_gram_matrix_as_the_window_moves_on() -> None:
     assert pickle.loads(pickle.dumps(f))._last is None  # the cache does not travel
 
 
+def _recursion(window: np.ndarray, coef: np.ndarray, horizon: int) -> np.ndarray:
+    """``(horizon, 3)``: the AR recursion with coefficients ``(3, p)`` (newest lag
+    first) run from the end of ``window``, written out sample by sample."""
+    out = np.empty((horizon, 3))
+    for c in range(3):
+        xs = list(window[:, c])
+        for k in range(horizon):
+            xs.append(sum(a * xs[-1 - j] for j, a in enumerate(coef[c])))
+            out[k, c] = xs[-1]
+    return out
+
+
+def test_long_ar_refits_every_k_windows_as_the_window_moves_on() -> None:
+    """With ``refit_every=4`` and windows that each move on by one sample, a fit
+    serves its own window and the next three, each forecast from its own newest
+    samples; the fifth window is fitted again. A window that does not follow the
+    last call's is fitted at once, and a batch is always fitted afresh."""
+    rng = np.random.default_rng(6)
+    t = np.arange(400) * DT
+    record = sines(t, (0.55, 0.8, 1.1), (1.0, 0.6, 0.3))
+    record += 0.01 * AMP * rng.normal(size=record.shape)
+    kw = {"window": 160, "order": 24, "std_scale": 1.0}
+    f = LongAutoRegressive(**kw, refit_every=4)
+    for k in range(10):
+        window = record[k : k + 160]
+        mean, std = f.predict_distribution(window)
+        fitted = record[k - k % 4 : k - k % 4 + 160]  # the window of the fit in use
+        ref = LongAutoRegressive(**kw)
+        coef = ref.fit_coefficients(np.ascontiguousarray(fitted.T))
+        np.testing.assert_allclose(mean, _recursion(window, coef, HORIZON), rtol=1e-7, atol=1e-9)
+        np.testing.assert_allclose(std, ref.predict_distribution(fitted)[1], rtol=1e-9)
+        stale = LongAutoRegressive(**kw).predict(window)
+        assert (k % 4 == 0) == bool(np.allclose(mean, stale, rtol=1e-9, atol=1e-12))
+    np.testing.assert_array_equal(f.predict(record[9:169]), mean)  # the same window again
+    jump = record[200:360]
+    np.testing.assert_allclose(
+        f.predict(jump), LongAutoRegressive(**kw).predict(jump), rtol=1e-9, atol=1e-12
+    )
+    batch = np.stack([record[i : i + 160] for i in range(0, 40, 7)])
+    np.testing.assert_array_equal(
+        LongAutoRegressive(**kw, refit_every=8).predict(batch),
+        LongAutoRegressive(**kw).predict(batch),
+    )
+    restored = pickle.loads(pickle.dumps(f))
+    assert restored._model is None and restored._prev is None and restored.refit_every == 4
+
+
 def test_long_ar_spread_is_the_impulse_response_formula() -> None:
     """With the fit fixed (an AR(2), σ² = 0.3), ``predict_distribution`` gives the
     recursion's forecast and ``σ √(Σ_{j<k} ψ_j²)`` with ψ the impulse response."""
@@ -300,6 +347,8 @@ def test_choice_files_give_the_validated_settings_and_overrides_drop_the_calibra
         (lambda: LongAutoRegressive(std_scale=-1.0), "std_scale"),
         (lambda: LongAutoRegressive(std_scale=np.ones((5, 3))), "std_scale"),
         (lambda: LongAutoRegressive(std_scale="1"), "std_scale"),
+        (lambda: LongAutoRegressive(refit_every=0), "refit_every"),
+        (lambda: LongAutoRegressive(refit_every=2.5), "refit_every"),
         (lambda: HarmonicKalman(n_modes=0), "n_modes"),
         (lambda: HarmonicKalman(n_modes=True), "n_modes"),
         (lambda: HarmonicKalman(damping=0.0), "damping"),

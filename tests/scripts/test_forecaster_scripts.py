@@ -8,6 +8,7 @@ import pytest
 
 pytest.importorskip("torch")
 
+from assets import asset_path  # noqa: E402
 from predictors.lstm import load_lstm  # noqa: E402
 from predictors.lstm_train import load_checkpoint  # noqa: E402
 from scripts import forecast_benchmark, reproduce_paper, train_forecaster  # noqa: E402
@@ -168,6 +169,9 @@ def test_forecast_validation_tiny(tmp_path: Path) -> None:
         out_md=str(tmp_path / "v.md"),
         out_json=str(tmp_path / "v.json"),
         out_png="",
+        refit_everys=(1, 3),
+        refresh_out_md=str(tmp_path / "r.md"),
+        refresh_out_json=str(tmp_path / "r.json"),
         progress=False,
     )
     res = forecast_validation.main(args)
@@ -180,6 +184,45 @@ def test_forecast_validation_tiny(tmp_path: Path) -> None:
     assert (tmp_path / "assets" / "linear_irregular.npz").is_file()
     md = (tmp_path / "v.md").read_text()
     assert "Accuracy against history length" in md and "unattainable" in md
+    refresh = json.loads((tmp_path / "r.json").read_text())  # then the refit interval
+    assert ar.refit_every == refresh["refit_every"] in (1, 3)
+    assert [r["refit_every"] for r in refresh["rows"].values()] == [1, 3]
+
+
+def test_refresh_validation_scores_each_interval_in_order(tmp_path: Path) -> None:
+    """Each refit interval is scored on every consecutive origin, one window at a
+    time; the choice is the largest interval within the tolerance of the best, and
+    only ``refit_every`` of the choice file changes."""
+    from scripts import refresh_validation
+
+    src = json.loads(asset_path("forecaster", "ar_long.json").read_text())
+    src["config"] |= {"window": 80, "order": 12}
+    src["config"].pop("refit_every", None)
+    choice = tmp_path / "ar_long.json"
+    choice.write_text(json.dumps(src))
+    args = refresh_validation.Args(
+        n_seas=1,
+        series_s=120.0,
+        refit_everys=(1, 4),
+        tolerance=10.0,  # every interval counts as equal: the largest wins
+        choice_file=str(choice),
+        out_md=str(tmp_path / "r.md"),
+        out_json="",
+        progress=False,
+    )
+    res = refresh_validation.main(args)
+    assert res["origins_per_sea"] == 240 - 80 - 20 + 1
+    assert res["refit_every"] == 4 and set(res["rows"]) == {
+        "ar_long(refit_every=1)",
+        "ar_long(refit_every=4)",
+    }
+    assert all(r["us_per_forecast"] > 0 for r in res["rows"].values())
+    written = json.loads(choice.read_text())
+    assert written["config"] == src["config"] | {"refit_every": 4}
+    assert written["std_scale"] == src["std_scale"]
+    assert "refit_every = 4" in (tmp_path / "r.md").read_text()
+    with pytest.raises(ValueError, match="refit_everys"):
+        refresh_validation.main(refresh_validation.Args(refit_everys=(0,), choice_file=str(choice)))
 
 
 def test_forecast_benchmark_irregular_tiny(tmp_path: Path) -> None:

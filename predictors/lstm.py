@@ -268,9 +268,14 @@ class LSTMForecaster:
     """
 
     def __init__(
-        self, arrays: dict[str, NDArray], config: dict[str, Any], dtype: Any = np.float32
+        self,
+        arrays: dict[str, NDArray],
+        config: dict[str, Any],
+        dtype: Any = np.float32,
+        context_every: int = 1,
     ) -> None:
         cfg = check_config(config)
+        self.context_every = check_integer("context_every", context_every, 1)
         self.dtype = np.dtype(dtype)
         self.config = cfg
         self.dt, self.window, self.horizon = cfg["dt"], cfg["window"], cfg["horizon"]
@@ -340,12 +345,24 @@ class LSTMForecaster:
         # Long-context models only: the others (the paper's `lstm`, whose -v0 episodes
         # are frozen bit for bit, and `lstm_sea`) keep the batched path's rounding.
         one_layer_context = self.layers == 1 and bool(self.context)
-        self._batch1 = BatchOnePlan(self, _BAND_FLOOR, _SCALE_EPS) if one_layer_context else None
+        if self.context_every > 1 and not one_layer_context:
+            raise ValueError(
+                "context_every: only a one-layer model with a long-history context reuses "
+                f"its context (config.context > 0, layers 1); got {self.context_every} "
+                f"for context {self.context} and {self.layers} layer(s): use 1"
+            )
+        self._batch1 = (
+            BatchOnePlan(self, _BAND_FLOOR, _SCALE_EPS, self.context_every)
+            if one_layer_context
+            else None
+        )
 
     @classmethod
-    def from_file(cls, path: str | Path, dtype: Any = np.float32) -> LSTMForecaster:
+    def from_file(
+        cls, path: str | Path, dtype: Any = np.float32, context_every: int = 1
+    ) -> LSTMForecaster:
         arrays, cfg = load_export(path)
-        return cls(arrays, cfg, dtype=dtype)
+        return cls(arrays, cfg, dtype=dtype, context_every=context_every)
 
     def _embed(self, xn: NDArray) -> NDArray:
         """The context embedding ``(B, embed)`` of normalised long histories."""
@@ -569,11 +586,27 @@ def load_lstm_sea(path: str | Path | None = None) -> LSTMForecaster:
     return LSTMForecaster.from_file(lstm_sea_path() if path is None else path)
 
 
-def load_lstm_sea_long(path: str | Path | None = None) -> LSTMForecaster:
+def load_lstm_sea_long(
+    path: str | Path | None = None, context_every: int | None = None
+) -> LSTMForecaster:
     """Load the LSTM for real seas that also reads a long history: a spectral summary of
     the last ``context`` rows sets its initial state (``config.context``), and it
     declares that long ``window``; ``path=`` loads another export. Trained by
-    ``python -m scripts.train_sea_forecaster --context N``."""
+    ``python -m scripts.train_sea_forecaster --context N``.
+
+    ``context_every``: at batch 1, the summary is recomputed on every n-th history
+    when each is the last one moved on by one sample (the env's calls), and reused in
+    between. None takes the shipped model's validated choice (``context_every`` in
+    ``assets/forecaster/lstm_sea_long.json``, written by ``python -m
+    scripts.refresh_validation``) for the shipped export, and 1 for any other."""
     if path is not None and not isinstance(path, (str, os.PathLike)):
         raise ArgumentTypeError(f"path: expected a file path or None, got {describe(path)}")
-    return LSTMForecaster.from_file(lstm_sea_long_path() if path is None else path)
+    if context_every is None:
+        context_every = 1
+        if path is None:
+            sidecar = lstm_sea_long_path().with_suffix(".json")
+            if sidecar.is_file():
+                context_every = json.loads(sidecar.read_text()).get("context_every", 1)
+    return LSTMForecaster.from_file(
+        lstm_sea_long_path() if path is None else path, context_every=context_every
+    )

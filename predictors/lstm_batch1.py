@@ -14,7 +14,11 @@ using weights rearranged once at load time:
   (``½ (log a − log b)``, two weight rows per channel);
 * the embedding's three products (the LSTM's initial ``h`` and ``c`` and the
   heads' share of it) are one product;
-* the output is rescaled by one per-channel factor (window RMS × training std).
+* the output is rescaled by one per-channel factor (window RMS × training std);
+* with ``context_every = k > 1`` the embedding is computed on every k-th history
+  and reused for the next ``k − 1``, when each history is the last one moved on by
+  one sample (as the env calls it): a 300-s spectrum barely changes in a few
+  samples, and the LSTM, the highways and the heads still read the newest rows.
 
 The results are those of the batched path to float32 rounding
 (``tests/predictors/test_lstm_context.py`` and ``test_lstm.py`` compare them).
@@ -36,7 +40,9 @@ __all__ = ["BatchOnePlan"]
 class BatchOnePlan:
     """A one-layer :class:`~predictors.lstm.LSTMForecaster`'s batch-1 forward."""
 
-    def __init__(self, f: Any, band_floor: float, scale_eps: float) -> None:
+    def __init__(
+        self, f: Any, band_floor: float, scale_eps: float, context_every: int = 1
+    ) -> None:
         if f.layers != 1:
             raise ValueError(f"layers: the batch-1 plan runs one layer, got {f.layers}")
         if not f.context:
@@ -81,6 +87,36 @@ class BatchOnePlan:
         self.from_e_w = np.ascontiguousarray(np.concatenate([wh, wc, f._heads_w[hd:]], axis=1))
         self.from_e_b = np.concatenate([bh, bc, f._heads_b])
         self.feat = np.empty(3 * nb + 6, dtype=dt_)
+        self.context_every = int(context_every)
+        # the last call's history, and the embedding in use (h0 through its tanh) and
+        # its age in calls: see _state
+        self._prev: NDArray | None = None
+        self._state_in_use: NDArray | None = None
+        self._age = 0
+
+    def __getstate__(self) -> dict[str, Any]:
+        state = self.__dict__.copy()
+        state["_prev"] = state["_state_in_use"] = None  # a cache, not the model
+        return state
+
+    def _state(self, x: NDArray[np.float64], xn: NDArray) -> NDArray:
+        """``[tanh h0 | c0 | the heads' context part]``: :meth:`_embedding`, reused for
+        ``context_every − 1`` calls whose history is the last one moved on by one."""
+        prev, kept = self._prev, self._state_in_use
+        moved = False
+        if prev is not None and kept is not None:
+            if np.array_equal(x, prev):
+                return kept
+            moved = np.array_equal(x[:-1], prev[1:])
+        self._prev = x.copy()
+        if moved and self._age + 1 < self.context_every:
+            self._age += 1
+            return kept  # type: ignore[return-value]
+        s = self._embedding(xn)
+        h0 = s[: self.hidden]
+        np.tanh(h0, h0)
+        self._state_in_use, self._age = s, 0
+        return s
 
     def _embedding(self, xn: NDArray) -> NDArray:
         """``[h0 | c0 | the heads' context part + their bias]`` of a normalised
@@ -119,10 +155,8 @@ class BatchOnePlan:
         xn = x.astype(self.dtype)
         xn -= self.mean_in
         xn *= self.inv_std
-        s = self._embedding(xn)
-        h0 = s[:hd]
-        np.tanh(h0, h0)
-        init = (h0[None], s[None, hd : 2 * hd])
+        s = self._state(x, xn)
+        init = (s[None, :hd], s[None, hd : 2 * hd])
         head_bias = s[2 * hd :]
         xn = xn[-self.recent :]
         if self.scale:

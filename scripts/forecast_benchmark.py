@@ -172,14 +172,23 @@ def rest_predicted(hist: NDArray, forecast: NDArray, dt: float, rest_s: float) -
 
 
 def _time_us(f: Any, hist: NDArray, calls: int) -> tuple[float, float]:
-    one, batch = hist[0], np.ascontiguousarray(np.resize(hist, (64,) + hist.shape[1:]))
+    """µs per forecast, best of 7 runs: at batch 1 on successive windows, each the
+    last one moved on by one sample (how the env calls a forecaster, so work a
+    forecaster reuses between such windows counts as it does in the env: ``ar_long``'s
+    refit interval, for one), and at batch 64 on one batch."""
+    batch = np.ascontiguousarray(np.resize(hist, (64,) + hist.shape[1:]))
+    seq = [np.roll(hist[0], -k, axis=0) for k in range(7 * calls + 1)]
     res = []
-    for x, n, b in ((one, calls, 1), (batch, max(10, calls // 8), 64)):
-        f.predict(x)
+    for xs, n, b in (
+        (seq, calls, 1),
+        ([batch] * (7 * max(10, calls // 8) + 1), max(10, calls // 8), 64),
+    ):
+        f.predict(xs[0])
         samples = []
-        for _ in range(7):  # best of 7 (timeit-style: the least-disturbed run)
+        for r in range(7):  # best of 7 (timeit-style: the least-disturbed run)
+            run = xs[1 + r * n : 1 + (r + 1) * n]
             t0 = time.perf_counter()
-            for _ in range(n):
+            for x in run:
                 f.predict(x)
             samples.append((time.perf_counter() - t0) / n / b * 1e6)
         res.append(min(samples))

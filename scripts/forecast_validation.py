@@ -18,8 +18,9 @@ landing decision uses). Rule: among the settings within ``tolerance`` (1 %) of
 the family's best, the cheapest (shortest history, then fewest parameters).
 Every forecaster is scored on the same origins (300 s of history available).
 
-With ``write_assets`` it then runs :mod:`scripts.refresh_validation`, which adds
-``ar_long``'s refit interval to ``ar_long.json`` on the same seas.
+With ``write_assets`` it then runs :mod:`scripts.refresh_validation` on the same
+seas, which adds ``ar_long``'s refit interval to ``ar_long.json`` and chooses
+``lstm_sea_long``'s context interval.
 
 Outputs: ``assets/forecaster/ar_long.json`` and ``kalman.json`` (read by
 ``load_forecaster``), ``assets/forecaster/linear_irregular.{npz,json}``, and the
@@ -126,6 +127,8 @@ class Args:
     """history-length figure ("" to skip)"""
     refit_everys: tuple[int, ...] = (1, 2, 4, 8, 16, 32)
     """ar_long refit intervals then tried by scripts.refresh_validation (with write_assets)"""
+    context_everys: tuple[int, ...] = (1, 2, 4, 8, 16, 32)
+    """lstm_sea_long context intervals tried in the same study (empty to skip)"""
     refresh_out_md: str = str(REPO / "docs" / "forecasters" / "refresh.md")
     """refresh_validation's Markdown report ("" to skip)"""
     refresh_out_json: str = str(REPO / "docs" / "forecasters" / "refresh.json")
@@ -344,6 +347,7 @@ def main(args: Args) -> dict[str, Any]:
                 sea_state=args.sea_state,
                 series_s=args.series_s,
                 refit_everys=args.refit_everys,
+                context_everys=args.context_everys,
                 tolerance=args.tolerance,
                 criterion_leads=args.criterion_leads,
                 choice_file=str(out / "ar_long.json"),

@@ -1,26 +1,36 @@
-"""Choose how often ``ar_long`` refits its AR model, on validation seas, as the env calls it.
+"""Choose how often the long-history forecasters refresh their slow part, on
+validation seas, called as the env calls them.
 
-    python -m scripts.refresh_validation    # ≈ 10 min on one core; writes refit_every
+    python -m scripts.refresh_validation    # ≈ 15 min on one core; writes both choices
 
 The env forecasts once per sample, each time with the last window moved on by one
-sample. ``ar_long`` refits its AR(96) on the whole 300-s window at every call, and
-the fit (the LU solve of the normal equations) is most of the call's cost. With
-``refit_every=k`` it refits on every k-th window and in between forecasts from the
-newest window with the newest coefficients, so the coefficients are up to
-``(k − 1)·dt`` old: ``k`` trades a little accuracy for ``1/k`` of the fit's cost.
+sample. Two forecasters spend most of a call on what a 300-s window barely changes
+in a few samples:
 
-This study makes that choice with :mod:`scripts.forecast_validation`'s seas, criterion
-and rule: irregular sea-state-5 **validation** seas (never the reporting seas), the
-mean NRMSE over channels at 2, 5 and 8 s, and the cheapest setting (the largest k)
-within ``tolerance`` (1 %) of the best. Unlike that study, which forecasts a batch
+* ``ar_long`` refits its AR(96) on the whole window at every call (the LU solve of
+  the normal equations). With ``refit_every=k`` it refits on every k-th window and
+  in between forecasts from the newest window with the newest coefficients, so the
+  coefficients are up to ``(k − 1)·dt`` old.
+* ``lstm_sea_long`` summarises the window's spectrum (a periodogram of 600 rows)
+  into the embedding that sets its initial state, heads and highway mixture. With
+  ``context_every=k`` the embedding is recomputed on every k-th window; the LSTM, the
+  highways and the heads still read the newest rows at every call.
+
+``k`` trades a little accuracy for ``1/k`` of that part's cost. This study makes the
+choice with :mod:`scripts.forecast_validation`'s seas, criterion and rule:
+irregular sea-state-5 **validation** seas (never the reporting seas), the mean
+NRMSE over channels at 2, 5 and 8 s, and the cheapest setting (the largest k) within
+``tolerance`` (1 %) of the family's best. Unlike that study, which forecasts a batch
 of origins at once, each candidate here is called one window at a time, in order,
-on every origin of each sea (a fresh forecaster per sea), so each origin's
-coefficients are as old as they would be in the env. The per-call wall time is
-recorded too (indicative: it depends on the machine and its load).
+on every origin of each sea (a fresh forecaster per sea), so each origin's fit or
+summary is as old as it would be in the env. The per-call wall time is recorded too
+(indicative: it depends on the machine and its load).
 
 Outputs: ``refit_every`` in ``assets/forecaster/ar_long.json``'s config (everything
-else in that file is left as :mod:`scripts.forecast_validation` wrote it), and the
-table in ``docs/forecasters/refresh.{md,json}``.
+else in it is left as :mod:`scripts.forecast_validation` wrote it),
+``context_every`` in ``assets/forecaster/lstm_sea_long.json`` (the export's
+sidecar; the weights file is not touched), and the tables in
+``docs/forecasters/refresh.{md,json}``.
 """
 
 from __future__ import annotations
@@ -42,6 +52,7 @@ import tyro  # noqa: E402
 from numpy.typing import NDArray  # noqa: E402
 
 from predictors.ar_long import load_ar_long  # noqa: E402
+from predictors.lstm import load_lstm_sea_long  # noqa: E402
 from scripts.forecast_validation import _commit, choose  # noqa: E402
 from scripts.irregular_benchmark import evaluate, make_set, mean_score  # noqa: E402
 
@@ -49,9 +60,13 @@ REPO = Path(__file__).resolve().parents[1]
 LEADS_S = (0.5, 1.0, 2.0, 5.0, 8.0)
 
 
+FAMILIES = {"ar_long": "refit_every", "lstm_sea_long": "context_every"}
+"""Each family's refresh setting."""
+
+
 @dataclass
 class Args:
-    """Choose ar_long's refit interval on irregular validation seas, one window at a time."""
+    """Choose the refresh intervals of ar_long and lstm_sea_long on validation seas."""
 
     n_seas: int = 50
     """validation seas (the seeds of scripts.forecast_validation)"""
@@ -60,15 +75,19 @@ class Args:
     series_s: float = 900.0
     """sampled length of each sea (s); every origin after the first full history is scored"""
     refit_everys: tuple[int, ...] = (1, 2, 4, 8, 16, 32)
-    """refit intervals tried (windows)"""
+    """ar_long refit intervals tried (windows); empty to skip ar_long"""
+    context_everys: tuple[int, ...] = (1, 2, 4, 8, 16, 32)
+    """lstm_sea_long context intervals tried (windows); empty to skip lstm_sea_long"""
     tolerance: float = 0.01
     """settings within this fraction of the best count as equal; the largest interval wins"""
     criterion_leads: tuple[str, ...] = ("2", "5", "8")
     """leads (s) whose mean NRMSE over channels is the criterion"""
     choice_file: str = str(REPO / "assets" / "forecaster" / "ar_long.json")
     """the validated ar_long choice file: read, and given the chosen refit_every"""
+    lstm_export: str = str(REPO / "assets" / "forecaster" / "lstm_sea_long.npz")
+    """the lstm_sea_long export; its .json sidecar is given the chosen context_every"""
     write_assets: bool = True
-    """write the chosen refit_every into choice_file"""
+    """write the chosen intervals into choice_file and the export's sidecar"""
     out_md: str = str(REPO / "docs" / "forecasters" / "refresh.md")
     """Markdown report ("" to skip)"""
     out_json: str = str(REPO / "docs" / "forecasters" / "refresh.json")
@@ -83,8 +102,8 @@ class InOrder:
     :func:`~scripts.irregular_benchmark.evaluate` passes one sea's windows as a
     batch; this runs them one by one (consecutive origins, so each window is the
     last one moved on by one sample) and stacks the results. ``for_sea`` gives a
-    fresh copy for each sea, so no state crosses seas. ``seconds`` and ``calls``
-    add up the time spent in the forecaster."""
+    fresh copy for each sea, so no state crosses seas. ``clock`` (shared by the
+    copies) adds up the seconds spent in the forecaster and the calls."""
 
     def __init__(self, forecaster: Any, clock: list[float] | None = None) -> None:
         self.f = forecaster
@@ -111,30 +130,41 @@ class InOrder:
         return self.predict_distribution(history)[0]
 
 
+def _build(family: str, k: int, args: Args) -> Any:
+    if family == "ar_long":
+        return load_ar_long(path=args.choice_file, refit_every=k)
+    return load_lstm_sea_long(path=args.lstm_export, context_every=k)
+
+
 def main(args: Args) -> dict[str, Any]:
-    """Run the study; returns (and writes) the choice and the scores."""
-    if not args.refit_everys or min(args.refit_everys) < 1:
-        raise ValueError(f"refit_everys: need intervals >= 1, got {args.refit_everys!r}")
+    """Run the study; returns (and writes) the choices and the scores."""
+    tried = {"ar_long": args.refit_everys, "lstm_sea_long": args.context_everys}
+    tried = {fam: ks for fam, ks in tried.items() if ks}
+    if not tried:
+        raise ValueError("refit_everys, context_everys: give intervals for at least one")
+    for fam, ks in tried.items():
+        if min(ks) < 1:
+            field = "refit_everys" if fam == "ar_long" else "context_everys"
+            raise ValueError(f"{field}: need intervals >= 1, got {ks!r}")
     t0 = time.monotonic()
-    choice = json.loads(Path(args.choice_file).read_text())
-    base = load_ar_long(path=args.choice_file, refit_every=1)
-    val = make_set(
-        "val", args.sea_state, args.n_seas, args.series_s, base.dt, base.window, 1, base.horizon
-    )
     cands = {
-        f"ar_long(refit_every={k})": (
-            k,
-            InOrder(load_ar_long(path=args.choice_file, refit_every=k)),
-        )
-        for k in args.refit_everys
+        f"{fam}({FAMILIES[fam]}={k})": (fam, k, InOrder(_build(fam, k, args)))
+        for fam, ks in tried.items()
+        for k in ks
     }
-    res = evaluate({n: f for n, (_, f) in cands.items()}, val, LEADS_S, progress=args.progress)
+    window = max(f.window for _, _, f in cands.values())
+    first = next(iter(cands.values()))[2]
+    val = make_set(
+        "val", args.sea_state, args.n_seas, args.series_s, first.dt, window, 1, first.horizon
+    )
+    res = evaluate({n: c[2] for n, c in cands.items()}, val, LEADS_S, progress=args.progress)
     rows: dict[str, Any] = {}
     settings: dict[str, dict[str, Any]] = {}
-    for name, (k, f) in cands.items():
+    for name, (fam, k, f) in cands.items():
         row = res["forecasters"][name]
         rows[name] = {
-            "refit_every": k,
+            "family": fam,
+            FAMILIES[fam]: k,
             "criterion": mean_score(row, args.criterion_leads),
             "nrmse": row["nrmse"],
             "coverage_90": row["coverage"]["1.64sigma"],
@@ -142,10 +172,10 @@ def main(args: Args) -> dict[str, Any]:
             "rest_recall": row["rest_recall"],
             "us_per_forecast": round(1e6 * f.clock[0] / max(f.clock[1], 1), 1),
         }
-        settings[name] = {"family": "ar_long", "cost": -k}
+        settings[name] = {"family": fam, "cost": -k}
     scores = {n: r["criterion"] for n, r in rows.items()}
-    chosen = choose(scores, settings, "ar_long", args.tolerance)
-    k_chosen = int(rows[chosen]["refit_every"])
+    chosen = {fam: choose(scores, settings, fam, args.tolerance) for fam in tried}
+    picked = {fam: int(rows[name][FAMILIES[fam]]) for fam, name in chosen.items()}
     commit = _commit()
     results: dict[str, Any] = {
         "args": asdict(args),
@@ -153,18 +183,31 @@ def main(args: Args) -> dict[str, Any]:
         "seconds": round(time.monotonic() - t0, 1),
         "val_sea_seeds": [val.seeds[0], val.seeds[-1]],
         "origins_per_sea": int(len(val.origins)),
-        "ar_long": {k: v for k, v in choice["config"].items() if k != "refit_every"},
+        "windows": {fam: next(c[2].window for c in cands.values() if c[0] == fam) for fam in tried},
         "criterion": f"mean NRMSE over channels at leads {', '.join(args.criterion_leads)} s",
-        "rule": f"largest refit interval within {args.tolerance:.0%} of the best",
+        "rule": f"largest interval within {args.tolerance:.0%} of the family's best",
         "chosen": chosen,
-        "refit_every": k_chosen,
+        "picked": picked,
         "rows": rows,
     }
     if args.write_assets:
-        choice["config"]["refit_every"] = k_chosen
-        choice["refit_every_chosen_by"] = "python -m scripts.refresh_validation"
-        choice["refit_every_commit"] = commit
-        Path(args.choice_file).write_text(json.dumps(choice, indent=2) + "\n")
+        if "ar_long" in picked:
+            choice = json.loads(Path(args.choice_file).read_text())
+            choice["config"]["refit_every"] = picked["ar_long"]
+            choice |= {
+                "refit_every_chosen_by": "python -m scripts.refresh_validation",
+                "refit_every_commit": commit,
+            }
+            Path(args.choice_file).write_text(json.dumps(choice, indent=2) + "\n")
+        if "lstm_sea_long" in picked:
+            sidecar = Path(args.lstm_export).with_suffix(".json")
+            meta = json.loads(sidecar.read_text()) if sidecar.is_file() else {}
+            meta["context_every"] = picked["lstm_sea_long"]
+            meta |= {
+                "context_every_chosen_by": "python -m scripts.refresh_validation",
+                "context_every_commit": commit,
+            }
+            sidecar.write_text(json.dumps(meta, indent=2) + "\n")
     if args.out_json:
         Path(args.out_json).parent.mkdir(parents=True, exist_ok=True)
         Path(args.out_json).write_text(json.dumps(results, indent=2) + "\n")
@@ -177,40 +220,49 @@ def main(args: Args) -> dict[str, Any]:
 
 
 def to_markdown(res: dict[str, Any]) -> str:
-    """The study as a Markdown table."""
+    """The study as Markdown, one table per family."""
     a = res["args"]
     lines = [
-        "# How often `ar_long` refits (validation seas, one window at a time)",
+        "# How often `ar_long` refits and `lstm_sea_long` re-reads its context",
         "",
         f"`python -m scripts.refresh_validation` at commit `{res['commit']}`, "
         f"{res['seconds']:.0f} s. {a['n_seas']} irregular sea-state-{a['sea_state']} "
         f"validation seas (seeds {res['val_sea_seeds'][0]}–{res['val_sea_seeds'][1]}), "
-        f"{res['origins_per_sea']} consecutive origins each, every one scored; the "
-        f"validated `ar_long` ({res['ar_long']['window']} rows, order "
-        f"{res['ar_long']['order']}) called one window at a time, in order, as the env calls it.",
+        f"{res['origins_per_sea']} consecutive origins each, every one scored; each "
+        "forecaster called one window at a time, in order, as the env calls it (a fresh "
+        "one per sea).",
         "",
-        f"Criterion: {res['criterion']}. Rule: {res['rule']}. "
-        f"Chosen: **refit_every = {res['refit_every']}**.",
+        f"Criterion: {res['criterion']}. Rule: {res['rule']}.",
         "",
-        "| refit_every | criterion | NRMSE 2 s (h / p / r) | NRMSE 5 s | NRMSE 8 s "
-        "| 90 % coverage at 5 s | rest precision / recall | µs per forecast |",
-        "|---:|---:|---|---|---|---|---|---:|",
     ]
-    for r in res["rows"].values():
 
-        def tri(v: list[float]) -> str:
-            return " / ".join(f"{x:.3f}" for x in v)
+    def tri(v: list[float]) -> str:
+        return " / ".join(f"{x:.3f}" for x in v)
 
-        lines.append(
-            f"| {r['refit_every']} | {r['criterion']:.4f} | {tri(r['nrmse']['2'])} "
-            f"| {tri(r['nrmse']['5'])} | {tri(r['nrmse']['8'])} | {tri(r['coverage_90']['5'])} "
-            f"| {r['rest_precision']:.3f} / {r['rest_recall']:.3f} | {r['us_per_forecast']:.0f} |"
-        )
+    for fam in res["chosen"]:
+        key = FAMILIES[fam]
+        lines += [
+            f"## `{fam}`: `{key}` (chosen: **{res['picked'][fam]}**)",
+            "",
+            f"| {key} | criterion | NRMSE 2 s (h / p / r) | NRMSE 5 s | NRMSE 8 s "
+            "| 90 % coverage at 5 s | rest precision / recall | µs per forecast |",
+            "|---:|---:|---|---|---|---|---|---:|",
+        ]
+        for r in res["rows"].values():
+            if r["family"] != fam:
+                continue
+            lines.append(
+                f"| {r[key]} | {r['criterion']:.4f} | {tri(r['nrmse']['2'])} "
+                f"| {tri(r['nrmse']['5'])} | {tri(r['nrmse']['8'])} "
+                f"| {tri(r['coverage_90']['5'])} "
+                f"| {r['rest_precision']:.3f} / {r['rest_recall']:.3f} "
+                f"| {r['us_per_forecast']:.0f} |"
+            )
+        lines.append("")
     lines += [
-        "",
-        "The µs column is the mean wall time per call in this run, refits included "
+        "The µs column is the mean wall time per call in this run, refreshes included "
         "(one process on a shared machine: indicative only; `python -m scripts.benchmark` "
-        "measures the env's cost).",
+        "measures the cost in the env).",
         "",
     ]
     return "\n".join(lines)

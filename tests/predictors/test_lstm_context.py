@@ -135,3 +135,49 @@ def test_models_without_a_context_keep_the_batched_path() -> None:
     assert f.layers == 1 and not f.context and f._batch1 is None
     with pytest.raises(ValueError, match="context"):
         BatchOnePlan(f, 1e-3, 1e-4)
+
+
+def _normalised(f, h: np.ndarray) -> np.ndarray:  # noqa: ANN001
+    xn = h.astype(f.dtype)
+    xn -= f._mean
+    xn *= f._inv_std
+    return xn
+
+
+def test_context_every_reuses_the_context_between_refreshes() -> None:
+    """With ``context_every=3`` and histories that each move on by one sample, the
+    context's embedding is computed on every third history and reused for the next
+    two, while the LSTM and the heads read each history's own recent rows; any
+    other history refreshes it at once, and batches always compute it."""
+    from predictors.lstm import LSTMForecaster
+    from predictors.lstm_train import _arrays
+
+    net, cfg = make_net()
+    arrays = _arrays(net, MEAN, STD)
+    every = LSTMForecaster(arrays, cfg, dtype=np.float64, context_every=3)
+    fresh = LSTMForecaster(arrays, cfg, dtype=np.float64)
+    record = histories(1, 120)[0]
+    for k in range(8):
+        h = record[k : k + 80]
+        mean, std = every.predict_distribution(h)
+        m0, s0 = fresh.predict_distribution(h)
+        assert every._batch1 is not None and every._batch1._age == k % 3
+        same = np.allclose(mean, m0, rtol=1e-12, atol=1e-14) and np.allclose(std, s0, rtol=1e-12)
+        assert same == (k % 3 == 0)
+        state = every._batch1._state_in_use
+        assert state is not None
+        if k % 3 == 0:  # refreshed: the state of this history, as a fresh model has it
+            kept = state.copy()
+            fresh._batch1._prev = None  # type: ignore[union-attr]
+            np.testing.assert_array_equal(fresh._batch1._state(h, _normalised(fresh, h)), kept)  # type: ignore[union-attr]
+        np.testing.assert_array_equal(state, kept)  # reused unchanged in between
+    np.testing.assert_array_equal(every.predict(record[7:87]), mean)  # the same history
+    jump = record[30:110]
+    np.testing.assert_allclose(every.predict(jump), fresh.predict(jump), rtol=1e-12, atol=1e-14)
+    batch = np.stack([record[i : i + 80] for i in range(0, 40, 9)])
+    np.testing.assert_array_equal(every.predict(batch), fresh.predict(batch))
+    with pytest.raises(ValueError, match="context_every"):
+        LSTMForecaster(arrays, cfg, context_every=0)
+    no_context = {k: v for k, v in cfg.items() if k not in ("bands", "embed", "experts")}
+    with pytest.raises(ValueError, match="context_every"):
+        LSTMForecaster(arrays, no_context | {"context": 0}, context_every=2)

@@ -170,6 +170,7 @@ def test_forecast_validation_tiny(tmp_path: Path) -> None:
         out_json=str(tmp_path / "v.json"),
         out_png="",
         refit_everys=(1, 3),
+        context_everys=(),
         refresh_out_md=str(tmp_path / "r.md"),
         refresh_out_json=str(tmp_path / "r.json"),
         progress=False,
@@ -185,14 +186,18 @@ def test_forecast_validation_tiny(tmp_path: Path) -> None:
     md = (tmp_path / "v.md").read_text()
     assert "Accuracy against history length" in md and "unattainable" in md
     refresh = json.loads((tmp_path / "r.json").read_text())  # then the refit interval
-    assert ar.refit_every == refresh["refit_every"] in (1, 3)
+    assert ar.refit_every == refresh["picked"]["ar_long"] in (1, 3)
     assert [r["refit_every"] for r in refresh["rows"].values()] == [1, 3]
+    assert set(refresh["picked"]) == {"ar_long"}  # context_everys=(): the LSTM is not run
 
 
 def test_refresh_validation_scores_each_interval_in_order(tmp_path: Path) -> None:
-    """Each refit interval is scored on every consecutive origin, one window at a
-    time; the choice is the largest interval within the tolerance of the best, and
-    only ``refit_every`` of the choice file changes."""
+    """Each interval of each family is scored on every consecutive origin, one
+    window at a time; the choice is the largest interval within the tolerance of
+    the family's best, and only the interval keys of the choice files change."""
+    import shutil
+
+    from predictors import load_forecaster
     from scripts import refresh_validation
 
     src = json.loads(asset_path("forecaster", "ar_long.json").read_text())
@@ -200,29 +205,45 @@ def test_refresh_validation_scores_each_interval_in_order(tmp_path: Path) -> Non
     src["config"].pop("refit_every", None)
     choice = tmp_path / "ar_long.json"
     choice.write_text(json.dumps(src))
+    export = tmp_path / "lstm_sea_long.npz"
+    shutil.copy(asset_path("forecaster", "lstm_sea_long.npz"), export)
+    meta = json.loads(asset_path("forecaster", "lstm_sea_long.json").read_text())
+    meta.pop("context_every", None)
+    export.with_suffix(".json").write_text(json.dumps(meta))
+    window = load_forecaster("lstm_sea_long").window
     args = refresh_validation.Args(
         n_seas=1,
-        series_s=120.0,
+        series_s=(window + 40) * 0.5,
         refit_everys=(1, 4),
+        context_everys=(1, 3),
         tolerance=10.0,  # every interval counts as equal: the largest wins
         choice_file=str(choice),
+        lstm_export=str(export),
         out_md=str(tmp_path / "r.md"),
         out_json="",
         progress=False,
     )
     res = refresh_validation.main(args)
-    assert res["origins_per_sea"] == 240 - 80 - 20 + 1
-    assert res["refit_every"] == 4 and set(res["rows"]) == {
+    assert res["origins_per_sea"] == 40 - 20 + 1
+    assert res["picked"] == {"ar_long": 4, "lstm_sea_long": 3}
+    assert set(res["rows"]) == {
         "ar_long(refit_every=1)",
         "ar_long(refit_every=4)",
+        "lstm_sea_long(context_every=1)",
+        "lstm_sea_long(context_every=3)",
     }
     assert all(r["us_per_forecast"] > 0 for r in res["rows"].values())
     written = json.loads(choice.read_text())
     assert written["config"] == src["config"] | {"refit_every": 4}
     assert written["std_scale"] == src["std_scale"]
-    assert "refit_every = 4" in (tmp_path / "r.md").read_text()
+    side = json.loads(export.with_suffix(".json").read_text())
+    assert side["context_every"] == 3 and side["args"] == meta["args"]
+    md = (tmp_path / "r.md").read_text()
+    assert "chosen: **4**" in md and "chosen: **3**" in md
     with pytest.raises(ValueError, match="refit_everys"):
         refresh_validation.main(refresh_validation.Args(refit_everys=(0,), choice_file=str(choice)))
+    with pytest.raises(ValueError, match="at least one"):
+        refresh_validation.main(refresh_validation.Args(refit_everys=(), context_everys=()))
 
 
 def test_forecast_benchmark_irregular_tiny(tmp_path: Path) -> None:

@@ -80,7 +80,8 @@ def load_forecaster(name: str, **kwargs: Any) -> Forecaster:
 
     * ``"ar_long"``: :class:`LongAutoRegressive`, AR fitted on a long history
       window (``assets/forecaster/ar_long.json``; keywords ``dt``, ``window``,
-      ``horizon``, ``order``, ``ridge``, ``std_scale``, ``path`` override it);
+      ``horizon``, ``order``, ``ridge``, ``std_scale``, ``refit_every``, ``path``
+      override it; ``refit_every`` is how many successive windows one fit serves);
     * ``"kalman"``: :class:`HarmonicKalman`, a Kalman filter on a few damped
       resonant modes per channel (``assets/forecaster/kalman.json``);
     * ``"linear_direct"``: :class:`LinearDirect` fitted by least squares on the
@@ -90,7 +91,8 @@ def load_forecaster(name: str, **kwargs: Any) -> Forecaster:
       sea states 3–7 and the sine seas, the data link's noise; window and history
       in ``assets/forecaster/lstm_sea.json``) with a calibrated spread head;
     * ``"lstm_sea_long"``: the same LSTM whose initial state comes from a spectral
-      summary of a long history (``assets/forecaster/lstm_sea_long.json``).
+      summary of a long history (``assets/forecaster/lstm_sea_long.json``;
+      ``context_every``: how many successive windows one summary serves).
 
     An unknown name or keyword raises ``ValueError``; the classes check the
     values (numbers must be numbers: no bools, no strings).

@@ -26,6 +26,14 @@ drifts: the forecasts are those of a fresh fit to about 1e-9 relative (the fit's
 conditioning, with the validated ridge, amplifies the rounding). What is left is
 the solve (LU, ``O(p³)``) and the recursion.
 
+Refit interval: a 300-s fit barely changes in a few samples, so with
+``refit_every = k`` a batch-1 call refits only on every k-th of such successive
+windows and in between forecasts from the new window with the newest fit (chosen
+on validation seas by ``python -m scripts.refresh_validation``: every k up to 32
+scored within 0.2 % of k = 1). A fit is kept as its k-step forecast weights and
+its spread, so a call between refits is one product of the newest ``p`` samples
+with those weights.
+
 Spread: the textbook AR forecast-error variance (Box, Jenkins & Reinsel, ch. 5),
 ``var_k = σ² Σ_{j<k} ψ_j²`` with ψ the impulse response of the fitted recursion and
 σ² the window's own one-step residual variance, times a per-lead and per-channel
@@ -76,8 +84,11 @@ class LongAutoRegressive(AutoRegressive):
     multiplies the textbook forecast spread (see the module docstring) in
     :meth:`predict_distribution`. A batch-1 call keeps its window's Gram matrix and
     updates it when the next call's window is that one moved on by one sample
-    (module docstring); any other window is fitted from scratch. The kept matrix is
-    never modified, and it is dropped when the instance is pickled.
+    (module docstring); any other window is fitted from scratch. With
+    ``refit_every = k``, such successive batch-1 windows are refitted only every k
+    calls, and the calls in between forecast with the newest fit (so a forecast
+    depends on the calls before it). Batches are always fitted afresh. The caches
+    are never modified in place, and they are dropped when the instance is pickled.
     """
 
     def __init__(

@@ -40,9 +40,7 @@ __all__ = ["BatchOnePlan"]
 class BatchOnePlan:
     """A one-layer :class:`~predictors.lstm.LSTMForecaster`'s batch-1 forward."""
 
-    def __init__(
-        self, f: Any, band_floor: float, scale_eps: float, context_every: int = 1
-    ) -> None:
+    def __init__(self, f: Any, band_floor: float, scale_eps: float, context_every: int = 1) -> None:
         if f.layers != 1:
             raise ValueError(f"layers: the batch-1 plan runs one layer, got {f.layers}")
         if not f.context:
@@ -102,6 +100,8 @@ class BatchOnePlan:
     def _state(self, x: NDArray[np.float64], xn: NDArray) -> NDArray:
         """``[tanh h0 | c0 | the heads' context part]``: :meth:`_embedding`, reused for
         ``context_every − 1`` calls whose history is the last one moved on by one."""
+        if self.context_every == 1:  # nothing to reuse: no comparisons, no copies
+            return self._fresh_state(xn)
         prev, kept = self._prev, self._state_in_use
         moved = False
         if prev is not None and kept is not None:
@@ -112,10 +112,14 @@ class BatchOnePlan:
         if moved and self._age + 1 < self.context_every:
             self._age += 1
             return kept  # type: ignore[return-value]
+        s = self._fresh_state(xn)
+        self._state_in_use, self._age = s, 0
+        return s
+
+    def _fresh_state(self, xn: NDArray) -> NDArray:
         s = self._embedding(xn)
         h0 = s[: self.hidden]
         np.tanh(h0, h0)
-        self._state_in_use, self._age = s, 0
         return s
 
     def _embedding(self, xn: NDArray) -> NDArray:

@@ -596,17 +596,19 @@ def load_lstm_sea_long(
 
     ``context_every``: at batch 1, the summary is recomputed on every n-th history
     when each is the last one moved on by one sample (the env's calls), and reused in
-    between. None takes the shipped model's validated choice (``context_every`` in
-    ``assets/forecaster/lstm_sea_long.json``, written by ``python -m
-    scripts.refresh_validation``) for the shipped export, and 1 for any other."""
+    between. None takes the validated choice from the export's sidecar (its
+    ``.json`` beside the ``.npz``: ``assets/forecaster/lstm_sea_long.json`` for the
+    shipped model, written by ``python -m scripts.refresh_validation``), and 1 when
+    the sidecar has none."""
     if path is not None and not isinstance(path, (str, os.PathLike)):
         raise ArgumentTypeError(f"path: expected a file path or None, got {describe(path)}")
+    export = Path(lstm_sea_long_path() if path is None else path)
     if context_every is None:
         context_every = 1
-        if path is None:
-            sidecar = lstm_sea_long_path().with_suffix(".json")
-            if sidecar.is_file():
+        sidecar = export.with_suffix(".json")
+        if sidecar.is_file():
+            try:
                 context_every = json.loads(sidecar.read_text()).get("context_every", 1)
-    return LSTMForecaster.from_file(
-        lstm_sea_long_path() if path is None else path, context_every=context_every
-    )
+            except (OSError, UnicodeDecodeError, json.JSONDecodeError, AttributeError) as exc:
+                raise ValueError(f"path: unreadable sidecar {sidecar}: {exc}") from exc
+    return LSTMForecaster.from_file(export, context_every=context_every)

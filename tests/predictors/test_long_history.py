@@ -339,6 +339,33 @@ def test_choice_files_give_the_validated_settings_and_overrides_drop_the_calibra
     np.testing.assert_array_equal(kept.std_scale, np.full((20, 3), 2.0))
 
 
+def test_refresh_intervals_come_from_the_choice_files(tmp_path: Path) -> None:
+    """The validated refresh intervals load with the shipped forecasters; a keyword
+    overrides them (keeping the calibration), and another LSTM export reads its own
+    sidecar (1 without one; a corrupt one names the path)."""
+    import json
+
+    import assets
+
+    ar_file = json.loads(assets.asset_path("forecaster", "ar_long.json").read_text())
+    ar = load_forecaster("ar_long")
+    assert ar.refit_every == ar_file["config"].get("refit_every", 1)
+    one = load_forecaster("ar_long", refit_every=1)
+    assert one.refit_every == 1
+    np.testing.assert_array_equal(one.std_scale, ar.std_scale)
+    meta = json.loads(assets.asset_path("forecaster", "lstm_sea_long.json").read_text())
+    assert load_forecaster("lstm_sea_long").context_every == meta.get("context_every", 1)
+    assert load_forecaster("lstm_sea_long", context_every=2).context_every == 2
+    export = tmp_path / "other.npz"
+    export.write_bytes(assets.asset_path("forecaster", "lstm_sea_long.npz").read_bytes())
+    assert load_forecaster("lstm_sea_long", path=str(export)).context_every == 1
+    export.with_suffix(".json").write_text(json.dumps({"context_every": 5}))
+    assert load_forecaster("lstm_sea_long", path=str(export)).context_every == 5
+    export.with_suffix(".json").write_text("{not json")
+    with pytest.raises(ValueError, match="sidecar"):
+        load_forecaster("lstm_sea_long", path=str(export))
+
+
 @pytest.mark.parametrize(
     ("build", "field"),
     [

@@ -238,6 +238,7 @@ def test_refresh_validation_scores_each_interval_in_order(tmp_path: Path) -> Non
     assert written["std_scale"] == src["std_scale"]
     side = json.loads(export.with_suffix(".json").read_text())
     assert side["context_every"] == 3 and side["args"] == meta["args"]
+    assert load_forecaster("lstm_sea_long", path=str(export)).context_every == 3
     md = (tmp_path / "r.md").read_text()
     assert "chosen: **4**" in md and "chosen: **3**" in md
     with pytest.raises(ValueError, match="refit_everys"):

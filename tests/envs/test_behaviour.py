@@ -249,14 +249,15 @@ def test_record_video_wrapper(tmp_path) -> None:
     from gymnasium.wrappers import RecordVideo
 
     env = gym.make("ShipLanding/Timing-v0", render_mode="rgb_array", episode_seconds=1.0)
-    env = RecordVideo(env, str(tmp_path), episode_trigger=lambda e: e == 0, disable_logger=True)
+    videos = tmp_path / "videos"  # a new folder: RecordVideo warns when it exists
+    env = RecordVideo(env, str(videos), episode_trigger=lambda e: e == 0, disable_logger=True)
     env.reset(seed=0)
     done = False
     while not done:
         _, _, term, trunc, _ = env.step(0)
         done = term or trunc
     env.close()
-    assert list(tmp_path.glob("*.mp4"))
+    assert list(videos.glob("*.mp4"))
 
 
 def test_zero_action_holds_station_relative_to_the_heaving_pad() -> None:

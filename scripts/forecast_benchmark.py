@@ -599,7 +599,8 @@ def irregular_markdown(res: dict[str, Any]) -> str:
         "",
         f'Pad height NRMSE and rest prediction at the pad ("at rest over the next '
         f'{a["rest_horizon_s"]:g} s", base rate {head["rest_base_rate"]:.1%}); cost per '
-        "forecast on one BLAS thread (best of 7 runs on a shared 2-core machine):",
+        "forecast on one BLAS thread (best of 7 runs on a shared 2-core machine; batch 1 on "
+        "successive windows, as the env calls it):",
         "",
         "| forecaster | pad 2 s | pad 5 s | rest precision | rest recall | µs, batch 1 "
         "| µs/forecast, batch 64 |",

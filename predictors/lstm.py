@@ -351,11 +351,7 @@ class LSTMForecaster:
                 f"its context (config.context > 0, layers 1); got {self.context_every} "
                 f"for context {self.context} and {self.layers} layer(s): use 1"
             )
-        self._batch1 = (
-            BatchOnePlan(self, _BAND_FLOOR, _SCALE_EPS, self.context_every)
-            if one_layer_context
-            else None
-        )
+        self._batch1 = BatchOnePlan(self, _BAND_FLOOR, _SCALE_EPS) if one_layer_context else None
 
     @classmethod
     def from_file(

@@ -40,7 +40,7 @@ __all__ = ["BatchOnePlan"]
 class BatchOnePlan:
     """A one-layer :class:`~predictors.lstm.LSTMForecaster`'s batch-1 forward."""
 
-    def __init__(self, f: Any, band_floor: float, scale_eps: float, context_every: int = 1) -> None:
+    def __init__(self, f: Any, band_floor: float, scale_eps: float) -> None:
         if f.layers != 1:
             raise ValueError(f"layers: the batch-1 plan runs one layer, got {f.layers}")
         if not f.context:
@@ -85,9 +85,8 @@ class BatchOnePlan:
         self.from_e_w = np.ascontiguousarray(np.concatenate([wh, wc, f._heads_w[hd:]], axis=1))
         self.from_e_b = np.concatenate([bh, bc, f._heads_b])
         self.feat = np.empty(3 * nb + 6, dtype=dt_)
-        self.context_every = int(context_every)
         # the last call's history, and the embedding in use (h0 through its tanh) and
-        # its age in calls: see _state
+        # its age in calls: see _state (the interval is the forecaster's context_every)
         self._prev: NDArray | None = None
         self._state_in_use: NDArray | None = None
         self._age = 0
@@ -100,7 +99,8 @@ class BatchOnePlan:
     def _state(self, x: NDArray[np.float64], xn: NDArray) -> NDArray:
         """``[tanh h0 | c0 | the heads' context part]``: :meth:`_embedding`, reused for
         ``context_every − 1`` calls whose history is the last one moved on by one."""
-        if self.context_every == 1:  # nothing to reuse: no comparisons, no copies
+        every = self.f.context_every
+        if every == 1:  # nothing to reuse: no comparisons, no copies
             return self._fresh_state(xn)
         prev, kept = self._prev, self._state_in_use
         moved = False
@@ -109,7 +109,7 @@ class BatchOnePlan:
                 return kept
             moved = np.array_equal(x[:-1], prev[1:])
         self._prev = x.copy()
-        if moved and self._age + 1 < self.context_every:
+        if moved and self._age + 1 < every:
             self._age += 1
             return kept  # type: ignore[return-value]
         s = self._fresh_state(xn)

@@ -61,7 +61,7 @@ LEADS_S = (0.5, 1.0, 2.0, 5.0, 8.0)
 
 
 FAMILIES = {"ar_long": "refit_every", "lstm_sea_long": "context_every"}
-"""Each family's refresh setting."""
+"""Each family's refresh setting (its ``Args`` field of intervals is the plural)."""
 
 
 @dataclass
@@ -144,8 +144,7 @@ def main(args: Args) -> dict[str, Any]:
         raise ValueError("refit_everys, context_everys: give intervals for at least one")
     for fam, ks in tried.items():
         if min(ks) < 1:
-            field = "refit_everys" if fam == "ar_long" else "context_everys"
-            raise ValueError(f"{field}: need intervals >= 1, got {ks!r}")
+            raise ValueError(f"{FAMILIES[fam]}s: need intervals >= 1, got {ks!r}")
     t0 = time.monotonic()
     cands = {
         f"{fam}({FAMILIES[fam]}={k})": (fam, k, InOrder(_build(fam, k, args)))
@@ -183,7 +182,7 @@ def main(args: Args) -> dict[str, Any]:
         "seconds": round(time.monotonic() - t0, 1),
         "val_sea_seeds": [val.seeds[0], val.seeds[-1]],
         "origins_per_sea": int(len(val.origins)),
-        "windows": {fam: next(c[2].window for c in cands.values() if c[0] == fam) for fam in tried},
+        "windows": {fam: f.window for fam, _, f in cands.values()},
         "criterion": f"mean NRMSE over channels at leads {', '.join(args.criterion_leads)} s",
         "rule": f"largest interval within {args.tolerance:.0%} of the family's best",
         "chosen": chosen,

@@ -18,7 +18,11 @@ using weights rearranged once at load time:
 * with ``context_every = k > 1`` the embedding is computed on every k-th history
   and reused for the next ``k − 1``, when each history is the last one moved on by
   one sample (as the env calls it): a 300-s spectrum barely changes in a few
-  samples, and the LSTM, the highways and the heads still read the newest rows.
+  samples, and the LSTM, the highways and the heads still read the newest rows;
+  between refreshes only those rows are normalised, and the histories are compared
+  by their bytes;
+* each LSTM step's recurrent product and its share of the input projection are one
+  product (:meth:`BatchOnePlan._lstm`).
 
 The results are those of the batched path to float32 rounding
 (``tests/predictors/test_lstm_context.py`` and ``test_lstm.py`` compare them).
@@ -85,9 +89,19 @@ class BatchOnePlan:
         self.from_e_w = np.ascontiguousarray(np.concatenate([wh, wc, f._heads_w[hd:]], axis=1))
         self.from_e_b = np.concatenate([bh, bc, f._heads_b])
         self.feat = np.empty(3 * nb + 6, dtype=dt_)
-        # the last call's history, and the embedding in use (h0 through its tanh) and
-        # its age in calls: see _state (the interval is the forecaster's context_every)
-        self._prev: NDArray | None = None
+        # the LSTM's buffers (see _lstm): [W_rec ; this call's input projection],
+        # [h | one-hot step], the gates with the cell state after them, the products
+        self.half = f._half
+        self.w_aug = np.zeros((hd + self.steps, 4 * hd), dtype=dt_)
+        self.w_aug[:hd] = self.w_rec
+        self.h_aug = np.zeros(hd + self.steps, dtype=dt_)
+        self.buf = np.empty(5 * hd, dtype=dt_)
+        self.prod = np.empty(2 * hd, dtype=dt_)
+        self.tc = np.empty(hd, dtype=dt_)
+        # the last call's history (its bytes), and the embedding in use (h0 through its
+        # tanh) and its age in calls: see _state (the interval is the forecaster's
+        # context_every)
+        self._prev: bytes | None = None
         self._state_in_use: NDArray | None = None
         self._age = 0
 
@@ -96,25 +110,38 @@ class BatchOnePlan:
         state["_prev"] = state["_state_in_use"] = None  # a cache, not the model
         return state
 
-    def _state(self, x: NDArray[np.float64], xn: NDArray) -> NDArray:
+    def _normalise(self, x: NDArray[np.float64]) -> NDArray:
+        xn = x.astype(self.dtype)
+        xn -= self.mean_in
+        xn *= self.inv_std
+        return xn
+
+    def _state(self, x: NDArray[np.float64]) -> tuple[NDArray, NDArray | None]:
         """``[tanh h0 | c0 | the heads' context part]``: :meth:`_embedding`, reused for
-        ``context_every − 1`` calls whose history is the last one moved on by one."""
+        ``context_every − 1`` calls whose history is the last one moved on by one;
+        with the normalised history when it was computed (None when reused).
+
+        The histories are compared by their bytes (a new history equal to the last
+        one moved on by one sample starts with the bytes of the last one's rows
+        1 … n−1), which is cheaper than an element-wise comparison at this size."""
         every = self.f.context_every
         if every == 1:  # nothing to reuse: no comparisons, no copies
-            return self._fresh_state(xn)
-        prev, kept = self._prev, self._state_in_use
+            xn = self._normalise(x)
+            return self._fresh_state(xn), xn
+        kept = self._state_in_use
         moved = False
-        if prev is not None and kept is not None:
-            if np.array_equal(x, prev):
-                return kept
-            moved = np.array_equal(x[:-1], prev[1:])
-        self._prev = x.copy()
-        if moved and self._age + 1 < every:
+        if self._prev is not None and kept is not None:
+            if x.tobytes() == self._prev:
+                return kept, None
+            moved = x[:-1].tobytes() == self._prev[x.itemsize * 3 :]
+        self._prev = x.tobytes()
+        if moved and kept is not None and self._age + 1 < every:
             self._age += 1
-            return kept  # type: ignore[return-value]
+            return kept, None
+        xn = self._normalise(x)
         s = self._fresh_state(xn)
         self._state_in_use, self._age = s, 0
-        return s
+        return s, xn
 
     def _fresh_state(self, xn: NDArray) -> NDArray:
         s = self._embedding(xn)
@@ -151,18 +178,48 @@ class BatchOnePlan:
         out += self.from_e_b
         return out
 
+    def _lstm(self, xn: NDArray, h0: NDArray, c0: NDArray) -> NDArray:
+        """The LSTM layer over the newest ``recent`` normalised rows from ``(h0, c0)``;
+        its last hidden state.
+
+        :meth:`LSTMForecaster._layer_one <predictors.lstm.LSTMForecaster>`'s steps
+        (the same gate layout), with the input projection appended to the recurrent
+        weights as ``steps`` extra rows and a one-hot entry for step ``t`` appended
+        to the hidden state: ``[h | e_t] · [W_rec ; P]`` is ``h · W_rec + P_t`` in one
+        product, so a step takes eight numpy calls instead of nine."""
+        hd, half = self.hidden, self.half
+        w, hx, buf, prod, tc = self.w_aug, self.h_aug, self.buf, self.prod, self.tc
+        proj = w[hd:]
+        np.dot(xn.reshape(self.steps, -1), self.w_in, proj)
+        proj += self.b_in
+        z, sig, go = buf[: 4 * hd], buf[: 3 * hd], buf[:hd]
+        i_f, g_c, c = buf[hd : 3 * hd], buf[3 * hd :], buf[4 * hd :]
+        p_ig, p_fc = prod[:hd], prod[hd:]
+        hid = hx[:hd]
+        hid[:], c[:] = h0, c0
+        hx[hd:] = 0.0
+        for t in range(self.steps):  # out= given by position: cheaper per call
+            hx[hd + t] = 1.0
+            if t:
+                hx[hd + t - 1] = 0.0
+            np.dot(hx, w, z)
+            np.tanh(z, z)
+            np.multiply(sig, half, sig)
+            np.add(sig, half, sig)
+            np.multiply(i_f, g_c, prod)
+            np.add(p_ig, p_fc, c)
+            np.tanh(c, tc)
+            np.multiply(go, tc, hid)
+        return hid
+
     def run(
         self, x: NDArray[np.float64], spread: bool
     ) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
         """``(window, 3)`` validated history → ``(horizon, 3)`` mean and spread (or None)."""
-        f, hd, n = self.f, self.hidden, self.n_out
-        xn = x.astype(self.dtype)
-        xn -= self.mean_in
-        xn *= self.inv_std
-        s = self._state(x, xn)
-        init = (s[None, :hd], s[None, hd : 2 * hd])
+        hd, n = self.hidden, self.n_out
+        s, xn_all = self._state(x)
         head_bias = s[2 * hd :]
-        xn = xn[-self.recent :]
+        xn = self._normalise(x[-self.recent :]) if xn_all is None else xn_all[-self.recent :]
         if self.scale:
             r = np.dot(self.mean_recent, xn * xn)
             r += self.eps
@@ -171,9 +228,7 @@ class BatchOnePlan:
             rs = r * self.std
         else:
             rs = self.std
-        proj = np.dot(xn.reshape(self.steps, -1), self.w_in)
-        proj += self.b_in
-        hid = f._layer_one(proj[None], self.w_rec, None, init)[0]
+        hid = self._lstm(xn, s[:hd], s[hd : 2 * hd])
         z = np.dot(hid, self.w_heads)  # [mean | log-spread | gate logits]
         z += head_bias
         out = z[:n]

@@ -137,13 +137,6 @@ def test_models_without_a_context_keep_the_batched_path() -> None:
         BatchOnePlan(f, 1e-3, 1e-4)
 
 
-def _normalised(f, h: np.ndarray) -> np.ndarray:  # noqa: ANN001
-    xn = h.astype(f.dtype)
-    xn -= f._mean
-    xn *= f._inv_std
-    return xn
-
-
 def test_context_every_reuses_the_context_between_refreshes() -> None:
     """With ``context_every=3`` and histories that each move on by one sample, the
     context's embedding is computed on every third history and reused for the next
@@ -169,7 +162,7 @@ def test_context_every_reuses_the_context_between_refreshes() -> None:
         if k % 3 == 0:  # refreshed: the state of this history, as a fresh model has it
             kept = state.copy()
             fresh._batch1._prev = None  # type: ignore[union-attr]
-            np.testing.assert_array_equal(fresh._batch1._state(h, _normalised(fresh, h)), kept)  # type: ignore[union-attr]
+            np.testing.assert_array_equal(fresh._batch1._state(h)[0], kept)  # type: ignore[union-attr]
         np.testing.assert_array_equal(state, kept)  # reused unchanged in between
     np.testing.assert_array_equal(every.predict(record[7:87]), mean)  # the same history
     jump = record[30:110]

@@ -53,13 +53,21 @@ def git_commit() -> tuple[str | None, bool | None]:
 
 
 def _policy_files(policies: Iterable[str]) -> list[Path]:
+    from agents.policies.ensemble import ENSEMBLE_SUFFIX, member_paths
     from agents.policies.registry import resolve_policy_path
 
     files: list[Path] = []
+    zips: list[Path] = []
     for name in policies:
-        zip_path = resolve_policy_path(name)
-        if zip_path is None:
+        path = resolve_policy_path(name)
+        if path is None:
             continue
+        if path.name.endswith(ENSEMBLE_SUFFIX):  # the manifest and each member's files
+            files.append(path)
+            zips.extend(member_paths(path))
+        else:
+            zips.append(path)
+    for zip_path in zips:
         files.append(zip_path)
         files.extend(
             p

@@ -57,10 +57,23 @@ def __getattr__(name: str) -> Any:
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
-def shipped_policy_names() -> tuple[str, ...]:
-    """Names of the SB3 policies shipped in ``assets/policies``."""
+def _shipped_files() -> dict[str, Path]:
+    """Shipped policy name → its file: SB3 ``NAME.zip`` files and ensemble manifests
+    ``NAME.ensemble.json`` (:mod:`agents.policies.ensemble`) in ``assets/policies``."""
+    from agents.policies.ensemble import ENSEMBLE_SUFFIX
+
     root = resources.files("assets.policies")
-    return tuple(sorted(p.name[:-4] for p in root.iterdir() if p.name.endswith(".zip")))
+    out: dict[str, Path] = {}
+    for p in root.iterdir():
+        for suffix in (".zip", ENSEMBLE_SUFFIX):
+            if p.name.endswith(suffix):
+                out[p.name.removesuffix(suffix)] = Path(str(p))
+    return out
+
+
+def shipped_policy_names() -> tuple[str, ...]:
+    """Names of the SB3 policies (and ensembles of them) shipped in ``assets/policies``."""
+    return tuple(sorted(_shipped_files()))
 
 
 def policy_names() -> tuple[str, ...]:
@@ -74,16 +87,18 @@ def needs_oracle_forecast(name: str) -> bool:
 
 
 def resolve_policy_path(name_or_path: str) -> Path | None:
-    """``None`` for a scripted name; the ``.zip`` of a shipped name, of a path to
-    a ``.zip``, or of a run folder (rl-zoo3's ``logs/ppo/ENV_1`` or
-    ``scripts/train_agent.py``'s ``--out``; :func:`agents.policies.sb3.saved_agent_zip`).
+    """``None`` for a scripted name; the ``.zip`` (or ensemble manifest,
+    ``NAME.ensemble.json``) of a shipped name, of a path to one, or of a run folder
+    (rl-zoo3's ``logs/ppo/ENV_1`` or ``scripts/train_agent.py``'s ``--out``;
+    :func:`agents.policies.sb3.saved_agent_zip`).
 
     Raises ``ValueError`` for an unknown name, ``FileNotFoundError`` for a
     missing file or a folder without a model."""
     if name_or_path in RULES:
         return None
-    if name_or_path in shipped_policy_names():
-        return Path(str(resources.files("assets.policies").joinpath(name_or_path + ".zip")))
+    shipped = _shipped_files()
+    if name_or_path in shipped:
+        return shipped[name_or_path]
     p = Path(name_or_path)
     looks_like_path = name_or_path.endswith(".zip") or "/" in name_or_path or p.exists()
     if not looks_like_path:
@@ -102,9 +117,10 @@ def resolve_policy_path(name_or_path: str) -> Path | None:
 
 def make_policy(name_or_path: str, env: Any) -> Policy:
     """A policy for ``env`` by scripted name (``naive``, ``reactive``, ``forecast``,
-    ``oracle``), shipped SB3 name (``ppo_timing``, ``ppo_landing``), ``.zip`` path
-    or run folder (:func:`resolve_policy_path`). Saved agents unpickle their
-    VecNormalize statistics, which can run code: load only agents you trust.
+    ``oracle``), shipped SB3 name (``ppo_timing``, ``ppo_landing``, ...), ``.zip``
+    path, ensemble manifest (:mod:`agents.policies.ensemble`) or run folder
+    (:func:`resolve_policy_path`). Saved agents unpickle their VecNormalize
+    statistics, which can run code: load only agents you trust.
 
     ``oracle`` needs the env built with ``forecaster="oracle"`` (the evaluator
     does that); it raises ``ValueError`` otherwise."""
@@ -114,6 +130,9 @@ def make_policy(name_or_path: str, env: Any) -> Policy:
         if name_or_path == "oracle" and not isinstance(env.unwrapped.forecaster, TruthForecaster):
             raise ValueError('oracle: build the env with forecaster="oracle"')
         return ScriptedPolicy(name_or_path, facts)
+    from agents.policies.ensemble import ENSEMBLE_SUFFIX, EnsemblePolicy
     from agents.policies.sb3 import SB3Policy
 
+    if path.name.endswith(ENSEMBLE_SUFFIX):
+        return EnsemblePolicy(path, facts)
     return SB3Policy(path, facts)

@@ -1,0 +1,137 @@
+"""Ensembles of saved end-to-end agents: one command from several agents' commands.
+
+Agents trained alike from different seeds make different mistakes. Where each one's
+errors are its own (a descent begun where its seed's data drew the hold/descend
+boundary a little off), the command in the middle of the members' commands follows
+the majority: with three members, the per-component median is a hold whenever two
+of them hold. The mean is there for comparison; it blends a descent into the holds
+around it.
+
+An ensemble is a JSON *manifest*, ``NAME.ensemble.json``::
+
+    {"members": ["runs/d1/model.zip", "runs/d1_s1/model.zip", "runs/d1_s2/model.zip"],
+     "combine": "median", "env_id": "ShipLanding/Landing-v1"}
+
+* ``members``: two or more saved agents (``.zip`` paths or run folders, relative to
+  the manifest's folder, or shipped policy names), each loaded by
+  :class:`~agents.policies.sb3.SB3Policy` with its own VecNormalize statistics and
+  sidecar. All must be ``end_to_end`` agents with the same decision rate, so their
+  held commands change at the same control steps.
+* ``combine``: ``"median"`` (default) or ``"mean"``, per command component.
+* ``env_id``: the env the members were trained on (``ship-landing evaluate`` runs
+  the ensemble there only); any other key is a record for people.
+
+``ship-landing evaluate --policy PATH.ensemble.json`` loads one, as does a shipped
+name whose manifest is in ``assets/policies``.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from agents.envinfo import EnvFacts
+
+__all__ = ["COMBINES", "ENSEMBLE_SUFFIX", "EnsemblePolicy", "member_paths", "read_manifest"]
+
+ENSEMBLE_SUFFIX = ".ensemble.json"
+"""How an ensemble manifest's file name ends."""
+COMBINES: tuple[str, ...] = ("median", "mean")
+"""Ways to combine the members' commands (per component)."""
+
+
+def read_manifest(path: Path) -> dict[str, Any]:
+    """The manifest at ``path``, checked: ``ValueError`` naming the field otherwise."""
+    try:
+        data = json.loads(Path(path).read_text())
+    except (OSError, json.JSONDecodeError) as err:
+        raise ValueError(f"ensemble {path}: cannot read the manifest ({err})") from None
+    if not isinstance(data, dict):
+        raise ValueError(f"ensemble {path}: the manifest must be a JSON object")
+    members = data.get("members")
+    if (
+        not isinstance(members, list)
+        or len(members) < 2
+        or not all(isinstance(m, str) and m for m in members)
+    ):
+        raise ValueError(
+            f"ensemble {path}: members must be a list of two or more agent paths or names, "
+            f"got {members!r}"
+        )
+    combine = data.get("combine", "median")
+    if combine not in COMBINES:
+        raise ValueError(
+            f"ensemble {path}: combine must be one of {', '.join(COMBINES)}, got {combine!r}"
+        )
+    env_id = data.get("env_id")
+    if env_id is not None and not isinstance(env_id, str):
+        raise ValueError(f"ensemble {path}: env_id must be a string, got {env_id!r}")
+    return data
+
+
+def member_paths(path: Path) -> list[Path]:
+    """The members' ``.zip`` files (names and relative paths resolved)."""
+    from agents.policies.registry import resolve_policy_path
+
+    base = Path(path).parent
+    out: list[Path] = []
+    for m in read_manifest(path)["members"]:
+        candidate = base / m
+        target = str(candidate) if candidate.exists() else m
+        zip_path = resolve_policy_path(target)
+        if zip_path is None or zip_path.name.endswith(ENSEMBLE_SUFFIX):
+            raise ValueError(
+                f"ensemble {path}: member {m!r} must be a saved agent, not a scripted rule "
+                "or another ensemble"
+            )
+        out.append(zip_path)
+    return out
+
+
+class EnsemblePolicy:
+    """Saved end-to-end agents flown as one: each member is queried as it would be
+    alone (its decision rate, its statistics) and the command flown is the
+    per-component median (or mean) of their held commands."""
+
+    def __init__(self, path: Path, facts: EnvFacts) -> None:
+        from agents.policies.sb3 import SB3Policy
+
+        data = read_manifest(path)
+        self.path, self.facts, self.combine = Path(path), facts, str(data.get("combine", "median"))
+        self.members = [SB3Policy(p, facts) for p in member_paths(path)]
+        for m in self.members:
+            if not m.end_to_end:
+                raise ValueError(
+                    f"ensemble {path}: member {m.path.name} is not an end_to_end agent; "
+                    "only agents that fly the velocity command can be combined"
+                )
+        rates = {m.steps_per_decision for m in self.members}
+        if len(rates) != 1:
+            raise ValueError(
+                f"ensemble {path}: members decide every {sorted(rates)} control steps; "
+                "they must share one decision rate"
+            )
+
+    def __repr__(self) -> str:
+        return f"EnsemblePolicy({self.path.name!r}, {len(self.members)} members, {self.combine})"
+
+    def reset(self) -> None:
+        for m in self.members:
+            m.reset()
+
+    def predict(
+        self,
+        observation: NDArray[np.floating] | Any,
+        state: tuple[NDArray[Any], ...] | None = None,
+        episode_start: NDArray[np.bool_] | None = None,
+        deterministic: bool = True,
+    ) -> tuple[NDArray[Any], tuple[NDArray[Any], ...] | None]:
+        acts = np.stack(
+            [m.predict(observation, None, episode_start, deterministic)[0] for m in self.members]
+        )
+        out = np.median(acts, axis=0) if self.combine == "median" else acts.mean(axis=0)
+        return out.astype(np.float32), state

@@ -109,3 +109,20 @@ def test_members_must_share_a_decision_rate(tmp_path: Path) -> None:
     (tmp_path / "junk.ensemble.json").write_text("{not json")
     with pytest.raises(ValueError, match="cannot read the manifest"):
         make_policy(str(tmp_path / "junk.ensemble.json"), env)
+
+
+def test_the_shipped_ensemble_loads_by_name_with_its_five_seeds() -> None:
+    from agents.policies.registry import shipped_policy_names
+
+    name = "e2e_bc_ensemble_landing_v1"
+    assert name in shipped_policy_names()
+    assert policy_metadata(resolve_policy_path(name))["env_id"] == "ShipLanding/Landing-v1"  # type: ignore[arg-type]
+    env = gym.make("ShipLanding/Landing-v1")
+    ens = make_policy(name, env)
+    assert isinstance(ens, EnsemblePolicy) and ens.combine == "mean"
+    names = [m.path.name for m in ens.members]
+    assert names == ["e2e_bc_landing_v1.zip"] + [
+        f"e2e_bc_landing_v1_seed{s}.zip" for s in range(1, 5)
+    ]
+    got, *each = _fly([ens, *(make_policy(n[:-4], env) for n in names)], steps=20)
+    np.testing.assert_allclose(got, np.mean(each, axis=0), rtol=1e-6, atol=1e-7)

@@ -67,16 +67,13 @@ def _policy_files(policies: Iterable[str]) -> list[Path]:
             zips.extend(member_paths(path))
         else:
             zips.append(path)
+    if zips:  # saved agents need the [agents] extra's SB3 loader; scripted rules do not
+        from agents.policies.sb3 import vecnormalize_path
     for zip_path in zips:
         files.append(zip_path)
-        files.extend(
-            p
-            for p in (
-                zip_path.with_name(zip_path.stem + "_vecnormalize.pkl"),
-                zip_path.with_name("vecnormalize.pkl"),
-            )
-            if p.is_file()
-        )
+        norm = vecnormalize_path(zip_path)  # the statistics the agent loads, not a neighbour's
+        if norm is not None:
+            files.append(norm)
     return files
 
 

@@ -69,8 +69,15 @@ def test_members_resolve_relative_to_the_manifest_and_are_hashed(tmp_path: Path)
     path = _manifest(tmp_path, [f"m/{A}.zip", B])
     assert resolve_policy_path(str(path)) == path
     assert policy_metadata(path)["env_id"] == "ShipLanding/Landing-v1"
+    (tmp_path / "m" / "vecnormalize.pkl").write_bytes(b"a neighbour's statistics")
     files = {p.name for p in _policy_files([str(path)])}
-    assert {path.name, f"{A}.zip", f"{A}_vecnormalize.pkl", f"{B}.zip"} <= files
+    assert files == {
+        path.name,
+        f"{A}.zip",
+        f"{A}_vecnormalize.pkl",
+        f"{B}.zip",
+        f"{B}_vecnormalize.pkl",
+    }
     ens = make_policy(str(path), gym.make("ShipLanding/Landing-v1"))
     assert isinstance(ens, EnsemblePolicy)
     assert ens.members[0].path == tmp_path / "m" / f"{A}.zip"

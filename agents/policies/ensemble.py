@@ -4,8 +4,11 @@ Agents trained alike from different seeds make different mistakes. Where each on
 errors are its own (a descent begun where its seed's data drew the hold/descend
 boundary a little off), the command in the middle of the members' commands follows
 the majority: with three members, the per-component median is a hold whenever two
-of them hold. The mean is there for comparison; it blends a descent into the holds
-around it.
+of them hold. The mean instead softens a lone descent into a slower one, which the
+next decisions can still call back. On the DAgger clones of Landing-v1 the mean
+of five seeds did better on validation seas than the median (``docs/rl/README.md``,
+"Five seeds of the DAgger clone, and their ensemble"), and the shipped
+``e2e_bc_ensemble_landing_v1`` uses it.
 
 An ensemble is a JSON *manifest*, ``NAME.ensemble.json``::
 

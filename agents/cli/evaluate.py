@@ -34,11 +34,13 @@ DEFAULT_ENV = "ShipLanding/Timing-v0"
 DEFAULT_SEA = "sea_state_5"
 
 POLICY_HELP = (
-    "naive, reactive, forecast, oracle, a shipped SB3 policy (ppo_timing, ppo_landing), "
-    "a path to an SB3 .zip, or a run folder (rl-zoo3's logs/ALGO/ENV_N, or "
-    "scripts/train_agent.py's --out); repeat to compare. A saved agent comes with its "
-    "VecNormalize statistics (vecnormalize.pkl), which are unpickled: unpickling can run "
-    "arbitrary code, so load only agents from sources you trust (as with SB3's load)."
+    "naive, reactive, forecast, oracle, a shipped SB3 policy or ensemble (ppo_timing, "
+    "ppo_landing, e2e_bc_ensemble_landing_v1, ...; the README lists them), a path to an "
+    "SB3 .zip or to an ensemble manifest (NAME.ensemble.json), or a run folder (rl-zoo3's "
+    "logs/ALGO/ENV_N, or scripts/train_agent.py's --out); repeat to compare. A saved "
+    "agent comes with its VecNormalize statistics (vecnormalize.pkl), which are "
+    "unpickled: unpickling can run arbitrary code, so load only agents from sources you "
+    "trust (as with SB3's load)."
 )
 
 

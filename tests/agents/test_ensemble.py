@@ -133,3 +133,16 @@ def test_the_shipped_ensemble_loads_by_name_with_its_five_seeds() -> None:
     ]
     got, *each = _fly([ens, *(make_policy(n[:-4], env) for n in names)], steps=20)
     np.testing.assert_allclose(got, np.mean(each, axis=0), rtol=1e-6, atol=1e-7)
+
+
+def test_the_envelope_command_flies_the_shipped_ensemble_by_name(tmp_path: Path) -> None:
+    from agents.cli import main
+
+    out = tmp_path / "envelope.json"
+    argv = ["envelope", "--policy", "e2e_bc_ensemble_landing_v1", "--env", "ShipLanding/Landing-v1"]
+    argv += ["--sea-states", "5", "--episodes", "2", "--seed", "1", "--workers", "1"]
+    argv += ["--episode-seconds", "5", "--json", str(out), "--quiet"]
+    assert main(argv) == 0
+    data = json.loads(out.read_text())
+    assert data["complete"] is True
+    assert "e2e_bc_ensemble_landing_v1" in json.dumps(data)

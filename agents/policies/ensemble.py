@@ -21,8 +21,10 @@ An ensemble is a JSON *manifest*, ``NAME.ensemble.json``::
   sidecar. All must be ``end_to_end`` agents with the same decision rate, so their
   held commands change at the same control steps.
 * ``combine``: ``"median"`` (default) or ``"mean"``, per command component.
-* ``env_id``: the env the members were trained on (``ship-landing evaluate`` runs
-  the ensemble there only); any other key is a record for people.
+* ``env_id`` (optional): the env the members were trained on. It is read from the
+  members' own sidecars, which must agree (``ship-landing evaluate`` runs the
+  ensemble there only); a manifest that states it must state the same. Any other
+  key is a record for people.
 
 ``ship-landing evaluate --policy PATH.ensemble.json`` loads one, as does a shipped
 name whose manifest is in ``assets/policies``.
@@ -39,7 +41,14 @@ from numpy.typing import NDArray
 
 from agents.envinfo import EnvFacts
 
-__all__ = ["COMBINES", "ENSEMBLE_SUFFIX", "EnsemblePolicy", "member_paths", "read_manifest"]
+__all__ = [
+    "COMBINES",
+    "ENSEMBLE_SUFFIX",
+    "EnsemblePolicy",
+    "ensemble_metadata",
+    "member_paths",
+    "read_manifest",
+]
 
 ENSEMBLE_SUFFIX = ".ensemble.json"
 """How an ensemble manifest's file name ends."""
@@ -76,13 +85,13 @@ def read_manifest(path: Path) -> dict[str, Any]:
     return data
 
 
-def member_paths(path: Path) -> list[Path]:
-    """The members' ``.zip`` files (names and relative paths resolved)."""
+def _member_zips(path: Path, members: list[str]) -> list[Path]:
+    """The ``.zip`` files of a manifest's ``members`` (names and relative paths resolved)."""
     from agents.policies.registry import resolve_policy_path
 
     base = Path(path).parent
     out: list[Path] = []
-    for m in read_manifest(path)["members"]:
+    for m in members:
         candidate = base / m
         target = str(candidate) if candidate.exists() else m
         zip_path = resolve_policy_path(target)
@@ -95,6 +104,38 @@ def member_paths(path: Path) -> list[Path]:
     return out
 
 
+def member_paths(path: Path) -> list[Path]:
+    """The members' ``.zip`` files (names and relative paths resolved)."""
+    return _member_zips(path, read_manifest(path)["members"])
+
+
+def _common_env(path: Path, data: dict[str, Any], metas: list[dict[str, Any]]) -> str | None:
+    """The env the members were trained on (their sidecars' ``env_id``), which the
+    manifest's own ``env_id``, if it gives one, must match."""
+    envs = {m.get("env_id") or None for m in metas}
+    if len(envs) != 1:
+        raise ValueError(
+            f"ensemble {path}: members were trained on different envs "
+            f"({', '.join(sorted(str(e) for e in envs))}); combine agents of one env"
+        )
+    env = envs.pop()
+    stated = data.get("env_id")
+    if stated is not None and stated != env:
+        raise ValueError(
+            f"ensemble {path}: env_id is {stated!r}, but its members were trained on {env!r}"
+        )
+    return env
+
+
+def ensemble_metadata(path: Path) -> dict[str, Any]:
+    """The manifest, with ``env_id`` taken from the members' own records."""
+    from agents.policies.sb3 import policy_metadata
+
+    data = read_manifest(path)
+    metas = [policy_metadata(z) for z in _member_zips(path, data["members"])]
+    return data | {"env_id": _common_env(path, data, metas)}
+
+
 class EnsemblePolicy:
     """Saved end-to-end agents flown as one: each member is queried as it would be
     alone (its decision rate, its statistics) and the command flown is the
@@ -105,7 +146,7 @@ class EnsemblePolicy:
 
         data = read_manifest(path)
         self.path, self.facts, self.combine = Path(path), facts, str(data.get("combine", "median"))
-        self.members = [SB3Policy(p, facts) for p in member_paths(path)]
+        self.members = [SB3Policy(p, facts) for p in _member_zips(path, data["members"])]
         for m in self.members:
             if not m.end_to_end:
                 raise ValueError(
@@ -118,6 +159,7 @@ class EnsemblePolicy:
                 f"ensemble {path}: members decide every {sorted(rates)} control steps; "
                 "they must share one decision rate"
             )
+        self.env_id = _common_env(self.path, data, [m.meta for m in self.members])
 
     def __repr__(self) -> str:
         return f"EnsemblePolicy({self.path.name!r}, {len(self.members)} members, {self.combine})"

@@ -201,11 +201,12 @@ def policy_metadata(zip_path: Path) -> dict[str, Any]:
     """How the agent in ``zip_path`` was trained, in the ``train.json`` format
     (see :class:`SB3Policy`): its ``NAME.json`` / ``train.json`` sidecar, else
     rl-zoo3's saved ``config.yml`` and ``args.yml`` translated; ``{}`` if neither.
-    For an ensemble manifest (:mod:`agents.policies.ensemble`), the manifest."""
-    from agents.policies.ensemble import ENSEMBLE_SUFFIX, read_manifest
+    For an ensemble manifest (:mod:`agents.policies.ensemble`), the manifest with
+    its members' common ``env_id``."""
+    from agents.policies.ensemble import ENSEMBLE_SUFFIX, ensemble_metadata
 
     if Path(zip_path).name.endswith(ENSEMBLE_SUFFIX):
-        return read_manifest(Path(zip_path))
+        return ensemble_metadata(Path(zip_path))
     meta_path = _sidecar(zip_path, ".json", "train.json")
     if meta_path is not None:
         try:

@@ -146,3 +146,19 @@ def test_the_envelope_command_flies_the_shipped_ensemble_by_name(tmp_path: Path)
     data = json.loads(out.read_text())
     assert data["complete"] is True
     assert "e2e_bc_ensemble_landing_v1" in json.dumps(data)
+
+
+def test_the_env_id_comes_from_the_members_and_must_agree(tmp_path: Path) -> None:
+    path = tmp_path / "no_env.ensemble.json"
+    path.write_text(json.dumps({"members": [A, B]}))
+    assert policy_metadata(path)["env_id"] == "ShipLanding/Landing-v1"
+    mixed = tmp_path / "mixed.ensemble.json"
+    mixed.write_text(json.dumps({"members": [A, "e2e_bc_landing_irregular_v1"]}))
+    with pytest.raises(ValueError, match="trained on different envs"):
+        policy_metadata(mixed)
+    wrong = tmp_path / "wrong.ensemble.json"
+    wrong.write_text(json.dumps({"members": [A, B], "env_id": "ShipLanding/Landing-v0"}))
+    with pytest.raises(ValueError, match="env_id is 'ShipLanding/Landing-v0'"):
+        policy_metadata(wrong)
+    with pytest.raises(ValueError, match="env_id is"):
+        make_policy(str(wrong), gym.make("ShipLanding/Landing-v1"))

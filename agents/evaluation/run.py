@@ -56,8 +56,13 @@ class EvalSpec:
 
     policy: str
     env_id: str
-    sea: str = "sea_state_5"
+    sea: str | None = None
+    """A deck-motion preset name; None (the default) is the id's registered sea."""
     env_kwargs: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if self.sea is None:
+            object.__setattr__(self, "sea", registered_sea(self.env_id))  # frozen
 
     def key(self) -> str:
         """A stable identity for caching (the kwargs by ``repr``)."""

@@ -280,3 +280,15 @@ def test_a_forecaster_s_own_margins_apply_only_where_they_were_tuned() -> None:
     spread = SPREAD_MARGIN_TABLES[(1, True)]["forecast"]
     got = margins("ShipLanding/Timing-v1", forecaster="ar_long", forecast_spread=True)
     assert got == (spread, V1_TIMING_MARGINS["oracle"])
+
+
+@pytest.mark.parametrize(
+    ("env_id", "sea"),
+    [("ShipLanding/Landing-v1", "sea_state_5"), ("ShipLanding/LandingIrregular-v1", "irregular")],
+)
+def test_an_eval_spec_without_a_sea_flies_the_ids_own(env_id: str, sea: str) -> None:
+    spec = EvalSpec("forecast", env_id)
+    assert spec.sea == sea
+    env = make_eval_env(spec)
+    assert env.unwrapped.sea == sea  # the default used to be sea_state_5 for every id
+    env.close()

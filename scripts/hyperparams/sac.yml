@@ -3,8 +3,12 @@
 #       --gym-packages ship_landing_env -conf scripts/hyperparams/sac.yml --seed 0
 # The agent's action is Landing-v1's velocity command held for 0.5 s
 # (agents/features/end_to_end.py); training episodes last 40 s. A second recipe
-# beside PPO (scripts/hyperparams/ppo.yml); not tuned, no learning curve measured
-# for it yet (docs/rl/README.md).
+# beside PPO (scripts/hyperparams/ppo.yml); not tuned. The measured SAC runs are
+# scripts/train_agent.py --algo sac with the same wrapper, features, gamma, network
+# and log_std_init (and SB3's other SAC defaults), three seeds of 100k decisions:
+# 0 of 20 validation seas at every curve point (docs/rl/README.md, "SAC, from
+# scratch"). No SAC entry for the Timing ids: their action (commit or hold) is
+# Discrete(2), which SAC does not take.
 ShipLanding/Landing-v1:
   env_wrapper:
     - agents.features.end_to_end.EndToEnd:

@@ -273,14 +273,23 @@ def test_a_hard_landing_costs_by_its_sink_rate_excess() -> None:
     assert info["reward_terminal"] > -50.0
 
 
-def test_the_shipped_end_to_end_agent_loads_by_name_and_holds_its_command() -> None:
+@pytest.mark.parametrize(
+    ("name", "env_id"),
+    [
+        ("e2e_landing_v1", "ShipLanding/Landing-v1"),
+        ("e2e_bc_ppo_landing_irregular_v1", "ShipLanding/LandingIrregular-v1"),
+    ],
+)
+def test_the_shipped_end_to_end_agent_loads_by_name_and_holds_its_command(
+    name: str, env_id: str
+) -> None:
     from agents.policies.registry import make_policy, shipped_policy_names
 
-    assert "e2e_landing_v1" in shipped_policy_names()
-    env = gym.make("ShipLanding/Landing-v1", episode_seconds=2.0)
-    policy = make_policy("e2e_landing_v1", env)
+    assert name in shipped_policy_names()
+    env = gym.make(env_id, episode_seconds=2.0)
+    policy = make_policy(name, env)
     meta = policy.meta  # type: ignore[attr-defined]
-    assert meta["wrapper"] == "end_to_end" and meta["env_id"] == "ShipLanding/Landing-v1"
+    assert meta["wrapper"] == "end_to_end" and meta["env_id"] == env_id
     assert policy.steps_per_decision == round(30 / meta["decision_hz"])  # type: ignore[attr-defined]
     obs, _ = env.reset(seed=0)
     policy.reset()
@@ -292,7 +301,7 @@ def test_the_shipped_end_to_end_agent_loads_by_name_and_holds_its_command() -> N
         obs = env.step(a)[0]
     assert all(np.array_equal(acts[0], a) for a in acts[:-1])
     with pytest.raises(ValueError, match="Landing"):
-        make_policy("e2e_landing_v1", gym.make("ShipLanding/Timing-v1"))
+        make_policy(name, gym.make("ShipLanding/Timing-v1"))
 
 
 @pytest.mark.parametrize("name", ["e2e_curriculum_landing_v1", "e2e_scratch_landing_v1"])

@@ -42,7 +42,7 @@ from agents.evaluation.run import (
     registered_sea,
     run_episode,
 )
-from agents.evaluation.scoring import EpisodeResult, wilson_interval
+from agents.evaluation.scoring import EpisodeResult, summarize
 from agents.features.end_to_end import steps_per_decision
 from agents.policies.registry import make_policy
 from agents.policies.scripted import RULES
@@ -133,17 +133,14 @@ def run_chunk(args: Args, kind: str, value: float, episodes: list[int]) -> list[
 
 
 def summary(results: list[EpisodeResult]) -> dict[str, Any]:
-    n = len(results)
-    wins = sum(r.is_success for r in results)
-    outcomes: dict[str, int] = {}
-    for r in sorted(results, key=lambda r: r.episode):
-        outcomes[r.outcome] = outcomes.get(r.outcome, 0) + 1
-    lo, hi = wilson_interval(wins, n)
+    """The success rate, its Wilson interval and the outcomes that occurred
+    (:func:`~agents.evaluation.scoring.summarize`), and each episode's outcome in order."""
+    s = summarize(results, "", "", "", 0)
     return {
-        "episodes": n,
-        "success_rate": wins / n if n else 0.0,
-        "success_ci95": [lo, hi],
-        "outcomes": outcomes,
+        "episodes": s.episodes,
+        "success_rate": s.success_rate,
+        "success_ci95": list(s.success_ci95),
+        "outcomes": {k: v for k, v in s.outcomes.items() if v},
         "per_episode": [r.outcome for r in sorted(results, key=lambda r: r.episode)],
     }
 

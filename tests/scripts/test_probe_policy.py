@@ -56,3 +56,17 @@ def test_held_every_step_is_the_rule_itself(tmp_path: Path) -> None:
         probe.main(probe.Args(commit_biases=(1.0,)))
     with pytest.raises(ValueError, match="rates"):
         probe.main(probe.Args(policy="e2e_bc_landing_v1", rates=(2.0,)))
+
+
+def test_summary_counts_the_outcomes_that_occurred_and_keeps_episode_order() -> None:
+    from agents.evaluation.scoring import EpisodeResult, wilson_interval
+
+    def res(i: int, outcome: str) -> EpisodeResult:
+        return EpisodeResult(i, i, outcome, outcome == "success", 10, 1.0)
+
+    found = [res(2, "timeout"), res(0, "success"), res(1, "success"), res(3, "hard_landing")]
+    s = probe.summary(found)
+    assert s["episodes"] == 4 and s["success_rate"] == 0.5
+    assert s["success_ci95"] == pytest.approx(list(wilson_interval(2, 4)))
+    assert s["outcomes"] == {"success": 2, "timeout": 1, "hard_landing": 1}
+    assert s["per_episode"] == ["success", "success", "timeout", "hard_landing"]

@@ -39,7 +39,6 @@ from agents.evaluation.run import (
     EvalSpec,
     episode_seed,
     make_eval_env,
-    registered_sea,
     run_episode,
 )
 from agents.evaluation.scoring import EpisodeResult, summarize
@@ -114,7 +113,7 @@ def label(kind: str, value: float) -> str:
 
 def eval_spec(args: Args) -> EvalSpec:
     """The env of ``ship-landing evaluate --policy P --env E``: the id's own sea."""
-    return EvalSpec(args.policy, args.env_id, sea=registered_sea(args.env_id))
+    return EvalSpec(args.policy, args.env_id)
 
 
 def run_chunk(args: Args, kind: str, value: float, episodes: list[int]) -> list[EpisodeResult]:

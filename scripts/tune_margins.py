@@ -134,9 +134,9 @@ def parse_env_kwargs(text: str) -> dict[str, Any]:
 def tuning_env(env_id: str, rule: str, env_kwargs: dict[str, Any] | None = None) -> Any:
     """The env a setting flies: the id's own registered sea (an Irregular id flies
     irregular seas) with ``env_kwargs`` on top, as ``ship-landing evaluate`` does."""
-    from agents.evaluation.run import EvalSpec, make_eval_env, registered_sea
+    from agents.evaluation.run import EvalSpec, make_eval_env
 
-    spec = EvalSpec(rule, env_id, registered_sea(env_id), dict(env_kwargs or {}))
+    spec = EvalSpec(rule, env_id, env_kwargs=dict(env_kwargs or {}))
     return make_eval_env(spec)
 
 

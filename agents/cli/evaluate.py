@@ -191,7 +191,7 @@ def _trained_env(policy: str) -> str | None:
 
 def _specs(args: argparse.Namespace, kwargs: dict[str, Any]) -> list[Any]:
     """Every (policy, env) pair that fits: a saved policy runs on its training env."""
-    from agents.evaluation.run import EvalSpec, make_eval_env, registered_sea
+    from agents.evaluation.run import EvalSpec, make_eval_env
     from agents.policies.registry import make_policy
 
     specs = []
@@ -201,8 +201,7 @@ def _specs(args: argparse.Namespace, kwargs: dict[str, Any]) -> list[Any]:
         if not envs:
             raise ValueError(f"--policy {policy}: trained on {trained}, not in --env {args.env}")
         for env_id in envs:
-            sea = args.sea or registered_sea(env_id)
-            spec = EvalSpec(policy, env_id, sea, kwargs)
+            spec = EvalSpec(policy, env_id, args.sea, kwargs)  # None: the id's own sea
             env = make_eval_env(spec)  # fail here, in one line, not in a worker
             try:
                 make_policy(policy, env)

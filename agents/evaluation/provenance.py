@@ -53,7 +53,7 @@ def git_commit() -> tuple[str | None, bool | None]:
 
 
 def _policy_files(policies: Iterable[str]) -> list[Path]:
-    from agents.policies.ensemble import ENSEMBLE_SUFFIX, member_paths
+    from agents.policies.ensemble import is_manifest, member_paths
     from agents.policies.registry import resolve_policy_path
 
     files: list[Path] = []
@@ -62,7 +62,7 @@ def _policy_files(policies: Iterable[str]) -> list[Path]:
         path = resolve_policy_path(name)
         if path is None:
             continue
-        if path.name.endswith(ENSEMBLE_SUFFIX):  # the manifest and each member's files
+        if is_manifest(path):  # the manifest and each member's files
             files.append(path)
             zips.extend(member_paths(path))
         else:

@@ -46,6 +46,7 @@ __all__ = [
     "ENSEMBLE_SUFFIX",
     "EnsemblePolicy",
     "ensemble_metadata",
+    "is_manifest",
     "member_paths",
     "read_manifest",
 ]
@@ -54,6 +55,11 @@ ENSEMBLE_SUFFIX = ".ensemble.json"
 """How an ensemble manifest's file name ends."""
 COMBINES: tuple[str, ...] = ("median", "mean")
 """Ways to combine the members' commands (per component)."""
+
+
+def is_manifest(path: Path | str) -> bool:
+    """Whether ``path`` names an ensemble manifest (``NAME.ensemble.json``)."""
+    return Path(path).name.endswith(ENSEMBLE_SUFFIX)
 
 
 def read_manifest(path: Path) -> dict[str, Any]:
@@ -95,7 +101,7 @@ def _member_zips(path: Path, members: list[str]) -> list[Path]:
         candidate = base / m
         target = str(candidate) if candidate.exists() else m
         zip_path = resolve_policy_path(target)
-        if zip_path is None or zip_path.name.endswith(ENSEMBLE_SUFFIX):
+        if zip_path is None or is_manifest(zip_path):
             raise ValueError(
                 f"ensemble {path}: member {m!r} must be a saved agent, not a scripted rule "
                 "or another ensemble"

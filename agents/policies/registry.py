@@ -130,9 +130,9 @@ def make_policy(name_or_path: str, env: Any) -> Policy:
         if name_or_path == "oracle" and not isinstance(env.unwrapped.forecaster, TruthForecaster):
             raise ValueError('oracle: build the env with forecaster="oracle"')
         return ScriptedPolicy(name_or_path, facts)
-    from agents.policies.ensemble import ENSEMBLE_SUFFIX, EnsemblePolicy
+    from agents.policies.ensemble import EnsemblePolicy, is_manifest
     from agents.policies.sb3 import SB3Policy
 
-    if path.name.endswith(ENSEMBLE_SUFFIX):
+    if is_manifest(path):
         return EnsemblePolicy(path, facts)
     return SB3Policy(path, facts)

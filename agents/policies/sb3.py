@@ -203,9 +203,9 @@ def policy_metadata(zip_path: Path) -> dict[str, Any]:
     rl-zoo3's saved ``config.yml`` and ``args.yml`` translated; ``{}`` if neither.
     For an ensemble manifest (:mod:`agents.policies.ensemble`), the manifest with
     its members' common ``env_id``."""
-    from agents.policies.ensemble import ENSEMBLE_SUFFIX, ensemble_metadata
+    from agents.policies.ensemble import ensemble_metadata, is_manifest
 
-    if Path(zip_path).name.endswith(ENSEMBLE_SUFFIX):
+    if is_manifest(zip_path):
         return ensemble_metadata(Path(zip_path))
     meta_path = _sidecar(zip_path, ".json", "train.json")
     if meta_path is not None:

@@ -82,8 +82,10 @@ def _chain(parts: list[dict[str, Any]]) -> dict[str, Any]:
         later = [r for r in part["rows"] if r["agent_steps"] > start]
         rows += [{**r, "train_wall_s": r["train_wall_s"] + wall} for r in later]
     train = {**parts[-1]["train"], "chain": [p["run"] for p in parts]}
+    train["chain_seeds"] = [p["seed"] for p in parts]
     run = "+".join(p["run"] for p in parts)
-    return {"run": run, "seed": parts[-1]["seed"], "train": train, "rows": rows}
+    # a chain is labelled by the seed it started from (later links may reseed)
+    return {"run": run, "seed": parts[0]["seed"], "train": train, "rows": rows}
 
 
 def _curve_seeds(curves: list[dict[str, Any]]) -> tuple[str, int, int]:

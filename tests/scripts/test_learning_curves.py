@@ -77,7 +77,8 @@ def test_chained_runs_join_into_one_curve(tmp_path: Path) -> None:
     assert [r["agent_steps"] for r in run["rows"]] == [0, 100, 200, 300]
     # the second link's wall time counts on from the first's
     assert [r["train_wall_s"] for r in run["rows"]] == [0.0, 8.0, 16.0, 24.0]
-    assert run["chain"] == [str(first), str(second)] and run["seed"] == 1
+    assert run["chain"] == [str(first), str(second)]
+    assert run["seed"] == 0  # labelled by the seed the chain started from
     rows[0]["agent_steps"] = 150  # not a point of the first run
     (second / "curve.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
     with pytest.raises(ValueError, match="not a point"):

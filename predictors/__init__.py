@@ -41,6 +41,7 @@ _NAMES = (
     "linear_irregular",
     "lstm_sea",
     "lstm_sea_long",
+    "lstm_ar_blend",
 )
 
 
@@ -92,7 +93,11 @@ def load_forecaster(name: str, **kwargs: Any) -> Forecaster:
       in ``assets/forecaster/lstm_sea.json``) with a calibrated spread head;
     * ``"lstm_sea_long"``: the same LSTM whose initial state comes from a spectral
       summary of a long history (``assets/forecaster/lstm_sea_long.json``;
-      ``context_every``: how many successive windows one summary serves).
+      ``context_every``: how many successive windows one summary serves);
+    * ``"lstm_ar_blend"``: :class:`~predictors.blend.BlendForecaster`, a gated mix of
+      ``lstm_sea_long`` and ``ar_long`` per lead and channel, weighted by their own
+      spreads (``assets/forecaster/lstm_ar_blend.json``, fitted by
+      ``python -m scripts.train_blend_forecaster``).
 
     An unknown name or keyword raises ``ValueError``; the classes check the
     values (numbers must be numbers: no bools, no strings).
@@ -114,6 +119,10 @@ def load_forecaster(name: str, **kwargs: Any) -> Forecaster:
         from predictors.lstm import load_lstm_sea_long
 
         build = load_lstm_sea_long
+    elif name == "lstm_ar_blend":
+        from predictors.blend import load_lstm_ar_blend
+
+        build = load_lstm_ar_blend
     else:
         build = _BASELINES[name]
     allowed = list(inspect.signature(build).parameters)

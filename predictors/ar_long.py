@@ -285,8 +285,12 @@ class LongAutoRegressive(AutoRegressive):
 _STRUCTURE = ("dt", "window", "horizon", "order", "ridge")
 
 
-def _read_config(path: Any, kind: str) -> dict[str, Any]:
-    """The ``config`` and ``std_scale`` of a validated-choice file (JSON)."""
+def read_kind_file(
+    path: Any, kind: str, required: tuple[str, ...] = ("config",), what: str = "choice file"
+) -> dict[str, Any]:
+    """A forecaster's JSON file of ``kind`` (its ``"kind"`` entry) with the ``required``
+    keys. ``ArgumentTypeError``, ``FileNotFoundError`` or ``ValueError`` naming ``path``
+    otherwise; ``what`` names the file in those messages."""
     import json
     import os
     from pathlib import Path
@@ -297,13 +301,19 @@ def _read_config(path: Any, kind: str) -> dict[str, Any]:
         raise ArgumentTypeError(f"path: expected a file path or None, got {describe(path)}")
     p = Path(path)
     if not p.is_file():
-        raise FileNotFoundError(f"path: no {kind} choice file at {p}")
+        raise FileNotFoundError(f"path: no {kind} {what} at {p}")
     try:
         data = json.loads(p.read_text())
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise ValueError(f"path: {p} is not a readable JSON choice file: {exc}") from exc
-    if not isinstance(data, dict) or data.get("kind") != kind or "config" not in data:
-        raise ValueError(f"path: {p} is not a {kind!r} choice file (kind and config needed)")
+        raise ValueError(f"path: {p} is not a readable JSON {what}: {exc}") from exc
+    if (
+        not isinstance(data, dict)
+        or data.get("kind") != kind
+        or any(k not in data for k in required)
+    ):
+        raise ValueError(
+            f"path: {p} is not a {kind!r} {what} (kind and {', '.join(required)} needed)"
+        )
     return data
 
 
@@ -318,7 +328,7 @@ def load_choice(
         import assets
 
         path = assets.asset_path("forecaster", default_file)
-    data = _read_config(path, kind)
+    data = read_kind_file(path, kind)
     given = {k: v for k, v in overrides.items() if v is not None}
     kwargs: dict[str, Any] = dict(data["config"]) | given
     if "std_scale" not in given:

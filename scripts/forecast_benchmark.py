@@ -34,7 +34,6 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import hashlib  # noqa: E402
 import json  # noqa: E402
-import subprocess  # noqa: E402
 import time  # noqa: E402
 from dataclasses import asdict, dataclass  # noqa: E402
 from pathlib import Path  # noqa: E402
@@ -47,6 +46,7 @@ from tqdm.auto import tqdm  # noqa: E402
 
 from predictors import AutoRegressive, LinearExtrapolation, OracleForecaster, Persistence  # noqa: E402
 from predictors.lstm import load_lstm  # noqa: E402
+from scripts._records import git, write_text  # noqa: E402
 from scripts.deck_data import BENCH_SEED0, MRU_NOISE, random_seas  # noqa: E402
 from ship_landing_env.rest import RestCriteria, at_rest, model_at_rest  # noqa: E402
 
@@ -115,6 +115,7 @@ class Args:
         "linear_irregular",
         "lstm_sea",
         "lstm_sea_long",
+        "lstm_ar_blend",
         "persistence",
     )
     """irregular suite: registered forecasters scored (load_forecaster names)"""
@@ -246,13 +247,10 @@ def sine_main(args: Args) -> dict[str, Any]:
         rows[name] = row
     results["forecasters"] = rows
     results["targets"] = _targets(rows, args)
-    if args.out_json:
-        Path(args.out_json).parent.mkdir(parents=True, exist_ok=True)
-        Path(args.out_json).write_text(json.dumps(results, indent=2) + "\n")
-    if args.out_md:
-        Path(args.out_md).parent.mkdir(parents=True, exist_ok=True)
-        Path(args.out_md).write_text(to_markdown(results))
-    print(to_markdown(results))
+    md = to_markdown(results)
+    write_text(args.out_json, json.dumps(results, indent=2) + "\n")
+    write_text(args.out_md, md)
+    print(md)
     return results
 
 
@@ -329,6 +327,7 @@ _WEIGHT_FILES = {
     "linear_irregular": ("linear_irregular.npz",),
     "lstm_sea": ("lstm_sea.npz",),
     "lstm_sea_long": ("lstm_sea_long.npz",),
+    "lstm_ar_blend": ("lstm_ar_blend.json",),
 }
 _DIST_SUMMARY_LEADS = ("1", "2", "5", "8")
 _CODE = (
@@ -343,14 +342,6 @@ _CODE = (
     "scripts/deck_data.py",
 )
 """The tracked files a result depends on; uncommitted edits to them are flagged."""
-
-
-def _git(*cmd: str) -> str:
-    try:
-        out = subprocess.run(["git", *cmd], cwd=REPO, capture_output=True, text=True, check=True)
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
-    return out.stdout.strip()
 
 
 def _sha256(path: Path) -> str:
@@ -429,11 +420,11 @@ def irregular_main(args: Args) -> dict[str, Any]:
         for name in fcs
         for fname in _WEIGHT_FILES.get(name, ())
     }
-    dirty = _git("status", "--porcelain", "--untracked-files=no", "--", *_CODE)
+    dirty = git("status", "--porcelain", "--untracked-files=no", "--", *_CODE)
     results: dict[str, Any] = {
         "suite": "irregular",
         "args": asdict(args),
-        "commit": _git("rev-parse", "--short", "HEAD"),
+        "commit": git("rev-parse", "--short", "HEAD"),
         "uncommitted_changes_in_forecaster_code": bool(dirty),
         "weight_sha256": files,
         "seconds": round(time.monotonic() - t0, 1),
@@ -444,21 +435,18 @@ def irregular_main(args: Args) -> dict[str, Any]:
     results["targets"] = {
         model: real_sea_targets(results, model) for model in SEA_LSTMS if model in fcs
     }
-    if args.out_json_irregular:
-        Path(args.out_json_irregular).parent.mkdir(parents=True, exist_ok=True)
-        Path(args.out_json_irregular).write_text(json.dumps(results, indent=2) + "\n")
+    write_text(args.out_json_irregular, json.dumps(results, indent=2) + "\n")
     md = irregular_markdown(results)
-    if args.out_md_irregular:
-        Path(args.out_md_irregular).parent.mkdir(parents=True, exist_ok=True)
-        Path(args.out_md_irregular).write_text(md)
+    write_text(args.out_md_irregular, md)
     print(md)
     return results
 
 
 PRACTICAL = ("lstm", "ar", "ar_long", "kalman", "linear_direct", "linear_irregular", "persistence")
 """The forecasters a ship could run (the LSTM for real seas is compared with these)."""
-SEA_LSTMS = ("lstm_sea", "lstm_sea_long")
-"""The LSTMs for real seas: the issue's targets are measured for each."""
+SEA_LSTMS = ("lstm_sea", "lstm_sea_long", "lstm_ar_blend")
+"""The LSTM forecasters for real seas (the blend mixes ``lstm_sea_long`` with
+``ar_long``): the issue's targets are measured for each."""
 LIMIT_20 = "per-sea linear limit, 20 s (unattainable)"
 TARGET_LEADS = ("2", "5", "8")
 
@@ -467,11 +455,25 @@ def _set_label(row: dict[str, Any]) -> str:
     return "sine seas" if row["sea_state"] == "sine" else f"sea state {row['sea_state']}"
 
 
+def _beats(fc: dict[str, Any], model: str, names: tuple[str, ...]) -> dict[str, bool]:
+    """Whether ``model`` is below each other forecaster of ``names`` at 2, 5 and 8 s on
+    every channel (rows of one set's ``forecasters``)."""
+    return {
+        other: all(
+            bool(np.all(np.array(fc[model]["nrmse"][k]) < np.array(fc[other]["nrmse"][k])))
+            for k in TARGET_LEADS
+        )
+        for other in names
+        if other in fc and other != model
+    }
+
+
 def real_sea_targets(res: dict[str, Any], model: str = "lstm_sea") -> dict[str, Any]:
     """The issue's targets for ``model``, measured on these seas (``None`` where a row is missing):
 
     * sea state 5: NRMSE within 1.2× the 20-s per-sea linear limit at 2, 5 and 8 s on every
-      channel, and below every practical forecaster at those leads on every channel;
+      channel, and below every practical forecaster at those leads on every channel
+      (``beats_every_practical``; ``beats_every_other`` also counts the other LSTMs);
     * sine seas: below ``ar_long`` at 5 s on every channel;
     * 90 % interval coverage in [0.85, 0.95] at every lead and channel, per set.
     """
@@ -488,15 +490,13 @@ def real_sea_targets(res: dict[str, Any], model: str = "lstm_sea") -> dict[str, 
                      for k in TARGET_LEADS}  # fmt: skip
             t["over_limit_20s"] = {k: v.tolist() for k, v in ratio.items()}
             t["within_1.2x_limit"] = bool(all(np.all(v <= 1.2) for v in ratio.values()))
-        beaten = {}
-        for other in PRACTICAL:
-            if other in fc and other != model:
-                mine, theirs = m["nrmse"], fc[other]["nrmse"]
-                beaten[other] = all(
-                    bool(np.all(np.array(mine[k]) < np.array(theirs[k]))) for k in TARGET_LEADS
-                )
+
+        beaten = _beats(fc, model, PRACTICAL)
         t["beats_at_2_5_8s_every_channel"] = beaten
         t["beats_every_practical"] = bool(beaten) and all(beaten.values())
+        others = _beats(fc, model, SEA_LSTMS)
+        t["beats_the_other_sea_lstms"] = others
+        t["beats_every_other"] = t["beats_every_practical"] and all(others.values())
         if "ar_long" in fc:
             t["beats_ar_long_at_5s"] = bool(
                 np.all(np.array(m["nrmse"]["5"]) < np.array(fc["ar_long"]["nrmse"]["5"]))
@@ -541,6 +541,11 @@ def wins_markdown(res: dict[str, Any]) -> list[str]:
             lost = [k for k, v in t["beats_at_2_5_8s_every_channel"].items() if not v]
             parts.append("beats every practical forecaster at 2, 5, 8 s on every channel: "
                          + ("yes" if not lost else "no (not " + ", ".join(lost) + ")"))  # fmt: skip
+            others = t.get("beats_the_other_sea_lstms", {})
+            if others:
+                lost = [k for k, v in others.items() if not v]
+                verdict = "yes" if not lost else "no (not " + ", ".join(lost) + ")"
+                parts.append("and the other LSTMs for real seas: " + verdict)
             if "beats_ar_long_at_5s" in t:
                 yes = "yes" if t["beats_ar_long_at_5s"] else "no"
                 parts.append(f"beats ar_long at 5 s: {yes}")

@@ -55,9 +55,10 @@ class Args:
     """env ids flown"""
     forecasters: tuple[str, ...] = (
         "lstm", "lstm_sea", "lstm_sea_long", "ar_long", "kalman", "linear_irregular",
+        "lstm_ar_blend",
     )  # fmt: skip
     """forecasters (load_forecaster names) the rule is flown with"""
-    spread_forecasters: tuple[str, ...] = ("lstm_sea_long", "ar_long", "lstm_sea")
+    spread_forecasters: tuple[str, ...] = ("lstm_sea_long", "ar_long", "lstm_sea", "lstm_ar_blend")
     """forecasters also flown with forecast_spread=True (the spread-aware rule)"""
     episodes: int = 500
     """episodes per env and forecaster"""

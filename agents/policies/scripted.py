@@ -154,6 +154,9 @@ FORECASTER_MARGINS: dict[tuple[str, str], dict[str, RestMargins]] = {
     ("ShipLanding/Timing-v1", "ar_long"): {
         "forecast": RestMargins(scale=0.98, lead_s=0.3, lag_s=0.3, vz_scale=0.85),
     },
+    ("ShipLanding/Timing-v1", "lstm_ar_blend"): {
+        "forecast": RestMargins(scale=0.98, lead_s=0.3, lag_s=0.3, vz_scale=0.85),
+    },
 }
 """Margins tuned for one forecaster on one env id, by ``(env id, forecaster name)``:
 used instead of :data:`MARGIN_TABLES` when the env was built with that
@@ -168,7 +171,15 @@ outside a rest period. Chosen on seed 77 only (100 episodes per setting; scale
 ``docs/forecasters/closed_loop/tuning_ar_long_seed77.json``): 97 % (3 timeouts,
 no failed touchdown). With lead = lag 0.15 s, 84–95 %; vz_scale 0.98 let 3–15 %
 land outside a rest period. Scale 0.98 is the grid's edge. Not tuned, so not
-listed: TimingIrregular-v1, where ``ar_long`` keeps the frozen margins."""
+listed: TimingIrregular-v1, where ``ar_long`` keeps the frozen margins.
+
+``lstm_ar_blend`` on ``Timing-v1``: on the sine seas the blend all but follows
+``ar_long``, and with the frozen margins it waited too (86 % on the tuning seas,
+14 timeouts). Chosen on seed 77 only (100 episodes per setting; scale 0.9/0.98 ×
+vz_scale 0.7/0.85 at lead = lag 0.3 s;
+``docs/forecasters/closed_loop/tuning_lstm_ar_blend_seed77.json``): 96 % (4
+timeouts, no failed touchdown), the same setting as ``ar_long``'s. The irregular
+id keeps the frozen margins."""
 
 
 def env_version(env_id: str) -> int:

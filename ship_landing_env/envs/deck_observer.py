@@ -93,8 +93,8 @@ def check_spread_forecaster(forecaster: Forecaster | None, spread: Any) -> bool:
     if not callable(getattr(forecaster, "predict_distribution", None)):
         raise ValueError(
             f"forecast_spread: True needs a forecaster with predict_distribution; {name} has "
-            "none (ar_long, kalman, linear_direct, linear_irregular, lstm_sea and lstm_sea_long "
-            "have one)"
+            "none (ar_long, kalman, linear_direct, linear_irregular, lstm_sea, lstm_sea_long "
+            "and lstm_ar_blend have one)"
         )
     if getattr(forecaster, "gaussian", True) is False:
         raise ValueError(

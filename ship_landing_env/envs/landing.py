@@ -157,7 +157,7 @@ class LandingEnv(ShipLandingBase):
     - ``forecast_spread``: ``False`` (default) or ``True``: add the forecast's standard
       deviations to the observation (a forecaster with ``predict_distribution``:
       ``ar_long``, ``kalman``, ``linear_direct``, ``linear_irregular``, ``lstm_sea``,
-      ``lstm_sea_long``; zeros for ``"oracle"``).
+      ``lstm_sea_long``, ``lstm_ar_blend``; zeros for ``"oracle"``).
     - ``sensor_noise``: ``"mru"`` (default), ``"none"`` or three standard deviations.
     - ``rest_criteria``: ``RestCriteria`` or a dict of its fields; ``landing_criteria``:
       ``LandingCriteria``.

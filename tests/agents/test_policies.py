@@ -277,6 +277,9 @@ def test_a_forecaster_s_own_margins_apply_only_where_they_were_tuned() -> None:
     assert margins("ShipLanding/TimingIrregular-v1", forecaster="ar_long") == plain
     assert margins("ShipLanding/Timing-v1", forecaster=load_forecaster("ar_long")) == plain
     assert margins("ShipLanding/Timing-v1") == plain
+    blend = FORECASTER_MARGINS[("ShipLanding/Timing-v1", "lstm_ar_blend")]["forecast"]
+    assert margins("ShipLanding/Timing-v1", forecaster="lstm_ar_blend")[0] == blend
+    assert margins("ShipLanding/TimingIrregular-v1", forecaster="lstm_ar_blend") == plain
     spread = SPREAD_MARGIN_TABLES[(1, True)]["forecast"]
     got = margins("ShipLanding/Timing-v1", forecaster="ar_long", forecast_spread=True)
     assert got == (spread, V1_TIMING_MARGINS["oracle"])

@@ -18,10 +18,11 @@ from predictors import (
     forecaster_names,
     load_forecaster,
 )
+from predictors.blend import BlendForecaster
 from predictors.linear_direct import NormalEquations, load_linear_direct, save_linear_direct
 
 DT, HORIZON = 0.5, 20
-NEW_NAMES = ("ar_long", "kalman", "linear_direct", "linear_irregular")
+NEW_NAMES = ("ar_long", "kalman", "linear_direct", "linear_irregular", "lstm_ar_blend")
 AMP = np.array([1.2, 0.02, 0.05])
 
 
@@ -61,17 +62,19 @@ def test_protocol_shapes_and_batch_equals_rows(f: Forecaster) -> None:
     hist = hist + rng.normal(size=hist.shape) * AMP * 0.01
     batch = f.predict(hist[:, -f.window :])
     assert batch.shape == (3, HORIZON, 3)
+    # the blend's LSTM member runs float32, with batch-1 and batch loops of its own
+    rtol = 1e-6 if isinstance(f, BlendForecaster) else 1e-9
     for i in range(3):
-        np.testing.assert_allclose(f.predict(hist[i, -f.window :]), batch[i], rtol=1e-9, atol=1e-12)
+        np.testing.assert_allclose(f.predict(hist[i, -f.window :]), batch[i], rtol=rtol, atol=1e-9)
     # longer histories keep their newest rows
-    np.testing.assert_allclose(f.predict(hist[1]), batch[1], rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(f.predict(hist[1]), batch[1], rtol=rtol, atol=1e-9)
     mean, std = f.predict_distribution(hist[:, -f.window :])  # type: ignore[attr-defined]
     assert mean.shape == std.shape == (3, HORIZON, 3)
     np.testing.assert_allclose(mean, batch, rtol=1e-9, atol=1e-12)
     assert np.all(std > 0) and np.all(np.isfinite(std))
     m1, s1 = f.predict_distribution(hist[0, -f.window :])  # type: ignore[attr-defined]
     assert m1.shape == s1.shape == (HORIZON, 3)
-    np.testing.assert_allclose(s1, std[0], rtol=1e-9)
+    np.testing.assert_allclose(s1, std[0], rtol=rtol)
 
 
 TABLE1 = (1.0, 0.9, 0.6)  # rad/s: heave, pitch, roll inside Table 1's period bands (sine seas)

@@ -262,6 +262,7 @@ def test_forecast_benchmark_irregular_tiny(tmp_path: Path) -> None:
             "linear_direct",
             "lstm_sea",
             "lstm_sea_long",
+            "lstm_ar_blend",
             "persistence",
         ),  # fmt: skip
         limit_windows_s=(20.0,),
@@ -281,7 +282,12 @@ def test_forecast_benchmark_irregular_tiny(tmp_path: Path) -> None:
     assert [r["sea_state"] for r in res["sea_states"]] == [5, "sine"]
     assert "coverage" in rows["lstm_sea_long"]
     # the targets are measured for each LSTM for real seas, against the same baselines
-    assert set(res["targets"]) == {"lstm_sea", "lstm_sea_long"}
+    assert set(res["targets"]) == {"lstm_sea", "lstm_sea_long", "lstm_ar_blend"}
+    blend = res["targets"]["lstm_ar_blend"]["sea state 5"]
+    assert set(blend["beats_the_other_sea_lstms"]) == {"lstm_sea", "lstm_sea_long"}
+    assert blend["beats_every_other"] == (
+        blend["beats_every_practical"] and all(blend["beats_the_other_sea_lstms"].values())
+    )
     assert (
         "lstm_sea"
         not in res["targets"]["lstm_sea_long"]["sea state 5"]["beats_at_2_5_8s_every_channel"]
@@ -303,6 +309,7 @@ def test_forecast_benchmark_irregular_tiny(tmp_path: Path) -> None:
         "linear_ss5.npz",
         "lstm_sea.npz",
         "lstm_sea_long.npz",
+        "lstm_ar_blend.json",
     }
     assert all(len(h) == 64 for h in res["weight_sha256"].values())
     assert res["cost"] == {}  # timing_calls=0 skips the cost measurement

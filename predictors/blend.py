@@ -116,6 +116,71 @@ def _array(name: str, value: Any, shape: tuple[int, ...]) -> NDArray[np.float64]
     return a
 
 
+class _OnePlan:
+    """:func:`combine` for one history, in fewer numpy calls and no temporaries.
+
+    The same operations on the same values in the same order, so the same bits
+    (``tests/predictors/test_blend.py`` compares them): the gate's ½ is folded into
+    its coefficients and ``2ρ`` is taken once (both exact: powers of two), ``r̄`` is
+    a Python float, and a spread coefficient that is zero everywhere is skipped
+    (adding ``0·r`` changes nothing). Without ``spread`` the std is not computed."""
+
+    def __init__(
+        self, gate: NDArray[np.float64], rho: NDArray[np.float64], coef: NDArray[np.float64]
+    ) -> None:
+        self.h0, self.h1, self.h2 = (np.ascontiguousarray(0.5 * gate[..., i]) for i in range(3))
+        self.a0, self.a1, self.a2 = (np.ascontiguousarray(coef[..., i]) for i in range(3))
+        self.use_a1 = bool(np.any(self.a1))
+        self.two_rho = 2.0 * rho
+        shape = rho.shape
+        self.r, self.u, self.v = np.empty(shape), np.empty(shape), np.empty(shape)
+
+    def run(
+        self,
+        m1: NDArray[np.float64],
+        s1: NDArray[np.float64],
+        m2: NDArray[np.float64],
+        s2: NDArray[np.float64],
+        spread: bool,
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
+        r, u, v = self.r, self.u, self.v
+        s1, s2 = np.maximum(s1, 1e-12), np.maximum(s2, 1e-12)
+        np.divide(s2, s1, r)
+        np.log(r, r)
+        r_mean = r.mean()
+        np.multiply(self.h1, r, u)  # ½(g₀ + g₁·r + g₂·r̄), summed in combine's order
+        np.add(self.h0, u, u)
+        u += self.h2 * r_mean
+        w = np.tanh(u)
+        w += 1.0
+        w *= 0.5
+        np.subtract(1.0, w, v)
+        mean = w * m1
+        mean += v * m2
+        if not spread:
+            return mean, None
+        ws1 = w * s1
+        np.multiply(v, s2, v)  # v·σ₂ from here on
+        var = ws1 * ws1
+        var += v * v
+        cross = self.two_rho * ws1
+        cross *= v
+        var += cross
+        if self.use_a1:
+            np.multiply(self.a1, r, u)
+            np.add(self.a0, u, u)
+        else:
+            u[:] = self.a0
+        u += self.a2 * r_mean
+        np.clip(u, -20.0, 20.0, out=u)
+        np.exp(u, u)
+        np.maximum(var, 0.0, out=var)
+        np.sqrt(var, var)
+        var *= u
+        np.maximum(var, 1e-12, out=var)
+        return mean, var
+
+
 class BlendForecaster:
     """Mix two forecasters' forecasts per lead and channel (module docstring).
 
@@ -163,6 +228,7 @@ class BlendForecaster:
         if np.any(np.abs(self.rho) > 1.0):
             raise ValueError("rho: correlations must lie in [-1, 1]")
         self.spread_coef = _array("spread_coef", spread_coef, (*shape, len(GATE_FEATURES)))
+        self._plan = _OnePlan(self.gate, self.rho, self.spread_coef)
 
     def _combine(
         self, history: ArrayLike
@@ -191,15 +257,30 @@ class BlendForecaster:
         w, _, _, batched = self._combine(history)
         return w if batched else w[0]
 
+    def _members_one(self, x: NDArray[np.float64]) -> tuple[NDArray[np.float64], ...]:
+        """The members' ``(mean, std)`` for one ``(n, 3)`` history, or ``()`` when it
+        is not one (the batched path handles, and checks, everything else)."""
+        if not (isinstance(x, np.ndarray) and x.ndim == 2 and x.shape[0] >= self.window):
+            return ()
+        m1, s1 = self.first.predict_distribution(x[-self.first.window :])
+        m2, s2 = self.second.predict_distribution(x[-self.second.window :])
+        return m1, s1, m2, s2
+
     def predict_distribution(
         self, history: ArrayLike
     ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """``(mean, std)``, each shaped like :meth:`predict`'s output (Gaussian 1σ)."""
+        one = self._members_one(history)  # type: ignore[arg-type]
+        if one:
+            return self._plan.run(*one, spread=True)  # type: ignore[return-value]
         _, mean, std, batched = self._combine(history)
         return (mean, std) if batched else (mean[0], std[0])
 
     def predict(self, history: ArrayLike) -> NDArray[np.float64]:
         """``(window, 3)`` → ``(horizon, 3)``; ``(B, window, 3)`` → ``(B, horizon, 3)``."""
+        one = self._members_one(history)  # type: ignore[arg-type]
+        if one:
+            return self._plan.run(*one, spread=False)[0]
         return self.predict_distribution(history)[0]
 
 

@@ -108,3 +108,32 @@ def test_the_shipped_blend_leans_on_ar_long_on_sines_and_refuses_other_members(
         load_lstm_ar_blend(other)
     with pytest.raises(FileNotFoundError, match="no blend file"):
         load_lstm_ar_blend(tmp_path / "missing.json")
+
+
+@pytest.mark.parametrize("shipped", [True, False])
+def test_the_one_history_path_gives_combine_s_bits(shipped: bool) -> None:
+    from predictors.blend import combine
+
+    if shipped:
+        f = load_forecaster("lstm_ar_blend")
+    else:  # every gate and spread coefficient free, rho of both signs
+        rng = np.random.default_rng(4)
+        a, b = _pair()
+        f = BlendForecaster(
+            a, b, rng.normal(size=(HZ, 3, 3)), rng.uniform(-1, 1, (HZ, 3)),
+            rng.normal(size=(HZ, 3, 3)) * 0.3,
+        )  # fmt: skip
+    assert isinstance(f, BlendForecaster)
+    for seed in range(3):
+        h = _history(f.window + 5, seed=seed)
+        m1, s1 = f.first.predict_distribution(h[-f.first.window :])
+        m2, s2 = f.second.predict_distribution(h[-f.second.window :])
+        _, mean, std = combine(m1, s1, m2, s2, f.gate, f.rho, f.spread_coef)
+        got_mean, got_std = f.predict_distribution(h)
+        np.testing.assert_array_equal(got_mean, mean)
+        np.testing.assert_array_equal(got_std, std)
+        np.testing.assert_array_equal(f.predict(h), mean)
+        # and the batched path agrees with it
+        bm, bs = f.predict_distribution(h[None])
+        np.testing.assert_allclose(bm[0], mean, rtol=1e-6, atol=1e-9)
+        np.testing.assert_allclose(bs[0], std, rtol=1e-6)

@@ -116,6 +116,9 @@ def _array(name: str, value: Any, shape: tuple[int, ...]) -> NDArray[np.float64]
     return a
 
 
+_Four = tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]
+
+
 class _OnePlan:
     """:func:`combine` for one history, in fewer numpy calls and no temporaries.
 
@@ -257,11 +260,11 @@ class BlendForecaster:
         w, _, _, batched = self._combine(history)
         return w if batched else w[0]
 
-    def _members_one(self, x: NDArray[np.float64]) -> tuple[NDArray[np.float64], ...]:
-        """The members' ``(mean, std)`` for one ``(n, 3)`` history, or ``()`` when it
-        is not one (the batched path handles, and checks, everything else)."""
+    def _members_one(self, x: ArrayLike) -> _Four | None:
+        """The members' ``(mean, std)`` for one ``(n, 3)`` history, or None when it is
+        not one (the batched path handles, and checks, everything else)."""
         if not (isinstance(x, np.ndarray) and x.ndim == 2 and x.shape[0] >= self.window):
-            return ()
+            return None
         m1, s1 = self.first.predict_distribution(x[-self.first.window :])
         m2, s2 = self.second.predict_distribution(x[-self.second.window :])
         return m1, s1, m2, s2
@@ -270,16 +273,18 @@ class BlendForecaster:
         self, history: ArrayLike
     ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """``(mean, std)``, each shaped like :meth:`predict`'s output (Gaussian 1σ)."""
-        one = self._members_one(history)  # type: ignore[arg-type]
-        if one:
-            return self._plan.run(*one, spread=True)  # type: ignore[return-value]
+        one = self._members_one(history)
+        if one is not None:
+            mean, std = self._plan.run(*one, spread=True)
+            assert std is not None
+            return mean, std
         _, mean, std, batched = self._combine(history)
         return (mean, std) if batched else (mean[0], std[0])
 
     def predict(self, history: ArrayLike) -> NDArray[np.float64]:
         """``(window, 3)`` → ``(horizon, 3)``; ``(B, window, 3)`` → ``(B, horizon, 3)``."""
-        one = self._members_one(history)  # type: ignore[arg-type]
-        if one:
+        one = self._members_one(history)
+        if one is not None:
             return self._plan.run(*one, spread=False)[0]
         return self.predict_distribution(history)[0]
 

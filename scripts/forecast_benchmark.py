@@ -226,7 +226,8 @@ def sine_main(args: Args) -> dict[str, Any]:
             rest_counts[name] += [np.sum(rp & rt), np.sum(rp & ~rt), np.sum(~rp & rt)]
     sd = np.sqrt(truth_sq / count - (truth_sum / count) ** 2)
     example = _sea_windows(args, seeds[0])["hist"]
-    results: dict[str, Any] = {"args": asdict(args), "channel_std": sd.tolist(), "windows": count}
+    results: dict[str, Any] = {"args": asdict(args), **_provenance(args)}
+    results |= {"channel_std": sd.tolist(), "windows": count}
     results["rest_base_rate"] = n_pos / count
     rows: dict[str, Any] = {}
     for name in sq:
@@ -252,6 +253,22 @@ def sine_main(args: Args) -> dict[str, Any]:
     write_text(args.out_md, md)
     print(md)
     return results
+
+
+def _provenance(args: Args) -> dict[str, Any]:
+    """The sine suite's commit, whether the forecaster code had uncommitted edits,
+    and the sha256 of the LSTM export it scored (the other forecasters have no files)."""
+    import assets
+
+    lstm = (
+        Path(args.lstm_path) if args.lstm_path else assets.asset_path("forecaster", "lstm_ss5.npz")
+    )
+    dirty = git("status", "--porcelain", "--untracked-files=no", "--", *_CODE)
+    return {
+        "commit": git("rev-parse", "--short", "HEAD"),
+        "uncommitted_changes_in_forecaster_code": bool(dirty),
+        "weight_sha256": {lstm.name: _sha256(lstm)},
+    }
 
 
 def _targets(rows: dict[str, Any], args: Args) -> dict[str, Any]:
@@ -281,7 +298,8 @@ def to_markdown(res: dict[str, Any]) -> str:
         f"{a['n_seas']} seas × {a['series_s']:g} s, dt = {a['dt']} s, window = {a['window']} "
         f"({a['window'] * a['dt']:g} s), {res['windows']} forecast windows, sensor noise "
         f"{'MRU (heave 5 cm, pitch/roll 0.02°)' if a['noise'] else 'off'}; scored against "
-        "the noise-free truth. Command: `python -m scripts.forecast_benchmark`.",
+        "the noise-free truth. Command: `python -m scripts.forecast_benchmark`"
+        + (f" (commit `{res['commit']}`)." if "commit" in res else "."),
         "",
         "NRMSE (RMSE / channel std) per channel, heave / pitch / roll:",
         "",
@@ -314,6 +332,10 @@ def to_markdown(res: dict[str, Any]) -> str:
         "The oracle row scores the true samples at dt: its rest errors come only from "
         "sampling at dt and finite-difference vertical speed."
     )
+    if "weight_sha256" in res:
+        lines += ["", "Weight files (sha256): " + ", ".join(
+            f"`{k}` {v[:12]}…" for k, v in res["weight_sha256"].items()
+        ) + "."]  # fmt: skip
     return "\n".join(lines) + "\n"
 
 

@@ -1,5 +1,6 @@
 from __future__ import annotations
 
+import hashlib
 import json
 from pathlib import Path
 
@@ -74,6 +75,10 @@ def test_forecast_benchmark_tiny(tiny_export: Path, tmp_path: Path) -> None:
     md = (tmp_path / "b.md").read_text()
     assert "| lstm |" in md and "rest precision" in md
     assert json.loads((tmp_path / "b.json").read_text())["windows"] == res["windows"]
+    # the record names the export it scored by its hash, and the commit
+    digest = hashlib.sha256(tiny_export.read_bytes()).hexdigest()
+    assert res["weight_sha256"] == {tiny_export.name: digest}
+    assert res["commit"] and f"commit `{res['commit']}`" in md and digest[:12] in md
 
 
 def test_rest_prediction_marks_quiet_deck() -> None:

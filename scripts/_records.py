@@ -5,7 +5,7 @@ from __future__ import annotations
 import subprocess
 from pathlib import Path
 
-__all__ = ["git", "write_text"]
+__all__ = ["commit_label", "git", "write_text"]
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -17,6 +17,16 @@ def git(*cmd: str) -> str:
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
     return out.stdout.strip()
+
+
+def commit_label(paths: tuple[str, ...]) -> str:
+    """``git rev-parse --short HEAD``, with ``+changes`` when tracked files under
+    ``paths`` differ from it; ``"unknown"`` without git."""
+    head = git("rev-parse", "--short", "HEAD")
+    if head == "unknown":
+        return head
+    dirty = git("status", "--porcelain", "--untracked-files=no", "--", *paths)
+    return head + ("+changes" if dirty else "")
 
 
 def write_text(path: str | Path, text: str) -> None:

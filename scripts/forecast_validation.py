@@ -36,7 +36,6 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import json  # noqa: E402
-import subprocess  # noqa: E402
 import time  # noqa: E402
 from dataclasses import asdict, dataclass  # noqa: E402
 from pathlib import Path  # noqa: E402
@@ -51,6 +50,7 @@ from predictors.kalman import HarmonicKalman  # noqa: E402
 from predictors.linear_direct import LinearDirect, NormalEquations  # noqa: E402
 from predictors.lstm import load_lstm  # noqa: E402
 from scripts import train_linear_forecaster  # noqa: E402
+from scripts._records import commit_label  # noqa: E402
 from scripts.irregular_benchmark import PerSeaLimit, evaluate, make_set, mean_score  # noqa: E402
 from scripts.irregular_data import link_noise_std, sea_seeds, sea_series  # noqa: E402
 
@@ -220,24 +220,7 @@ def choose(
 
 def _commit() -> str:
     """``git rev-parse --short HEAD``, with ``+changes`` when the forecaster code differs."""
-    try:
-        head = subprocess.run(
-            ["git", "rev-parse", "--short", "HEAD"],
-            cwd=REPO,
-            capture_output=True,
-            text=True,
-            check=True,
-        ).stdout.strip()
-        dirty = subprocess.run(
-            ["git", "status", "--porcelain", "--untracked-files=no", "--", *_CODE],
-            cwd=REPO,
-            capture_output=True,
-            text=True,
-            check=True,
-        ).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
-    return head + ("+changes" if dirty else "")
+    return commit_label(_CODE)
 
 
 def main(args: Args) -> dict[str, Any]:

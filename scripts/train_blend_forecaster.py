@@ -59,7 +59,7 @@ from predictors.blend import (  # noqa: E402
     load_member,
     member_hashes,
 )
-from scripts._records import git, write_text  # noqa: E402
+from scripts._records import commit_label, write_text  # noqa: E402
 from scripts.deck_data import TRAIN_SEED0, random_seas, sample_series  # noqa: E402
 from scripts.irregular_benchmark import SINE, SeaSet, make_set  # noqa: E402
 from scripts.irregular_data import measure, sea_seeds, sea_series  # noqa: E402
@@ -331,8 +331,6 @@ def main(args: Args) -> dict[str, Any]:
     chosen = min(ok, key=lambda f: (sum(FORMS[f]), args.forms.index(f)))
     gate, rho, coef = tried[chosen]["_fit"]
     BlendForecaster(first, second, gate, rho, coef)  # validates the arrays
-    commit = git("rev-parse", "--short", "HEAD")
-    dirty = git("status", "--porcelain", "--untracked-files=no", "--", "predictors", "scripts")
     blend = {
         "kind": "blend",
         "description": "gated per-lead, per-channel mix of lstm_sea_long and ar_long",
@@ -349,7 +347,7 @@ def main(args: Args) -> dict[str, Any]:
         "validation_criterion": round(tried[chosen]["criterion"], 5),
         "chosen_by": "python -m scripts.train_blend_forecaster",
         "rule": f"fewest gate inputs within {args.tolerance:g} of the best validation criterion",
-        "commit": commit + ("+changes" if dirty else ""),
+        "commit": commit_label(("predictors", "scripts")),
     }
     report = {
         "args": asdict(args),

@@ -7,8 +7,8 @@ without ``--address`` starts):
 * **throughput**: one fixed, seeded envelope workload (by default ``forecast`` on
   ``ShipLanding/TimingIrregular-v1``, sea state 5, true wind 0 and 20 kn from 0°
   and 90°, 10 episodes per cell: 40 full-length episodes), one episode per task
-  as the envelope sends them (:func:`agents.evaluation.envelope.run_cell_chunk`
-  on a fresh env per episode). Episodes per second = episodes / the run's wall
+  as the envelope sends them (:func:`agents.evaluation.run.run_chunk`
+  one env per cell and policy, reused). Episodes per second = episodes / the run's wall
   time, from the first submit to the last result (a local pool's process start-up
   included, Ray's start-up not: it is timed apart). Every backend must give the
   same episodes, which the script checks.
@@ -95,12 +95,13 @@ class Args:
 
 
 def timed_chunk(spec: Any, episodes: Sequence[int], seed: int) -> tuple[list[Any], float, int]:
-    """What every task runs: the envelope's own job (:func:`run_cell_chunk`); with
-    the seconds it took inside the worker, and the worker's process id."""
-    from agents.evaluation.envelope import run_cell_chunk
+    """What every task runs: the runner's own job (:func:`run_chunk`, the envelope's
+    and evaluate's); with the seconds it took inside the worker, and the worker's
+    process id."""
+    from agents.evaluation.run import run_chunk
 
     t0 = time.perf_counter()
-    out = run_cell_chunk(spec, episodes, seed)
+    out = [r for r, _ in run_chunk(spec, episodes, seed)]
     return out, time.perf_counter() - t0, os.getpid()
 
 

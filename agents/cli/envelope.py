@@ -205,7 +205,8 @@ def _check_policies(cfg: Any) -> None:
     fails here, in one line, not in a worker. A saved agent runs on the id it was
     trained on only, as in ``ship-landing evaluate``."""
     from agents.cli.evaluate import _trained_env
-    from agents.evaluation.envelope import cell_spec, make_cell_env
+    from agents.evaluation.envelope import cell_spec
+    from agents.evaluation.run import make_eval_env
     from agents.policies.registry import make_policy
 
     for policy in cfg.policies:
@@ -218,7 +219,7 @@ def _check_policies(cfg: Any) -> None:
     cells = cfg.grid.cells()
     for cell in dict.fromkeys([cells[0], cells[-1]]):
         for policy in cfg.policies:
-            env = make_cell_env(cell_spec(cfg.env_id, policy, cell, cfg.episode_seconds))
+            env = make_eval_env(cell_spec(cfg.env_id, policy, cell, cfg.episode_seconds))
             try:
                 make_policy(policy, env)
             finally:
@@ -235,7 +236,8 @@ def _write(flag: str, write: Any) -> Any:
 def run_envelope_command(args: argparse.Namespace) -> int:
     """Run the envelope described by ``args``; 0, or 130 when Ctrl-C cut it short."""
     from agents.evaluation.backends import make_backend
-    from agents.evaluation.envelope import EnvelopeInterrupted, load_previous, run_envelope
+    from agents.evaluation.envelope import load_previous, run_envelope
+    from agents.evaluation.run import EvaluationInterrupted
 
     cfg = _config(args)
     backend = make_backend(args.backend, args.address, args.workers)
@@ -269,8 +271,8 @@ def run_envelope_command(args: argparse.Namespace) -> int:
             )
         finally:
             backend.close()
-    except EnvelopeInterrupted as stop:
-        envelope = stop.envelope
+    except EvaluationInterrupted as stop:
+        envelope = stop.partial
     return _report(args, cfg, envelope, backend)
 
 

@@ -163,14 +163,9 @@ def _comparison(recorded: dict[str, Any], replayed: dict[str, Any]) -> str:
 def run_replay(args: argparse.Namespace) -> int:
     """Replay the chosen episode; 0 if it agrees with its record, 1 if not."""
     import ship_landing_env
+    from agents.evaluation.backends import worker_init
     from agents.evaluation.provenance import git_commit
-    from agents.evaluation.run import (
-        EpisodeTrace,
-        EvalSpec,
-        _worker_init,
-        make_eval_env,
-        run_episode,
-    )
+    from agents.evaluation.run import EpisodeTrace, EvalSpec, make_eval_env, run_episode
     from agents.policies.registry import make_policy
 
     doc = load_results(args.json)
@@ -190,7 +185,7 @@ def run_replay(args: argparse.Namespace) -> int:
     now, _ = git_commit()
     if commit and now and commit != now:
         print(f"recorded at commit {commit[:10]}, replayed at {now[:10]}")
-    _worker_init()  # one torch thread, as in the evaluation's workers
+    worker_init()  # one torch thread, as in the evaluation's workers
     env = make_eval_env(spec)
     try:
         trace = EpisodeTrace() if args.plot else None

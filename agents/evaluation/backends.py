@@ -24,21 +24,17 @@ is reported as a one-line error naming the ``[ray]`` extra.
 
 from __future__ import annotations
 
+import contextlib
 import importlib.util
 import logging
 import multiprocessing as mp
+import os
+import signal
 import socket
-from collections.abc import Callable, Hashable, Sequence
+import time
+from collections.abc import Callable, Hashable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from typing import Any, Protocol
-
-from agents.evaluation.run import (
-    _pool_worker_init,
-    _quiet_parent_warnings,
-    _sigint_blocked,
-    _stop_workers,
-    _worker_init,
-)
 
 __all__ = [
     "ADDRESS_HELP",
@@ -66,6 +62,69 @@ RAY_EXTRA_HINT = "install the [ray] extra: pip install 'ship-landing-env[ray]'"
 
 Job = tuple[Hashable, tuple[Any, ...]]
 Take = Callable[[Any, Any], None]
+
+
+# --- the worker processes -----------------------------------------------------------
+def worker_init() -> None:
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    try:
+        import torch
+
+        torch.set_num_threads(1)
+    except ImportError:  # pragma: no cover - torch is a dependency
+        pass
+
+
+def _quiet_parent_warnings() -> None:
+    """In a worker process: no margins warning (the parent built every policy before
+    the first episode and has given it once; :mod:`agents.policies.scripted`)."""
+    import warnings
+
+    from agents.policies.scripted import UntunedMarginsWarning
+
+    warnings.simplefilter("ignore", UntunedMarginsWarning)
+
+
+def _pool_worker_init() -> None:
+    """Initializer of the worker processes: one thread each, SIGINT ignored (the
+    parent stops the workers; see :func:`_sigint_blocked`), no repeated warnings."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if hasattr(signal, "pthread_sigmask"):
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+    worker_init()
+    _quiet_parent_warnings()
+
+
+@contextlib.contextmanager
+def _sigint_blocked() -> Iterator[None]:
+    """Block SIGINT in this thread while the pool spawns its workers: they inherit
+    the mask, so a Ctrl-C cannot hit them before :func:`_pool_worker_init`
+    ignores it, and here it is delivered (not lost) when the block ends."""
+    if not hasattr(signal, "pthread_sigmask"):  # pragma: no cover - not POSIX
+        yield
+        return
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+
+
+def _stop_workers(pool: ProcessPoolExecutor, grace_s: float = 1.0) -> None:
+    """Drop the queued chunks and end the workers now (SIGTERM, then SIGKILL
+    after ``grace_s``), instead of waiting for every submitted chunk."""
+    # ProcessPoolExecutor has no public way to end its workers before Python 3.14
+    # (terminate_workers); its _processes mapping is stable since 3.2.
+    procs = list((getattr(pool, "_processes", None) or {}).values())
+    for proc in procs:
+        proc.terminate()
+    pool.shutdown(wait=False, cancel_futures=True)
+    deadline = time.monotonic() + grace_s
+    for proc in procs:
+        proc.join(max(0.0, deadline - time.monotonic()))
+        if proc.is_alive():
+            proc.kill()
+            proc.join(grace_s)
 
 
 class Backend(Protocol):
@@ -104,7 +163,7 @@ class LocalBackend:
 
     def run(self, fn: Callable[..., Any], jobs: Sequence[Job], take: Take) -> None:
         if self.workers == 1:
-            _worker_init()
+            worker_init()
             for key, args in jobs:
                 take(key, fn(*args))
             return
@@ -152,7 +211,7 @@ def _import_ray() -> Any:
 def _ray_job(fn: Callable[..., Any], *args: Any) -> Any:
     """What a Ray task runs: one thread per worker and no repeated warnings, as in
     the local processes."""
-    _worker_init()
+    worker_init()
     _quiet_parent_warnings()
     return fn(*args)
 

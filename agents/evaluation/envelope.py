@@ -30,12 +30,9 @@ per job, so an interrupted run keeps every finished episode.
 
 from __future__ import annotations
 
-import itertools
 import json
-import math
 import os
 import time
-from collections import OrderedDict
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -43,9 +40,21 @@ from typing import Any
 
 import numpy as np
 
+from agents.evaluation.backends import Backend
+from agents.evaluation.grid import (
+    Cell,
+    Grid,
+    cell_env_kwargs,
+    cell_seed,
+    cell_spec,
+    check_wind_supported,
+    envelope_episode_seed,
+    grid_coordinate,
+    sea_family,
+)
 from agents.evaluation.plots import boundary_edges, plot_files, plot_overview, plot_polar
 from agents.evaluation.provenance import provenance
-from agents.evaluation.run import EvalSpec, episode_seed, run_episode
+from agents.evaluation.run import EvalSpec, EvaluationInterrupted, run_specs
 from agents.evaluation.scoring import EpisodeResult, summarize
 from agents.jsontext import json_text
 
@@ -54,7 +63,7 @@ __all__ = [
     "Cell",
     "Envelope",
     "EnvelopeConfig",
-    "EnvelopeInterrupted",
+    "EvaluationInterrupted",
     "Grid",
     "accepted",
     "boundary_edges",
@@ -67,6 +76,7 @@ __all__ = [
     "plot_overview",
     "plot_polar",
     "run_envelope",
+    "sea_family",
 ]
 
 DEFAULT_THRESHOLD = 0.9
@@ -74,244 +84,6 @@ DEFAULT_THRESHOLD = 0.9
 SEEDING = 1
 """Version of the seed derivation, recorded in the JSON (a resume checks it)."""
 _KIND = "ship-landing envelope"
-
-
-def _norm(x: float) -> float:
-    """A grid coordinate as stored and compared (1e-6 resolution)."""
-    return round(float(x), 6)
-
-
-@dataclass(frozen=True)
-class Cell:
-    """One cell of the grid; ``index`` is its place in :meth:`Grid.cells`."""
-
-    index: int
-    sea_state: int
-    wind_speed_kn: float | None = None
-    wind_direction_deg: float | None = None
-
-    @property
-    def key(self) -> tuple[int, float | None, float | None]:
-        """The cell's identity (its coordinates), independent of the grid."""
-        return (self.sea_state, self.wind_speed_kn, self.wind_direction_deg)
-
-    @property
-    def has_wind(self) -> bool:
-        return self.wind_speed_kn is not None
-
-    def label(self) -> str:
-        if not self.has_wind:
-            return f"sea state {self.sea_state}"
-        return (
-            f"sea state {self.sea_state}, wind {self.wind_speed_kn:g} kn "
-            f"from {self.wind_direction_deg:g}°"
-        )
-
-
-def _values(flag: str, values: Sequence[float] | None) -> tuple[float, ...]:
-    if values is None:
-        return ()
-    out = []
-    for v in values:
-        if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
-            raise ValueError(f"{flag}: must be numbers, got {v!r}")
-        if not math.isfinite(float(v)):
-            raise ValueError(f"{flag}: must be finite numbers, got {v!r}")
-        out.append(_norm(v))
-    if len(out) != len(set(out)):
-        dup = sorted({v for v in out if out.count(v) > 1})
-        raise ValueError(f"{flag}: each value once, got {', '.join(f'{d:g}' for d in dup)} twice")
-    return tuple(sorted(out))
-
-
-@dataclass(frozen=True)
-class Grid:
-    """Sea states × wind speeds × wind directions. No wind axes (both empty):
-    one cell per sea state, and no ``wind`` keyword is passed to the env."""
-
-    sea_states: tuple[int, ...]
-    wind_speeds_kn: tuple[float, ...] = ()
-    wind_directions_deg: tuple[float, ...] = ()
-
-    def __post_init__(self) -> None:
-        states = list(self.sea_states or ())
-        if not states:
-            raise ValueError("--sea-states: empty; give at least one sea state, e.g. 4 5 6")
-        for s in states:
-            if isinstance(s, bool) or not isinstance(s, (int, np.integer)) or not 2 <= s <= 8:
-                raise ValueError(f"--sea-states: must be integers in 2..8, got {s!r}")
-        if len(set(states)) != len(states):
-            raise ValueError("--sea-states: each sea state once")
-        object.__setattr__(self, "sea_states", tuple(sorted(int(s) for s in states)))
-        speeds = _values("--wind-speeds-kn", self.wind_speeds_kn)
-        dirs = _values("--wind-directions-deg", self.wind_directions_deg)
-        if bool(speeds) != bool(dirs):
-            raise ValueError(
-                "--wind-speeds-kn and --wind-directions-deg: give both (or neither, for a "
-                "grid of sea states only)"
-            )
-        for v in speeds:  # the env checks its own upper limit
-            if v < 0.0:
-                raise ValueError(f"--wind-speeds-kn: must be >= 0 kn, got {v:g}")
-        for d in dirs:
-            if not 0.0 <= d < 360.0:
-                raise ValueError(
-                    f"--wind-directions-deg: must be in [0, 360) ° relative to the bow, got {d:g}"
-                )
-        object.__setattr__(self, "wind_speeds_kn", speeds)
-        object.__setattr__(self, "wind_directions_deg", dirs)
-
-    @property
-    def has_wind(self) -> bool:
-        return bool(self.wind_speeds_kn)
-
-    def cells(self) -> list[Cell]:
-        """Every cell: sea state (slowest), then wind speed, then direction."""
-        if not self.has_wind:
-            return [Cell(i, s) for i, s in enumerate(self.sea_states)]
-        prod = itertools.product(self.sea_states, self.wind_speeds_kn, self.wind_directions_deg)
-        return [Cell(i, s, v, d) for i, (s, v, d) in enumerate(prod)]
-
-    def to_json(self) -> dict[str, Any]:
-        return {
-            "sea_states": list(self.sea_states),
-            "wind_speeds_kn": list(self.wind_speeds_kn) or None,
-            "wind_directions_deg": list(self.wind_directions_deg) or None,
-        }
-
-
-def cell_seed(seed: int, cell: Cell) -> int:
-    """The seed of a cell's episodes: from the envelope's seed and the cell's
-    coordinates (speed and direction to 1e-3), not from the policy or the grid."""
-    if seed < 0:
-        raise ValueError(f"seed: must be >= 0, got {seed}")
-    words = [int(seed), int(cell.sea_state), 0, 0, 0]
-    if cell.has_wind:
-        assert cell.wind_speed_kn is not None and cell.wind_direction_deg is not None
-        words[2:] = [1, round(cell.wind_speed_kn * 1000), round(cell.wind_direction_deg * 1000)]
-    return int(np.random.SeedSequence(words).generate_state(1)[0])
-
-
-def envelope_episode_seed(seed: int, cell: Cell, episode: int) -> int:
-    """The reset seed of episode ``episode`` of ``cell`` (policy-independent)."""
-    return episode_seed(cell_seed(seed, cell), episode)
-
-
-SEA_STATE_FAMILIES: tuple[str, ...] = ("irregular", "ship_sea")
-"""Sea presets drawn by NATO sea state (``sea_options={"sea_state": s}``): a cell of an
-id registered with one of them flies that family; any other id flies ``irregular``."""
-
-
-def check_wind_supported(env_id: str) -> None:
-    """``ValueError`` unless ``gym.make(env_id, wind=...)`` is accepted."""
-    from agents.evaluation.run import env_kwarg_names
-
-    if "wind" not in env_kwarg_names(env_id):
-        raise ValueError(
-            f"--wind-speeds-kn/--wind-directions-deg: {env_id} takes no 'wind' keyword "
-            "(this version of the environments has no wind); omit the wind axes to sweep "
-            "the sea states only"
-        )
-
-
-def cell_env_kwargs(
-    env_id: str, cell: Cell, episode_seconds: float | None = None
-) -> dict[str, Any]:
-    """The env keyword arguments of ``cell``: an irregular sea of its sea state
-    (the id's other registered sea options kept) and, for a cell with wind, the
-    id's registered wind options with the cell's speed and direction."""
-    import gymnasium as gym
-
-    import ship_landing_env  # noqa: F401  (registers the environments)
-
-    registered = gym.spec(env_id).kwargs
-    sea_options: dict[str, Any] = {}
-    sea = registered.get("sea", "sea_state_5")
-    if sea in SEA_STATE_FAMILIES:
-        sea_options.update(registered.get("sea_options") or {})
-    else:  # a sine id: its cells fly the irregular sea of each sea state
-        sea = "irregular"
-    sea_options["sea_state"] = int(cell.sea_state)
-    kwargs: dict[str, Any] = {"sea": sea, "sea_options": sea_options}
-    if cell.has_wind:
-        base = registered.get("wind")
-        wind = dict(base) if isinstance(base, Mapping) else {}
-        wind.update(speed_kn=cell.wind_speed_kn, direction_deg=cell.wind_direction_deg)
-        kwargs["wind"] = wind
-    if episode_seconds is not None:
-        kwargs["episode_seconds"] = float(episode_seconds)
-    return kwargs
-
-
-def sea_family(env_id: str) -> str:
-    """The sea preset an id's cells fly: its registered one when that is drawn by sea
-    state (:data:`SEA_STATE_FAMILIES`), else ``irregular``."""
-    import gymnasium as gym
-
-    import ship_landing_env  # noqa: F401  (registers the environments)
-
-    sea = gym.spec(env_id).kwargs.get("sea", "sea_state_5")
-    return str(sea) if sea in SEA_STATE_FAMILIES else "irregular"
-
-
-def cell_spec(env_id: str, policy: str, cell: Cell, episode_seconds: float | None) -> EvalSpec:
-    return EvalSpec(
-        policy, env_id, sea_family(env_id), cell_env_kwargs(env_id, cell, episode_seconds)
-    )
-
-
-def make_cell_env(spec: EvalSpec) -> Any:
-    """The cell's env, made by the ``ship_landing_env:`` id (a fresh worker process
-    or Ray task registers the ids by importing the package); ``oracle`` gets the
-    oracle forecast, as in :func:`agents.evaluation.run.make_eval_env`."""
-    import gymnasium as gym
-
-    from agents.policies.registry import needs_oracle_forecast
-
-    kwargs = dict(spec.env_kwargs)
-    if needs_oracle_forecast(spec.policy):
-        kwargs["forecaster"] = "oracle"
-    env_id = spec.env_id if ":" in spec.env_id else f"ship_landing_env:{spec.env_id}"
-    return gym.make(env_id, **kwargs)
-
-
-_POLICIES: OrderedDict[str, Any] = OrderedDict()
-POLICY_CACHE_SIZE = 16
-"""Policies a worker keeps (by cell and policy; a saved agent takes a while to load)."""
-
-
-def _fresh_env_and_policy(spec: EvalSpec) -> tuple[Any, Any]:
-    """A new env for ``spec`` and its (cached) policy.
-
-    Every episode gets an env of its own, so a cell's episodes never depend on
-    which worker ran what before, whatever state a future env version might keep
-    between episodes (a reused env is bit-identical to a fresh one today:
-    ``tests/envs/test_api.py::test_a_reused_env_matches_a_fresh_one``). Building an
-    env costs about 11 ms against seconds per episode."""
-    from agents.policies.registry import make_policy
-
-    env = make_cell_env(spec)
-    key = spec.key()
-    if key in _POLICIES:
-        _POLICIES.move_to_end(key)
-    else:
-        while len(_POLICIES) >= POLICY_CACHE_SIZE:
-            _POLICIES.popitem(last=False)
-        _POLICIES[key] = make_policy(spec.policy, env)
-    return env, _POLICIES[key]
-
-
-def run_cell_chunk(spec: EvalSpec, episodes: Sequence[int], seed: int) -> list[EpisodeResult]:
-    """Episodes ``episodes`` of one cell and policy, each on a fresh env; ``seed``
-    is the cell's seed (:func:`cell_seed`)."""
-    out = []
-    for i in episodes:
-        env, policy = _fresh_env_and_policy(spec)
-        try:
-            out.append(run_episode(env, policy, i, episode_seed(seed, i)))
-        finally:
-            env.close()
-    return out
 
 
 @dataclass(frozen=True)
@@ -488,15 +260,6 @@ class Envelope:
         return out
 
 
-class EnvelopeInterrupted(KeyboardInterrupt):
-    """Ctrl-C during :func:`run_envelope`; ``envelope`` holds what finished
-    (``complete`` false; unfinished cell-policy pairs count their finished episodes)."""
-
-    def __init__(self, envelope: Envelope) -> None:
-        super().__init__("envelope interrupted")
-        self.envelope = envelope
-
-
 def load_previous(path: Path | str, cfg: EnvelopeConfig) -> dict[tuple[Any, ...], dict]:
     """The complete cell-policy scores of an envelope JSON written with the same
     episode settings as ``cfg``, keyed ``(sea_state, speed, direction, policy)``.
@@ -521,8 +284,8 @@ def load_previous(path: Path | str, cfg: EnvelopeConfig) -> dict[tuple[Any, ...]
         speed, direction = c.get("wind_speed_kn"), c.get("wind_direction_deg")
         key = (
             int(c["sea_state"]),
-            None if speed is None else _norm(speed),
-            None if direction is None else _norm(direction),
+            None if speed is None else grid_coordinate(speed),
+            None if direction is None else grid_coordinate(direction),
         )
         for p, s in (c.get("results") or {}).items():
             if s.get("complete") and s.get("episodes") == cfg.episodes:
@@ -530,86 +293,78 @@ def load_previous(path: Path | str, cfg: EnvelopeConfig) -> dict[tuple[Any, ...]
     return out
 
 
-Job = tuple[tuple[int, str], tuple[EvalSpec, list[int], int]]
-
-
-def _jobs(
+def _pending(
     cfg: EnvelopeConfig, env: Envelope, previous: Mapping[tuple[Any, ...], dict]
-) -> tuple[list[Job], dict[int, int]]:
-    """One job per episode of every cell-policy pair not in ``previous`` (those
-    are copied into ``env``), cell by cell; and the episodes left per cell."""
-    jobs: list[Job] = []
-    left: dict[int, int] = {}
+) -> tuple[list[tuple[int, str]], list[EvalSpec], list[int]]:
+    """The cell-policy pairs not in ``previous`` (those are copied into ``env``),
+    cell by cell, with their specs and the cells' seeds."""
+    keys: list[tuple[int, str]] = []
+    specs: list[EvalSpec] = []
+    seeds: list[int] = []
     for c in env.cells:
-        seed = cell_seed(cfg.seed, c)
         for p in cfg.policies:
             if (*c.key, p) in previous:
                 env.scores[c.index, p] = dict(previous[c.key + (p,)])
                 continue
-            spec = cell_spec(cfg.env_id, p, c, cfg.episode_seconds)
-            jobs += [((c.index, p), (spec, [i], seed)) for i in range(cfg.episodes)]
-            left[c.index] = left.get(c.index, 0) + cfg.episodes
-    return jobs, left
+            keys.append((c.index, p))
+            specs.append(cell_spec(cfg.env_id, p, c, cfg.episode_seconds))
+            seeds.append(cell_seed(cfg.seed, c))
+    return keys, specs, seeds
 
 
 def run_envelope(
     cfg: EnvelopeConfig,
-    backend: Any = None,
+    backend: Backend | None = None,
     previous: Mapping[tuple[Any, ...], dict] | None = None,
     progress: bool = True,
     checkpoint: Callable[[Envelope], None] | None = None,
     checkpoint_every_s: float = 30.0,
 ) -> Envelope:
     """Score every cell and policy of ``cfg`` on ``backend`` (default: one local
-    worker). Pairs found in ``previous`` (:func:`load_previous`) are not run again.
-    ``checkpoint(envelope)`` is called, at most every ``checkpoint_every_s``, when
-    a cell is finished. Raises :class:`EnvelopeInterrupted` on Ctrl-C."""
-    from tqdm import tqdm
-
-    from agents.evaluation.backends import LocalBackend
-
-    backend = backend if backend is not None else LocalBackend(1)
+    worker), with the runner of ``evaluate`` (:func:`agents.evaluation.run.run_specs`:
+    one :class:`EvalSpec` per cell and policy, seeded by its cell). Pairs found in
+    ``previous`` (:func:`load_previous`) are not run again. ``checkpoint(envelope)``
+    is called, at most every ``checkpoint_every_s``, when a cell is finished.
+    Raises :class:`EvaluationInterrupted` on Ctrl-C, its ``partial`` the
+    :class:`Envelope` of what finished (``complete`` false)."""
     cells = cfg.grid.cells()
     env = Envelope(cfg, cells, complete=False)
-    jobs, left = _jobs(cfg, env, previous or {})
+    keys, specs, seeds = _pending(cfg, env, previous or {})
     results: dict[tuple[int, str], list[EpisodeResult]] = {}
-    n_cells = len(cells)
-    done_cells = n_cells - len(left)
-    bar = tqdm(total=len(jobs), desc="envelope", unit="ep", disable=not progress)
-    bar.set_postfix_str(f"cells {done_cells}/{n_cells}")
+    left: dict[int, int] = {}
+    for cell_index, _ in keys:
+        left[cell_index] = left.get(cell_index, 0) + cfg.episodes
+    done_cells = len(cells) - len(left)
     last = time.monotonic()
     t0 = time.perf_counter()
 
     def score(key: tuple[int, str]) -> None:
         env.scores[key] = _summary_json(results[key], key[1], cfg)
 
-    def take(key: tuple[int, str], out: list[EpisodeResult]) -> None:
+    def take(j: int, res: EpisodeResult) -> None:
         nonlocal done_cells, last
-        results.setdefault(key, []).extend(out)
-        env.episodes_run += len(out)
-        bar.update(len(out))
+        key = keys[j]
+        results.setdefault(key, []).append(res)
+        env.episodes_run += 1
         if len(results[key]) == cfg.episodes:
             score(key)
-        left[key[0]] -= len(out)
+        left[key[0]] -= 1
         if left[key[0]] == 0:
             done_cells += 1
-            bar.set_postfix_str(f"cells {done_cells}/{n_cells}")
             if checkpoint is not None and time.monotonic() - last >= checkpoint_every_s:
                 env.wall_s = time.perf_counter() - t0
                 checkpoint(env)
                 last = time.monotonic()
 
+    desc = f"envelope ({len(cells)} cells, {len(cells) - len(left)} done before)"
     try:
-        if jobs:
-            backend.run(run_cell_chunk, jobs, take)
-    except KeyboardInterrupt:
+        run_specs(specs, cfg.episodes, seeds, backend, (), progress, take, desc=desc)
+    except EvaluationInterrupted:
         for key in results:
             if key not in env.scores:
                 score(key)
         env.wall_s = time.perf_counter() - t0
-        raise EnvelopeInterrupted(env) from None
-    finally:
-        bar.close()
+        raise EvaluationInterrupted(env, "envelope") from None
     env.complete = True
     env.wall_s = time.perf_counter() - t0
     return env

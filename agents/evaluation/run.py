@@ -14,22 +14,17 @@ group), so only the parent decides how they stop.
 
 from __future__ import annotations
 
-import contextlib
-import os
-import signal
 import time
-from collections.abc import Callable, Iterator, Sequence
-from concurrent.futures import ProcessPoolExecutor
+from collections import OrderedDict
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 from tqdm import tqdm
 
+from agents.evaluation.backends import Backend, LocalBackend
 from agents.evaluation.scoring import EXTRA_INFO, TOUCHDOWN_STATS, EpisodeResult
-
-if TYPE_CHECKING:
-    from agents.evaluation.backends import Backend
 
 __all__ = [
     "EpisodeTrace",
@@ -39,7 +34,9 @@ __all__ = [
     "episode_seed",
     "evaluate_policy_episodes",
     "make_eval_env",
+    "run_chunk",
     "run_episode",
+    "run_specs",
 ]
 
 
@@ -216,26 +213,40 @@ def run_episode(
     )
 
 
-_WORKER_CACHE: dict[str, tuple[Any, Any]] = {}
+WORKER_CACHE_SIZE = 16
+"""Envs (with their policies) a worker keeps, least recently used first out: a
+run of many specs (an envelope's cells) holds at most this many PyBullet worlds."""
+_WORKER_CACHE: OrderedDict[str, tuple[Any, Any]] = OrderedDict()
 
 
 def _env_and_policy(spec: EvalSpec) -> tuple[Any, Any]:
+    """The worker's env and policy for ``spec``, built on first use and reused for
+    the spec's later episodes. A reused env gives the episodes a fresh one gives
+    (``tests/envs/test_api.py::test_a_reused_env_matches_a_fresh_one``), so results
+    do not depend on which worker ran what before."""
     from agents.policies.registry import make_policy
 
     key = spec.key()
-    if key not in _WORKER_CACHE:
-        env = make_eval_env(spec)
-        _WORKER_CACHE[key] = (env, make_policy(spec.policy, env))
+    if key in _WORKER_CACHE:
+        _WORKER_CACHE.move_to_end(key)
+        return _WORKER_CACHE[key]
+    while len(_WORKER_CACHE) >= WORKER_CACHE_SIZE:
+        old_env, _ = _WORKER_CACHE.popitem(last=False)[1]
+        old_env.close()
+    env = make_eval_env(spec)
+    _WORKER_CACHE[key] = (env, make_policy(spec.policy, env))
     return _WORKER_CACHE[key]
 
 
-def _run_chunk(
+def run_chunk(
     spec: EvalSpec,
     episodes: Sequence[int],
     seed: int,
-    trace_episodes: Sequence[int],
+    trace_episodes: Sequence[int] = (),
     setup: Callable[[], None] | None = None,
 ) -> list[tuple[EpisodeResult, EpisodeTrace | None]]:
+    """What a job runs in a worker: episodes ``episodes`` of ``spec``, episode ``i``
+    reset with :func:`episode_seed` ``(seed, i)``; traces of ``trace_episodes``."""
     if setup is not None:
         setup()
     env, policy = _env_and_policy(spec)
@@ -246,85 +257,78 @@ def _run_chunk(
     return out
 
 
-def _worker_init() -> None:
-    os.environ.setdefault("OMP_NUM_THREADS", "1")
-    try:
-        import torch
-
-        torch.set_num_threads(1)
-    except ImportError:  # pragma: no cover - torch is a dependency
-        pass
-
-
-def _quiet_parent_warnings() -> None:
-    """In a worker process: no margins warning (the parent built every policy before
-    the first episode and has given it once; :mod:`agents.policies.scripted`)."""
-    import warnings
-
-    from agents.policies.scripted import UntunedMarginsWarning
-
-    warnings.simplefilter("ignore", UntunedMarginsWarning)
-
-
-def _pool_worker_init() -> None:
-    """Initializer of the worker processes: one thread each, SIGINT ignored (the
-    parent stops the workers; see :func:`_sigint_blocked`), no repeated warnings."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    if hasattr(signal, "pthread_sigmask"):
-        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
-    _worker_init()
-    _quiet_parent_warnings()
-
-
-@contextlib.contextmanager
-def _sigint_blocked() -> Iterator[None]:
-    """Block SIGINT in this thread while the pool spawns its workers: they inherit
-    the mask, so a Ctrl-C cannot hit them before :func:`_pool_worker_init`
-    ignores it, and here it is delivered (not lost) when the block ends."""
-    if not hasattr(signal, "pthread_sigmask"):  # pragma: no cover - not POSIX
-        yield
-        return
-    old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
-    try:
-        yield
-    finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, old)
-
-
-def _stop_workers(pool: ProcessPoolExecutor, grace_s: float = 1.0) -> None:
-    """Drop the queued chunks and end the workers now (SIGTERM, then SIGKILL
-    after ``grace_s``), instead of waiting for every submitted chunk."""
-    # ProcessPoolExecutor has no public way to end its workers before Python 3.14
-    # (terminate_workers); its _processes mapping is stable since 3.2.
-    procs = list((getattr(pool, "_processes", None) or {}).values())
-    for proc in procs:
-        proc.terminate()
-    pool.shutdown(wait=False, cancel_futures=True)
-    deadline = time.monotonic() + grace_s
-    for proc in procs:
-        proc.join(max(0.0, deadline - time.monotonic()))
-        if proc.is_alive():
-            proc.kill()
-            proc.join(grace_s)
-
-
 CHUNK_EPISODES = 1
 """Episodes per job sent to a worker: results reach the parent per episode, so
 an interrupted run keeps every finished episode (the cost, a few kB of pickles
 per episode, did not show against episodes of 0.1-1 s)."""
 
 
-def _chunks(n: int) -> list[list[int]]:
-    return [list(range(i, min(n, i + CHUNK_EPISODES))) for i in range(0, n, CHUNK_EPISODES)]
-
-
 class EvaluationInterrupted(KeyboardInterrupt):
-    """Ctrl-C during :func:`evaluate_policy_episodes`. ``partial`` is what the
+    """Ctrl-C during a run (:func:`evaluate_policy_episodes`, :func:`run_specs`, or
+    :func:`agents.evaluation.envelope.run_envelope`). ``partial`` is what the
     function would have returned, holding only the episodes that finished."""
 
-    def __init__(self, partial: list[tuple[list[EpisodeResult], dict[int, EpisodeTrace]]]) -> None:
-        super().__init__("evaluation interrupted")
+    def __init__(self, partial: Any, what: str = "evaluation") -> None:
+        super().__init__(f"{what} interrupted")
         self.partial = partial
+
+
+Collected = list[tuple[list[EpisodeResult], dict[int, EpisodeTrace]]]
+
+
+def run_specs(
+    specs: Sequence[EvalSpec],
+    episodes: int | Sequence[int],
+    seeds: Sequence[int],
+    backend: Backend | None = None,
+    trace_episodes: Sequence[int] = (),
+    progress: bool = True,
+    on_result: Callable[[int, EpisodeResult], None] | None = None,
+    worker_setup: Callable[[], None] | None = None,
+    desc: str = "episodes",
+) -> Collected:
+    """The one runner: episodes ``0 .. n-1`` of every spec ``j`` (``n`` is
+    ``episodes``, or ``episodes[j]``), seeded from ``seeds[j]``, one job per
+    :data:`CHUNK_EPISODES` on ``backend`` (default one local worker). Per spec (in
+    order) its results sorted by episode and the traces of ``trace_episodes``;
+    ``on_result(j, result)`` is called in this process as each episode arrives.
+
+    Raises :class:`EvaluationInterrupted` on Ctrl-C with the episodes finished so
+    far; the backend has stopped its workers first."""
+    counts = [episodes] * len(specs) if isinstance(episodes, int) else list(episodes)
+    if len(counts) != len(specs) or len(seeds) != len(specs):
+        raise ValueError("run_specs: one episode count and one seed per spec")
+    results: list[list[EpisodeResult]] = [[] for _ in specs]
+    traces: list[dict[int, EpisodeTrace]] = [{} for _ in specs]
+    wanted = tuple(trace_episodes)
+    calls = [
+        (j, (specs[j], list(range(i, min(n, i + CHUNK_EPISODES))), seeds[j], wanted, worker_setup))
+        for j, n in enumerate(counts)
+        for i in range(0, n, CHUNK_EPISODES)
+    ]
+    bar = tqdm(total=sum(counts), desc=desc, disable=not progress, unit="ep")
+
+    def take(j: int, chunk_out: list[tuple[EpisodeResult, EpisodeTrace | None]]) -> None:
+        for res, tr in chunk_out:
+            results[j].append(res)
+            if tr is not None:
+                traces[j][res.episode] = tr
+            if on_result is not None:
+                on_result(j, res)
+        bar.update(len(chunk_out))
+
+    def collected() -> Collected:
+        return [(sorted(r, key=lambda e: e.episode), t) for r, t in zip(results, traces)]
+
+    backend = backend if backend is not None else LocalBackend(1)
+    try:
+        if calls:
+            backend.run(run_chunk, calls, take)
+    except KeyboardInterrupt:
+        raise EvaluationInterrupted(collected()) from None
+    finally:
+        bar.close()
+    return collected()
 
 
 def evaluate_policy_episodes(
@@ -337,9 +341,10 @@ def evaluate_policy_episodes(
     on_result: Callable[[EvalSpec, EpisodeResult], None] | None = None,
     backend: Backend | None = None,
     worker_setup: Callable[[], None] | None = None,
-) -> list[tuple[list[EpisodeResult], dict[int, EpisodeTrace]]]:
-    """Run ``episodes`` seeded episodes of every spec; per spec (in order) its
-    results sorted by episode and the traces of ``trace_episodes``.
+) -> Collected:
+    """Run ``episodes`` seeded episodes of every spec, all seeded from ``seed`` (the
+    same seas for every policy); per spec (in order) its results sorted by episode
+    and the traces of ``trace_episodes``. :func:`run_specs` with one seed.
 
     ``worker_setup``, a module-level function (it is pickled by name), runs in the
     worker before each chunk, e.g. to set the caller's warning filters there too;
@@ -354,36 +359,8 @@ def evaluate_policy_episodes(
         raise ValueError(f"episodes: must be >= 1, got {episodes}")
     if workers < 1:
         raise ValueError(f"workers: must be >= 1, got {workers}")
-    results: list[list[EpisodeResult]] = [[] for _ in specs]
-    traces: list[dict[int, EpisodeTrace]] = [{} for _ in specs]
-    wanted = tuple(trace_episodes)
-    calls = [
-        (j, (specs[j], chunk, seed, wanted, worker_setup))
-        for j in range(len(specs))
-        for chunk in _chunks(episodes)
-    ]
-    bar = tqdm(total=episodes * len(specs), desc="episodes", disable=not progress, unit="ep")
-
-    def take(j: int, chunk_out: list[tuple[EpisodeResult, EpisodeTrace | None]]) -> None:
-        for res, tr in chunk_out:
-            results[j].append(res)
-            if tr is not None:
-                traces[j][res.episode] = tr
-            if on_result is not None:
-                on_result(specs[j], res)
-        bar.update(len(chunk_out))
-
-    def collected() -> list[tuple[list[EpisodeResult], dict[int, EpisodeTrace]]]:
-        return [(sorted(r, key=lambda e: e.episode), t) for r, t in zip(results, traces)]
-
-    if backend is None:
-        from agents.evaluation.backends import LocalBackend
-
-        backend = LocalBackend(workers)
-    try:
-        backend.run(_run_chunk, calls, take)
-    except KeyboardInterrupt:
-        raise EvaluationInterrupted(collected()) from None
-    finally:
-        bar.close()
-    return collected()
+    report = None if on_result is None else (lambda j, res: on_result(specs[j], res))
+    return run_specs(
+        specs, episodes, [seed] * len(specs), backend or LocalBackend(workers), trace_episodes,
+        progress, report, worker_setup,
+    )  # fmt: skip

@@ -14,13 +14,7 @@ import pytest
 import agents.evaluation.backends as backends
 from agents.cli import main
 from agents.evaluation.backends import LocalBackend, RayBackend, check_ray_address, make_backend
-from agents.evaluation.envelope import (
-    Envelope,
-    EnvelopeConfig,
-    Grid,
-    _jobs,
-    run_cell_chunk,
-)
+from agents.evaluation.envelope import EnvelopeConfig, Grid, run_envelope
 from agents.evaluation.run import EvalSpec, evaluate_policy_episodes
 
 ENV = "ShipLanding/TimingIrregular-v1"
@@ -92,24 +86,21 @@ def test_local_and_ray_give_identical_episodes(
     local_ray: Any, tmp_path: Path, capsys: pytest.CaptureFixture
 ) -> None:
     """One test, so that a single Ray instance serves every comparison."""
-    # the envelope's episodes, one by one
+    # the envelope's episodes, one by one (each cell-policy pair's per-episode records)
     cfg = EnvelopeConfig(ENV, ("naive", "forecast"), Grid((4, 6)), 2, 5, episode_seconds=SECONDS)
-    jobs, _ = _jobs(cfg, Envelope(cfg, cfg.grid.cells()), {})
 
     def episodes(backend: Any) -> dict:
-        got = _collect(backend, run_cell_chunk, jobs)  # in the order they finished
-        return {
-            k: sorted((r for c in v for r in c), key=lambda r: r.episode) for k, v in got.items()
-        }
+        env = run_envelope(cfg, backend, progress=False)
+        return {k: v["records"] for k, v in env.scores.items()}
 
     local = episodes(LocalBackend(1))
     ray_backend = RayBackend()
     on_ray = episodes(ray_backend)
-    assert on_ray == local  # EpisodeResult equality: every field but the wall time
+    assert on_ray == local and len(local) == 4
     assert "local Ray instance" not in ray_backend.describe()  # it used the running one
     ray_backend.close()
     assert local_ray.is_initialized()  # close() left the fixture's Ray alone
-    outcomes = {r.outcome for results in local.values() for r in results}
+    outcomes = {r["outcome"] for records in local.values() for r in records}
     assert len(outcomes) > 1  # not only timeouts: touchdowns and their statistics compared
     # the evaluate routing, on Timing-v0: evaluate's workers reuse their envs, and a
     # reused env matches a fresh one (tests/envs/test_api.py)

@@ -27,7 +27,6 @@ from agents.evaluation.envelope import (
     Cell,
     Envelope,
     EnvelopeConfig,
-    EnvelopeInterrupted,
     Grid,
     accepted,
     boundary_edges,
@@ -39,7 +38,7 @@ from agents.evaluation.envelope import (
     plot_files,
     run_envelope,
 )
-from agents.evaluation.run import env_kwarg_names, episode_seed
+from agents.evaluation.run import EvaluationInterrupted, env_kwarg_names, episode_seed
 from agents.evaluation.scoring import wilson_interval
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -116,15 +115,17 @@ def test_seeds_depend_on_the_cell_and_episode_not_on_the_policy_or_grid() -> Non
     c = a[3]
     assert envelope_episode_seed(7, c, 2) == episode_seed(cell_seed(7, c), 2)
     assert envelope_episode_seed(7, c, 2) != envelope_episode_seed(7, c, 3)
-    # the jobs of every policy carry the same seed for the same cell and episode
+    # the specs of every policy carry the same seed for the same cell
     cfg = _config(policies=("naive", "forecast", "oracle"))
     env = Envelope(cfg, cfg.grid.cells())
-    jobs, left = envelope_module._jobs(cfg, env, {})
-    by_cell: dict[int, set[tuple[int, tuple[int, ...]]]] = {}
-    for (cell, _policy), (_spec, episodes, seed) in jobs:
-        by_cell.setdefault(cell, set()).add((seed, tuple(episodes)))
-    assert all(len(v) == cfg.episodes for v in by_cell.values())
-    assert left == {0: 6, 1: 6}
+    keys, specs, seeds = envelope_module._pending(cfg, env, {})
+    assert [k[1] for k in keys] == list(cfg.policies) * 2
+    by_cell: dict[int, set[int]] = {}
+    for (cell, _policy), seed in zip(keys, seeds):
+        by_cell.setdefault(cell, set()).add(seed)
+    assert by_cell == {c.index: {cell_seed(cfg.seed, c)} for c in cfg.grid.cells()}
+    assert all(s.env_kwargs["sea_options"]["sea_state"] == cfg.grid.sea_states[k[0]]
+               for k, s in zip(keys, specs))  # fmt: skip
 
 
 def test_cell_env_kwargs_merge_the_registered_options(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -300,7 +301,7 @@ def test_resume_runs_only_the_missing_cells_and_matches_a_fresh_run(tmp_path: Pa
     backend = RecordingBackend()
     resumed = run_envelope(cfg, backend, load_previous(part, cfg), progress=False)
     ran = {(spec.env_kwargs["sea_options"]["sea_state"], spec.policy)
-           for _, (spec, _, _) in backend.jobs}  # fmt: skip
+           for _, (spec, *_) in backend.jobs}  # fmt: skip
     assert ran == {(5, "naive"), (5, "forecast")}  # sea state 4 was kept
     assert len(backend.jobs) == 2 * cfg.episodes
     fresh = run_envelope(cfg, RecordingBackend(), progress=False)
@@ -362,9 +363,9 @@ def test_an_interrupted_run_returns_the_partial_envelope() -> None:
             take(key, fn(*args))
             raise KeyboardInterrupt
 
-    with pytest.raises(EnvelopeInterrupted) as info:
+    with pytest.raises(EvaluationInterrupted) as info:
         run_envelope(_config(), Stop(1), progress=False)
-    env = info.value.envelope
+    env = info.value.partial
     assert not env.complete and env.episodes_run == 1
     assert env.scores[0, "naive"]["episodes"] == 1 and not env.scores[0, "naive"]["complete"]
     assert env.table_rows()[0]["cells_scored"] == 0  # incomplete pairs are not in the table

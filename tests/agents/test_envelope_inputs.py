@@ -25,7 +25,7 @@ def no_episodes(monkeypatch: pytest.MonkeyPatch) -> None:
         raise AssertionError("an episode was run")
 
     monkeypatch.setattr(envelope_module, "run_envelope", refuse)
-    monkeypatch.setattr(envelope_module, "run_cell_chunk", refuse)
+    monkeypatch.setattr(envelope_module, "run_specs", refuse)
 
 
 def _error(argv: list[str], capsys: pytest.CaptureFixture) -> str:

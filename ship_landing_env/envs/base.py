@@ -1,11 +1,12 @@
-"""Shared machinery of the ShipLanding environments (world, deck, sensor, forecast,
-episode end, reward bookkeeping, rendering). The public classes and their
-documentation are in :mod:`ship_landing_env.envs.landing` and
-:mod:`ship_landing_env.envs.timing`."""
+"""The reset and step loop shared by the ShipLanding environments, over their
+components: sea (:mod:`.sea`), deck observer and forecaster (:mod:`.deck_observer`),
+sensing (:mod:`.sensing`: the ``-v0`` truth or the ``-v1`` sensors), controller,
+wind, world; with the truth (:mod:`.truth`), the episode end (:mod:`.episode`), the
+task's hooks (:mod:`.task`) and rendering (:mod:`.rendering`). The public classes
+and their documentation are in :mod:`.landing`, :mod:`.timing` and :mod:`.v2`."""
 
 from __future__ import annotations
 
-import inspect
 import math
 from collections.abc import Sequence
 from dataclasses import asdict
@@ -24,38 +25,38 @@ from ship_landing_env.envs.deck_observer import (
     ObserverAttributes,
     resolve_forecaster,
 )
-from ship_landing_env.envs.geometry import (
-    attitude_from_rotation,
-    flight_outcome,
-    near_ship,
-    transpose_times,
-)
-from ship_landing_env.envs.judge import TouchdownRecord, judge_touchdown, touchdown_record
-from ship_landing_env.envs.rendering import render_frame
+from ship_landing_env.envs.episode import EpisodeEndMixin
+from ship_landing_env.envs.rendering import RenderMixin, open_world
 from ship_landing_env.envs.sea import SeaSource
-from ship_landing_env.envs.sensing import SensingPipeline
+from ship_landing_env.envs.sensing import make_sensing
+from ship_landing_env.envs.task import TaskHooks
+from ship_landing_env.envs.truth import DeckState, TruthMixin
 from ship_landing_env.obs import BASE_SIZE, ObservationLayout
 from ship_landing_env.sim.controller import MIXERS, InnerController
-from ship_landing_env.sim.deck_kinematics import DeckKinematics, DeckPose, deck_pose
+from ship_landing_env.sim.deck_kinematics import DeckKinematics, deck_pose
 from ship_landing_env.sim.vehicle import body_drag, load_vehicle_params
 from ship_landing_env.sim.wind import KNOT_MPS, Wind, WindSpec, air_force, body_air_velocity
-from ship_landing_env.sim.world import PHYSICS_HZ, ContactEvent, UavState, World, display_available
+from ship_landing_env.sim.world import PHYSICS_HZ, ContactEvent
 
-__all__ = ["ShipLandingBase"]
-
-DeckState = tuple[float, float, float, float, float, float]
-"""``(h, θ, φ, ḣ, θ̇, φ̇)`` of the deck model (m, rad, m/s, rad/s)."""
+__all__ = ["DeckState", "ShipLandingBase"]
 
 
-class ShipLandingBase(gym.Env[NDArray[np.float32], Any], ObserverAttributes, EzPickle):
+class ShipLandingBase(
+    RenderMixin,  # before gym.Env: its render() and close()
+    TaskHooks,
+    gym.Env[NDArray[np.float32], Any],
+    ObserverAttributes,
+    TruthMixin,
+    EpisodeEndMixin,
+    EzPickle,
+):
     """Base class; see ``Landing-v0`` / ``Timing-v0`` for the documentation."""
 
     metadata: dict[str, Any] = {"render_modes": cfg.RENDER_MODES, "render_fps": 30}
     reward_terms: tuple[str, ...] = ("terminal",)
     _timing = False
     _inits_not_called: tuple[type, ...] = ()
-    """Bases whose ``__init__`` a subclass's constructor skips (it calls another
-    base's directly), so their keywords are not accepted (:meth:`accepted_keywords`)."""
+    """Bases whose ``__init__`` a subclass skips: their keywords are not accepted."""
 
     def __init__(
         self,
@@ -102,7 +103,7 @@ class ShipLandingBase(gym.Env[NDArray[np.float32], Any], ObserverAttributes, EzP
             forecast_spread,
             name=forecaster if isinstance(forecaster, str) else None,
         )
-        self.sensing = SensingPipeline(sensing, self.lever_arm)
+        self.sensing = make_sensing(sensing, self.lever_arm)
         self.wind = Wind(WindSpec.from_spec(wind))
         has_wind = self.wind.spec is not None
         self.layout = ObservationLayout(
@@ -117,10 +118,7 @@ class ShipLandingBase(gym.Env[NDArray[np.float32], Any], ObserverAttributes, EzP
         mixer = cfg.check_choice("mixer", mixer, MIXERS)
         self.controller = InnerController(self.params, mixer=mixer)
         self.touchdown = cfg.check_choice("touchdown", touchdown, ["first_contact", "flown"])
-        gui = render_mode == "human" and display_available()
-        if render_mode == "human" and not gui:
-            gym.logger.warn("render_mode='human': no display found, running headless")
-        self.world = World(self.params, gui=gui)
+        self.world = open_world(self.params, render_mode)
         if self.touchdown == "flown":
             gear = securing.GearParams()
             self.world.set_gear_compliance(*gear.per_leg())
@@ -133,17 +131,7 @@ class ShipLandingBase(gym.Env[NDArray[np.float32], Any], ObserverAttributes, EzP
         """The keyword arguments the constructor takes (``gym.make``'s keywords): the
         keyword parameters of every ``__init__`` along the class's MRO down to this
         base's (each passes the others on), the subclass's first."""
-        names: list[str] = []
-        for k in cls.__mro__:
-            if not issubclass(k, ShipLandingBase) or k in cls._inits_not_called:
-                continue
-            init = vars(k).get("__init__")
-            if init is None:
-                continue
-            params = inspect.signature(init).parameters.values()
-            kw = inspect.Parameter.KEYWORD_ONLY
-            names += [p.name for p in params if p.kind is kw and p.name not in names]
-        return tuple(names)
+        return cfg.keyword_parameters(cls, ShipLandingBase, cls._inits_not_called)
 
     # --- reset -----------------------------------------------------------------
     def reset(
@@ -156,16 +144,13 @@ class ShipLandingBase(gym.Env[NDArray[np.float32], Any], ObserverAttributes, EzP
         return self._obs.copy(), {"t": 0.0}
 
     def _reset_scene(self, rng: np.random.Generator) -> None:
-        """Draw the episode (sea, phase, start, sensors, wind) from ``rng`` and read
-        the first truth; the ``-v0``/``-v1`` order of random draws."""
+        """Draw the episode (sea, phase, start, sensors, wind) from ``rng``."""
         self.model = model = self.sea_source.draw(rng)
         self.kin = DeckKinematics(model)
         self.t0 = float(rng.uniform(0.0, 1000.0))  # random phase of the sea
         self.t = 0.0
         self.steps = 0
-        obs, ideal = self.observer, self.sensing.ideal
-        if ideal:  # the -v0 order of random draws
-            obs.reset(model, self.t0, rng)
+        self.sensing.begin(self.observer, model, self.t0, rng)
         self._deck_state = self.kin.state(self.t0)
         self.deck = deck_pose(self._deck_state, self.lever_arm)
         self.world.set_deck(self.deck)
@@ -174,13 +159,9 @@ class ShipLandingBase(gym.Env[NDArray[np.float32], Any], ObserverAttributes, EzP
         self.world.reset_uav(pos, yaw)  # type: ignore[arg-type]
         self._reset_task()
         self._read_truth(self.world.uav_state())
-        before = self.kin.state(self.t0 - self.sensing.link_latency_s)
-        link = self.sensing.reset(rng, self.t0, self._truth_tuple(), before)
-        if link is not None:
-            states = np.asarray(self.kin.states(obs.history_times(link.stamp_s)))
-            obs.reset(model, link.stamp_s, rng, link, states)
-        else:
-            obs.measure(self._deck_state)
+        self.sensing.start(
+            rng, self.t0, self._truth_tuple(), self.kin, self.observer, model, self._deck_state
+        )
         sea = getattr(model, "sea", None)  # irregular seas carry the ship's speed
         ship_speed = KNOT_MPS * float(sea.speed_kn) if sea is not None else 0.0
         self.wind.reset(rng, ship_speed, 0.0, t0=self.t0)
@@ -219,30 +200,18 @@ class ShipLandingBase(gym.Env[NDArray[np.float32], Any], ObserverAttributes, EzP
 
     def _sense(self) -> None:
         """Sample the sensors at the current time; the observer gets the ship's data."""
-        ts = self.t0 + self.t
-        link = self.sensing.update(ts, self._truth_tuple(), self._deck_state)
-        if link is None:  # ideal sensing: the first release's MRU stream
-            self.observer.update(ts)
-            self.observer.measure(self._deck_state)
-        else:
-            self.observer.receive(link)
+        self.sensing.sense(self.t0 + self.t, self._truth_tuple(), self._deck_state, self.observer)
 
     def _controller_command(
         self, vel_cmd: tuple[float, float, float], yaw_rate: float
     ) -> tuple[list[float], float]:
-        """Rotor speeds and tilt from the controller, fed only what the sensing
-        component provides (with ideal sensing: the truth, as in ``-v0``)."""
-        sn, ts = self.sensing, self.t0 + self.t
-        if sn.ideal:
-            acc_z = self.kin.pad_vertical_acceleration(ts, self.lever_arm)
-            return self.controller.command(
-                vel_cmd, yaw_rate, self._vel, self.deck.velocity, acc_z, self._att,
-                self._rates, self.world.tilt,
-            )  # fmt: skip
+        """Rotor speeds and tilt from the controller, fed what the sensing provides."""
+        vel, pad_vel, acc_z, att, rates = self.sensing.controller_inputs(
+            self.t0 + self.t, self._vel, self.deck.velocity, self.kin, self._att, self._rates
+        )
         return self.controller.command(
-            vel_cmd, yaw_rate, sn.vel_rel, (0.0, 0.0, 0.0), sn.pad_acceleration(ts),
-            sn.att, sn.rates, self.world.tilt,
-        )  # fmt: skip
+            vel_cmd, yaw_rate, vel, pad_vel, acc_z, att, rates, self.world.tilt
+        )
 
     def _advance(self, vel_cmd: tuple[float, float, float], yaw_rate: float) -> ContactEvent | None:
         """Controller + physics substeps for one control period."""
@@ -267,47 +236,9 @@ class ShipLandingBase(gym.Env[NDArray[np.float32], Any], ObserverAttributes, EzP
         vel_air = body_air_velocity(self._rotation, self._vel, air)
         return air_force(vel_air, self.world.rotor_speeds, self.world.tilt, self.params)
 
-    def _deck_poses(self, ship_times: NDArray[np.float64]) -> list[DeckPose]:
-        """The pad frame at each of ``ship_times`` (the substeps of a control period)."""
-        return [deck_pose(s, self.lever_arm) for s in self.kin.states(ship_times)]
-
-    def _deck_at(self, ship_time: float) -> tuple[DeckState, DeckPose]:
-        """The deck state ``(h, θ, φ, ḣ, θ̇, φ̇)`` and the pad frame at ``ship_time``."""
-        state = self.kin.state(ship_time)
-        return state, deck_pose(state, self.lever_arm)
-
-    def _move_deck(self) -> None:
-        """The deck state and pad frame at the env's current time."""
-        self._deck_state, self.deck = self._deck_at(self.t0 + self.t)
-
-    def _near_ship(self) -> bool:
-        """Whether contact with the ship is possible within this control period."""
-        return near_ship(self.deck.rotation, self._rel, self._vel_rel, self.control_dt)
-
-    # --- observation ---------------------------------------------------------------
-    def _read_truth(self, s: UavState) -> None:
-        """The simulator's truth of the UAV (for physics, judging and sensors)."""
-        r, d = s.rotation, self.deck
-        self._rel = tuple(s.position[i] - d.position[i] for i in range(3))
-        self._vel = s.velocity
-        self._vel_rel = tuple(s.velocity[i] - d.velocity[i] for i in range(3))
-        self._rotation = r
-        self._att = attitude_from_rotation(r)
-        self._rates = transpose_times(r, s.angular_velocity)
-        self._vel_body = transpose_times(r, s.velocity)
-        self._cos_tilt = r[8]
-
-    def _truth_tuple(self) -> tuple[Any, Any, Any, Any]:
-        return self._rel, self._vel_rel, self._att, self._rates
-
-    def _observe(self, s: UavState | None = None) -> None:
-        """Write the observation from the sensed signals only (``s``: re-read the
-        truth from this UAV state first, which ideal sensing passes through)."""
+    def _observe(self) -> None:
+        """Write the observation from the sensed signals only."""
         sn = self.sensing
-        if s is not None:
-            self._read_truth(s)
-            if sn.ideal:
-                sn.update(self.t0 + self.t, self._truth_tuple(), self._deck_state)
         deck, age = self.observer.measured, self.observer.age(self.t0 + self.t)
         self._obs[:BASE_SIZE] = (*sn.rel, *sn.vel_rel, *sn.att, *sn.rates, *deck, age)
         self._obs[self.layout.forecast] = self.observer.forecast.ravel()
@@ -317,87 +248,3 @@ class ShipLandingBase(gym.Env[NDArray[np.float32], Any], ObserverAttributes, EzP
         if self.layout.wind:
             speed, frm = self.wind.anemometer(self.t0 + self.t)
             self._obs[self.layout.wind_over_deck] = (speed, math.cos(frm), math.sin(frm))
-
-    def true_relative_state(self) -> tuple[tuple[float, ...], tuple[float, ...]]:
-        """Noise-free ``(position, velocity)`` of the UAV relative to the pad (m, m/s,
-        level pad-heading frame, as observation entries 0–5 are meant).
-
-        For evaluation, plots and tests only: no policy or wrapper of this project
-        reads it, and a policy that did would be reading the simulator's truth."""
-        if not self._ready and not hasattr(self, "_rel"):
-            raise RuntimeError("true_relative_state: call reset() first")
-        return tuple(self._rel), tuple(self._vel_rel)
-
-    # --- episode end and reward -------------------------------------------------------
-    def _episode_end(
-        self, s: UavState, event: ContactEvent | None
-    ) -> tuple[str | None, TouchdownRecord | None]:
-        if event is not None:
-            rec = self._touchdown_record(s, event)
-            outcome = judge_touchdown(rec, event.gear_only, self.limits)
-            if self.touchdown == "flown" and outcome in ("success", "outside_rest_period"):
-                self._secured = self._fly_securing()
-                outcome = securing.judge_securing(self._secured, self.limits) or outcome
-            return outcome, rec
-        return flight_outcome(self._cos_tilt, self._rel, self.steps >= self.max_steps), None
-
-    def _touchdown_record(self, s: UavState, event: ContactEvent) -> TouchdownRecord:
-        """The record of the contact ``event`` (``s``: the UAV after it)."""
-        return touchdown_record(
-            s, event.velocity_before, self.deck, self.model, self.t0 + self.t, self.t,
-            self.lever_arm, self.rest,
-        )  # fmt: skip
-
-    def _fly_securing(self) -> securing.SecuringReport:
-        """Physics through the securing time with the motors cut (see
-        :mod:`~ship_landing_env.envs.securing`). The sensors keep sampling every
-        control period, so the last observation is of the UAV on the deck, not
-        the pre-touchdown estimate extrapolated over the securing time."""
-        t_touch = self.t
-
-        def sense(elapsed_s: float) -> None:
-            self.t = t_touch + elapsed_s
-            self._move_deck()
-            self._read_truth(self.world.uav_state())
-            self._sense()
-
-        rep, elapsed = securing.fly(
-            self.world, self.kin, self.lever_arm, self.t0 + t_touch,
-            self.rest.securing_time_s, self.substeps, sense, self._air_force,
-            poses=self._deck_poses, final_pose=lambda t: self._deck_at(t)[1],
-        )  # fmt: skip
-        self.t = t_touch + elapsed
-        self._move_deck()
-        return rep
-
-    def _terminal_reward(self, outcome: str | None) -> float:
-        if outcome is None:
-            return 0.0
-        return self.success_bonus if outcome == "success" else -self.failure_penalty
-
-    # --- task hooks (subclasses) -------------------------------------------------------
-    def _start_offset(self, rng: np.random.Generator) -> tuple[tuple[float, float, float], float]:
-        raise NotImplementedError
-
-    def _reset_task(self) -> None:
-        """Reset task state (before the first observation)."""
-
-    def _observe_task(self) -> None:
-        """Write task entries after the forecast block."""
-
-    def _command(self, action: Any) -> tuple[tuple[float, float, float], float]:
-        raise NotImplementedError
-
-    def _shaped_terms(self) -> dict[str, float]:
-        return {}
-
-    # --- rendering -------------------------------------------------------------------
-    def render(self) -> NDArray[np.uint8] | None:
-        if self.render_mode is None:
-            gym.logger.warn("render: no render_mode was given to the constructor")
-            return None
-        return render_frame(self.world, self.render_mode, self.deck.position)
-
-    def close(self) -> None:
-        if hasattr(self, "world"):
-            self.world.close()

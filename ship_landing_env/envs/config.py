@@ -48,6 +48,7 @@ __all__ = [
     "check_rest_criteria",
     "check_sensor_noise",
     "keyword_hint",
+    "keyword_parameters",
     "unknown_keyword_error",
 ]
 
@@ -305,3 +306,22 @@ def unknown_keyword_error(owner: str, unknown: Sequence[str], accepted: Sequence
         hint = keyword_hint(key, accepted)
         parts.append(f"{key}: not a keyword argument of {owner}" + (f"; {hint}" if hint else ""))
     return ArgumentTypeError(f"{'; '.join(parts)} (accepted keywords: {', '.join(accepted)})")
+
+
+def keyword_parameters(cls: type, root: type, skipped: tuple[type, ...] = ()) -> tuple[str, ...]:
+    """The keyword-only parameters of every ``__init__`` along ``cls``'s MRO that is
+    a subclass of ``root`` (``skipped``: bases whose ``__init__`` is not called),
+    the subclass's first, each name once."""
+    import inspect
+
+    names: list[str] = []
+    for k in cls.__mro__:
+        if not issubclass(k, root) or k in skipped:
+            continue
+        init = vars(k).get("__init__")
+        if init is None:
+            continue
+        params = inspect.signature(init).parameters.values()
+        kw = inspect.Parameter.KEYWORD_ONLY
+        names += [p.name for p in params if p.kind is kw and p.name not in names]
+    return tuple(names)

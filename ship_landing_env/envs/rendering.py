@@ -4,13 +4,43 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import Any
 
+import gymnasium as gym
 import numpy as np
 from numpy.typing import NDArray
 
-from ship_landing_env.sim.world import World
+from ship_landing_env.sim.deck_kinematics import DeckPose
+from ship_landing_env.sim.world import World, display_available
 
-__all__ = ["chase_camera_image", "render_frame"]
+__all__ = ["RenderMixin", "chase_camera_image", "open_world", "render_frame"]
+
+
+def open_world(params: Any, render_mode: str | None) -> World:
+    """The env's PyBullet world: with a GUI for ``render_mode="human"`` when a
+    display is found (else headless, with a warning)."""
+    gui = render_mode == "human" and display_available()
+    if render_mode == "human" and not gui:
+        gym.logger.warn("render_mode='human': no display found, running headless")
+    return World(params, gui=gui)
+
+
+class RenderMixin:
+    """``render()`` and ``close()`` of a ShipLanding env."""
+
+    world: World
+    deck: DeckPose
+    render_mode: str | None
+
+    def render(self) -> NDArray[np.uint8] | None:
+        if self.render_mode is None:
+            gym.logger.warn("render: no render_mode was given to the constructor")
+            return None
+        return render_frame(self.world, self.render_mode, self.deck.position)
+
+    def close(self) -> None:
+        if hasattr(self, "world"):
+            self.world.close()
 
 
 def chase_camera_image(

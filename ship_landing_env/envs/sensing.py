@@ -32,22 +32,73 @@ from ship_landing_env.sim.estimators import (
 )
 from ship_landing_env.sim.sensors import Measurement, SensorSuite
 
-__all__ = ["SensingPipeline"]
+__all__ = ["SensingPipeline", "TruthSensing", "make_sensing"]
 
 Vec3 = tuple[float, float, float]
+Truth = tuple[Vec3, Vec3, Vec3, Vec3]
+"""True (relative position, relative velocity, attitude, body rates) of the UAV."""
+ControllerInputs = tuple[Vec3, Vec3, float, Vec3, Vec3]
+"""What the inner controller is fed: (relative velocity, pad velocity, pad vertical
+acceleration, attitude, body rates)."""
+
+
+def make_sensing(spec: Any, lever_arm: tuple[float, float]) -> TruthSensing | SensingPipeline:
+    """The sensing component of ``sensing=spec``: :class:`TruthSensing` for
+    ``"ideal"`` (the ``-v0`` component), :class:`SensingPipeline` for anything else."""
+    if isinstance(spec, str) and spec == "ideal":
+        return TruthSensing(lever_arm)
+    return SensingPipeline(spec, lever_arm)
+
+
+class TruthSensing:
+    """``sensing="ideal"``, the ``-v0`` component: the simulator's truth passed
+    through, the deck observed by the MRU stream of
+    :class:`~ship_landing_env.envs.deck_observer.DeckObserver`, the controller fed
+    the true pad velocity and heave acceleration. Its observer is reset before the
+    UAV is placed: the ``-v0`` order of random draws."""
+
+    link_latency_s = 0.0
+
+    def __init__(self, lever_arm: tuple[float, float]) -> None:
+        self.lever_arm = lever_arm
+        self.rel: Vec3 = (0.0, 0.0, 0.0)
+        self.vel_rel: Vec3 = (0.0, 0.0, 0.0)
+        self.att: Vec3 = (0.0, 0.0, 0.0)
+        self.rates: Vec3 = (0.0, 0.0, 0.0)
+
+    def begin(self, observer: Any, model: Any, t0: float, rng: np.random.Generator) -> None:
+        """At a reset, after the sea and its phase are drawn."""
+        observer.reset(model, t0, rng)
+
+    def start(
+        self, rng: np.random.Generator, t0: float, uav: Truth, kin: Any, observer: Any,
+        model: Any, deck: tuple[float, ...],
+    ) -> None:  # fmt: skip
+        """At a reset, once the UAV is placed (``deck``: the true deck state at ``t0``)."""
+        self.rel, self.vel_rel, self.att, self.rates = uav
+        observer.measure(deck)
+
+    def sense(self, t: float, uav: Truth, deck: tuple[float, ...], observer: Any) -> None:
+        """Every control period: the truth now, the MRU sample of the deck."""
+        self.rel, self.vel_rel, self.att, self.rates = uav
+        observer.update(t)
+        observer.measure(deck)
+
+    def controller_inputs(
+        self, t: float, uav_vel: Vec3, pad_vel: Vec3, kin: Any, att: Vec3, rates: Vec3
+    ) -> ControllerInputs:
+        """The truth: the UAV's velocity (world frame) and the true pad motion."""
+        return uav_vel, pad_vel, kin.pad_vertical_acceleration(t, self.lever_arm), att, rates
 
 
 class SensingPipeline:
     """Sensors and estimators of one environment (see the module docstring)."""
 
     def __init__(self, spec: Any, lever_arm: tuple[float, float]) -> None:
-        self.ideal = isinstance(spec, str) and spec == "ideal"
         self.rel: Vec3 = (0.0, 0.0, 0.0)
         self.vel_rel: Vec3 = (0.0, 0.0, 0.0)
         self.att: Vec3 = (0.0, 0.0, 0.0)
         self.rates: Vec3 = (0.0, 0.0, 0.0)
-        if self.ideal:
-            return
         self.suite = SensorSuite.from_spec(spec)
         self.nav, self.imu, self.link = self.suite.make()
         self.rel_filter = RelativeStateEstimator(RelativeEstimatorParams.for_nav(self.suite.nav))
@@ -57,23 +108,41 @@ class SensingPipeline:
 
     @property
     def link_latency_s(self) -> float:
-        """Latency of the ship's data link (s); 0 for ideal sensing."""
-        return 0.0 if self.ideal else float(self.suite.ship_link.latency_s)
+        """Latency of the ship's data link (s)."""
+        return float(self.suite.ship_link.latency_s)
+
+    def begin(self, observer: Any, model: Any, t0: float, rng: np.random.Generator) -> None:
+        """At a reset, after the sea and its phase are drawn: nothing yet (the
+        observer starts from the link's first delivery, :meth:`start`)."""
+
+    def start(
+        self, rng: np.random.Generator, t0: float, uav: Truth, kin: Any, observer: Any,
+        model: Any, deck: tuple[float, ...],
+    ) -> None:  # fmt: skip
+        """At a reset, once the UAV is placed: every sensor starts at ``t0`` and the
+        observer from the link's first delivered measurement, with its history."""
+        link = self.reset(rng, t0, uav, kin.state(t0 - self.link_latency_s))
+        states = np.asarray(kin.states(observer.history_times(link.stamp_s)))
+        observer.reset(model, link.stamp_s, rng, link, states)
+
+    def sense(self, t: float, uav: Truth, deck: tuple[float, ...], observer: Any) -> None:
+        """Every control period: sample the sensors; the observer gets the link's data."""
+        observer.receive(self.update(t, uav, deck))
+
+    def controller_inputs(
+        self, t: float, uav_vel: Vec3, pad_vel: Vec3, kin: Any, att: Vec3, rates: Vec3
+    ) -> ControllerInputs:
+        """The estimates: relative velocity, no pad velocity feed-forward, the pad
+        filter's acceleration (the arguments, the truth, are not read)."""
+        return self.vel_rel, (0.0, 0.0, 0.0), self.pad_acceleration(t), self.att, self.rates
 
     def reset(
-        self,
-        rng: np.random.Generator,
-        t0: float,
-        uav: tuple[Vec3, Vec3, Vec3, Vec3],
-        deck_before: tuple[float, ...],
-    ) -> Measurement | None:
+        self, rng: np.random.Generator, t0: float, uav: Truth, deck_before: tuple[float, ...]
+    ) -> Measurement:
         """Start every sensor at ``t0``. ``uav`` = true (relative position, relative
         velocity, attitude, body rates); ``deck_before`` = the true deck state at
         ``t0 − link latency`` (what the link delivers first). Returns the link's
-        first delivered measurement (``None`` for ideal sensing)."""
-        if self.ideal:
-            self._pass_through(uav)
-            return None
+        first delivered measurement."""
         rel, vel, att, rates = uav
         m = self.nav.reset(rng, t0, (*rel, *vel))
         self.rel_filter.reset(t0, m)
@@ -83,14 +152,9 @@ class SensingPipeline:
         self._read(t0, self.imu.update(t0, (*att, *rates)))
         return link
 
-    def update(
-        self, t: float, uav: tuple[Vec3, Vec3, Vec3, Vec3], deck: tuple[float, ...]
-    ) -> Measurement | None:
+    def update(self, t: float, uav: Truth, deck: tuple[float, ...]) -> Measurement:
         """Sample every sensor at ``t`` (true UAV quantities ``uav``, true deck state
         ``deck``); returns the link's newest delivered measurement."""
-        if self.ideal:
-            self._pass_through(uav)
-            return None
         rel, vel, att, rates = uav
         self.rel_filter.update(t, self.nav.update(t, (*rel, *vel)))
         imu = self.imu.update(t, (*att, *rates))
@@ -102,9 +166,6 @@ class SensingPipeline:
     def pad_acceleration(self, t: float) -> float:
         """Estimated vertical acceleration of the pad now (m/s²), for feed-forward."""
         return float(self.pad_filter.estimate(t).acceleration_mps2)
-
-    def _pass_through(self, uav: tuple[Vec3, Vec3, Vec3, Vec3]) -> None:
-        self.rel, self.vel_rel, self.att, self.rates = uav
 
     def _read(self, t: float, imu: Measurement) -> None:
         est = self.rel_filter.estimate(t)

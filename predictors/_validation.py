@@ -34,6 +34,7 @@ __all__ = [
     "check_number",
     "check_vector",
     "describe",
+    "integer_range_text",
 ]
 
 _NUMBER_TYPES = (int, float, np.integer, np.floating)
@@ -65,6 +66,8 @@ def _scalar(value: Any) -> Any:
 def _interval(lo: float, hi: float, lo_open: bool, hi_open: bool) -> str:
     lo_part = f"{'>' if lo_open else '>='} {lo}"
     hi_part = f"{'<' if hi_open else '<='} {hi}"
+    if math.isinf(hi) and math.isinf(lo):
+        return "a finite number"
     if math.isinf(hi):
         return f"a finite number {lo_part}"
     if math.isinf(lo):
@@ -101,6 +104,11 @@ def check_number(
     return x
 
 
+def integer_range_text(lo: int, hi: int | None = None) -> str:
+    """How every error names an integer range: ``an integer >= 1``, ``an integer in 2..8``."""
+    return f"an integer >= {lo}" if hi is None else f"an integer in {lo}..{hi}"
+
+
 def check_integer(name: str, value: Any, lo: int = 1, hi: int | None = None) -> int:
     """``value`` as an ``int`` in ``[lo, hi]`` (no upper bound when ``hi`` is None).
 
@@ -109,7 +117,7 @@ def check_integer(name: str, value: Any, lo: int = 1, hi: int | None = None) -> 
     are not.
     """
     v = _scalar(value)
-    expected = f"an integer >= {lo}" if hi is None else f"an integer in [{lo}, {hi}]"
+    expected = integer_range_text(lo, hi)
     if isinstance(v, bool) or not isinstance(v, _NUMBER_TYPES):
         raise ArgumentTypeError(f"{name}: must be {expected}, got {describe(value)}")
     if not isinstance(v, _INTEGER_TYPES) and not float(v).is_integer():

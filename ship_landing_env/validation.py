@@ -30,6 +30,7 @@ from predictors._validation import (
     check_number,
     check_vector,
     describe,
+    integer_range_text,
 )
 
 __all__ = [
@@ -39,6 +40,7 @@ __all__ = [
     "check_vector",
     "describe",
     "did_you_mean",
+    "integer_range_text",
     "join_or",
 ]
 

@@ -74,17 +74,13 @@ class CLIParser(argparse.ArgumentParser):
         raise UsageError(f"{message} (see: {self.prog} --help)")
 
 
-def _range_text(lo: int, hi: int | None) -> str:
-    return f"an integer >= {lo}" if hi is None else f"an integer in {lo}..{hi}"
-
-
 def check_int(flag: str, value: Any, lo: int, hi: int | None = None) -> int:
     """``value`` as an int in ``lo..hi`` (no upper bound for ``None``), else
-    ``ValueError`` naming ``flag`` and the range. Booleans are not integers here."""
-    ok = isinstance(value, int) and not isinstance(value, bool)
-    if not ok or value < lo or (hi is not None and value > hi):
-        raise ValueError(f"{flag}: must be {_range_text(lo, hi)}, got {value!r}")
-    return int(value)
+    ``ValueError`` naming ``flag`` and the range: the package's one rule
+    (:func:`ship_landing_env.validation.check_integer`)."""
+    from ship_landing_env.validation import check_integer
+
+    return check_integer(flag, value, lo, hi)
 
 
 def check_env_id(flag: str, env_id: Any) -> str:
@@ -106,14 +102,16 @@ def int_in(lo: int, hi: int | None = None) -> Callable[[str], int]:
     """An argparse ``type=`` accepting integers in ``lo..hi``."""
 
     def parse(text: str) -> int:
+        from ship_landing_env.validation import integer_range_text
+
         try:
             value = int(text)
         except ValueError:
             raise argparse.ArgumentTypeError(
-                f"must be {_range_text(lo, hi)}, got {text!r}"
+                f"must be {integer_range_text(lo, hi)}, got {text!r}"
             ) from None
         if value < lo or (hi is not None and value > hi):
-            raise argparse.ArgumentTypeError(f"must be {_range_text(lo, hi)}, got {value}")
+            raise argparse.ArgumentTypeError(f"must be {integer_range_text(lo, hi)}, got {value}")
         return value
 
     parse.__name__ = "integer"

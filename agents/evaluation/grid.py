@@ -5,7 +5,6 @@ direction), their seeds and the env keyword arguments each cell flies
 from __future__ import annotations
 
 import itertools
-import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -13,6 +12,7 @@ from typing import Any
 import numpy as np
 
 from agents.evaluation.run import EvalSpec, episode_seed
+from ship_landing_env.validation import check_integer, check_number
 
 __all__ = [
     "SEA_STATE_FAMILIES",
@@ -64,11 +64,7 @@ def _values(flag: str, values: Sequence[float] | None) -> tuple[float, ...]:
         return ()
     out = []
     for v in values:
-        if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
-            raise ValueError(f"{flag}: must be numbers, got {v!r}")
-        if not math.isfinite(float(v)):
-            raise ValueError(f"{flag}: must be finite numbers, got {v!r}")
-        out.append(grid_coordinate(v))
+        out.append(grid_coordinate(check_number(flag, v)))
     if len(out) != len(set(out)):
         dup = sorted({v for v in out if out.count(v) > 1})
         raise ValueError(f"{flag}: each value once, got {', '.join(f'{d:g}' for d in dup)} twice")
@@ -88,12 +84,10 @@ class Grid:
         states = list(self.sea_states or ())
         if not states:
             raise ValueError("--sea-states: empty; give at least one sea state, e.g. 4 5 6")
-        for s in states:
-            if isinstance(s, bool) or not isinstance(s, (int, np.integer)) or not 2 <= s <= 8:
-                raise ValueError(f"--sea-states: must be integers in 2..8, got {s!r}")
+        states = [check_integer("--sea-states", s, 2, 8) for s in states]
         if len(set(states)) != len(states):
             raise ValueError("--sea-states: each sea state once")
-        object.__setattr__(self, "sea_states", tuple(sorted(int(s) for s in states)))
+        object.__setattr__(self, "sea_states", tuple(sorted(states)))
         speeds = _values("--wind-speeds-kn", self.wind_speeds_kn)
         dirs = _values("--wind-directions-deg", self.wind_directions_deg)
         if bool(speeds) != bool(dirs):

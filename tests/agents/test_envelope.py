@@ -87,14 +87,14 @@ def test_grid_expands_sea_state_then_speed_then_direction() -> None:
     ("grid", "message"),
     [
         (((), (), ()), "--sea-states: empty"),
-        (((9,), (), ()), "--sea-states: must be integers in 2..8"),
+        (((9,), (), ()), "--sea-states: must be an integer in 2..8, got 9"),
         (((4, 4), (), ()), "--sea-states: each sea state once"),
         (((4,), (-5.0,), (0.0,)), "--wind-speeds-kn: must be >= 0 kn, got -5"),
         (((4,), (10.0,), (360.0,)), "--wind-directions-deg: must be in [0, 360)"),
         (((4,), (10.0,), (-30.0,)), "--wind-directions-deg: must be in [0, 360)"),
         (((4,), (10.0,), ()), "give both"),
         (((4,), (), (30.0,)), "give both"),
-        (((4,), (math.nan,), (0.0,)), "--wind-speeds-kn: must be finite"),
+        (((4,), (math.nan,), (0.0,)), "--wind-speeds-kn: must be a finite number, got nan"),
         (((4,), (10.0, 10.0), (0.0,)), "--wind-speeds-kn: each value once"),
     ],
 )

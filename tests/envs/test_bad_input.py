@@ -79,7 +79,7 @@ def test_integers() -> None:
     assert check_integer("n", 20.0) == 20  # integral floats are integers
     assert check_integer("n", np.array(4)) == 4
     for bad in (2.5, 0, 11):
-        with pytest.raises(ValueError, match=r"n: must be an integer in \[1, 10\]"):
+        with pytest.raises(ValueError, match=r"n: must be an integer in 1..10"):
             check_integer("n", bad, 1, 10)
 
 

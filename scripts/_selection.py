@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from scripts._records import commit_label
+from agents.evaluation.provenance import commit_label
 
 FORECASTER_CODE = (
     "predictors",

@@ -44,8 +44,8 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
+from agents.evaluation.provenance import commit_label  # noqa: E402
 from agents.figures import save_png  # noqa: E402
-from scripts._records import commit_label  # noqa: E402
 
 PUBLISHED_LABEL = "published limit, Green 60: 30–35 kt (Watson et al. 2025)"
 PUBLISHED_DIRECTION_DEG = -60.0  # + to port here; Green 60 = 60° to starboard

@@ -32,7 +32,6 @@ import os
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
-import hashlib  # noqa: E402
 import time  # noqa: E402
 from dataclasses import asdict, dataclass  # noqa: E402
 from pathlib import Path  # noqa: E402
@@ -43,10 +42,12 @@ import tyro  # noqa: E402
 from numpy.typing import NDArray  # noqa: E402
 from tqdm.auto import tqdm  # noqa: E402
 
+from agents.evaluation.provenance import file_sha256, git_commit  # noqa: E402
 from agents.jsontext import json_text  # noqa: E402
 from predictors import AutoRegressive, LinearExtrapolation, OracleForecaster, Persistence  # noqa: E402
 from predictors.lstm import load_lstm  # noqa: E402
-from scripts._records import git, write_text  # noqa: E402
+from scripts._records import write_text  # noqa: E402
+from scripts._selection import FORECASTER_CODE  # noqa: E402
 from scripts.deck_data import BENCH_SEED0, MRU_NOISE, random_seas  # noqa: E402
 from ship_landing_env.rest import RestCriteria, at_rest, model_at_rest  # noqa: E402
 
@@ -263,12 +264,14 @@ def _provenance(args: Args) -> dict[str, Any]:
     lstm = (
         Path(args.lstm_path) if args.lstm_path else assets.asset_path("forecaster", "lstm_ss5.npz")
     )
-    dirty = git("status", "--porcelain", "--untracked-files=no", "--", *_CODE)
-    return {
-        "commit": git("rev-parse", "--short", "HEAD"),
-        "uncommitted_changes_in_forecaster_code": bool(dirty),
-        "weight_sha256": {lstm.name: _sha256(lstm)},
-    }
+    return {**_commit(), "weight_sha256": {lstm.name: file_sha256(lstm)}}
+
+
+def _commit() -> dict[str, Any]:
+    """The short commit (``"unknown"`` without git) and whether the forecaster code
+    (:data:`_CODE`) had uncommitted edits (None without git)."""
+    commit, dirty = git_commit(_CODE, short=True)
+    return {"commit": commit or "unknown", "uncommitted_changes_in_forecaster_code": dirty}
 
 
 def _targets(rows: dict[str, Any], args: Args) -> dict[str, Any]:
@@ -352,22 +355,9 @@ _WEIGHT_FILES = {
     "lstm_ar_blend": ("lstm_ar_blend.json",),
 }
 _DIST_SUMMARY_LEADS = ("1", "2", "5", "8")
-_CODE = (
-    "predictors",
-    "assets/forecaster",
-    "scripts/forecast_benchmark.py",
-    "scripts/forecast_validation.py",
-    "scripts/irregular_benchmark.py",
-    "scripts/irregular_data.py",
-    "scripts/train_linear_forecaster.py",
-    "scripts/train_sea_forecaster.py",
-    "scripts/deck_data.py",
-)
-"""The tracked files a result depends on; uncommitted edits to them are flagged."""
-
-
-def _sha256(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
+_CODE = (*FORECASTER_CODE, "scripts/train_sea_forecaster.py")
+"""The tracked files a result depends on (the validation studies' and the sea LSTM's
+training script); uncommitted edits to them are flagged."""
 
 
 def irregular_main(args: Args) -> dict[str, Any]:
@@ -438,16 +428,14 @@ def irregular_main(args: Args) -> dict[str, Any]:
     import assets
 
     files = {
-        fname: _sha256(assets.asset_path("forecaster", fname))
+        fname: file_sha256(assets.asset_path("forecaster", fname))
         for name in fcs
         for fname in _WEIGHT_FILES.get(name, ())
     }
-    dirty = git("status", "--porcelain", "--untracked-files=no", "--", *_CODE)
     results: dict[str, Any] = {
         "suite": "irregular",
         "args": asdict(args),
-        "commit": git("rev-parse", "--short", "HEAD"),
-        "uncommitted_changes_in_forecaster_code": bool(dirty),
+        **_commit(),
         "weight_sha256": files,
         "seconds": round(time.monotonic() - t0, 1),
         "windows_rows": {name: int(f.window) for name, f in (fcs | limits).items()},

@@ -522,15 +522,10 @@ def _curve_callback(args: Args, out: Path, t0: float) -> Any:
 
 
 def _git_commit() -> str | None:
-    import subprocess
+    """The full commit of the code that trained (None without git)."""
+    from agents.evaluation.provenance import git_commit
 
-    try:
-        out = subprocess.run(
-            ["git", "rev-parse", "HEAD"], capture_output=True, text=True, check=True, timeout=10
-        )
-    except (OSError, subprocess.SubprocessError):
-        return None
-    return out.stdout.strip() or None
+    return git_commit()[0]
 
 
 def _decision_rate(args: Args) -> dict[str, Any]:

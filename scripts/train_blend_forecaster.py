@@ -50,6 +50,7 @@ import tyro  # noqa: E402
 from numpy.typing import NDArray  # noqa: E402
 from tqdm.auto import tqdm  # noqa: E402
 
+from agents.evaluation.provenance import commit_label  # noqa: E402
 from agents.jsontext import json_text  # noqa: E402
 from predictors.blend import (  # noqa: E402
     GATE_FEATURES,
@@ -59,7 +60,7 @@ from predictors.blend import (  # noqa: E402
     load_member,
     member_hashes,
 )
-from scripts._records import commit_label, write_text  # noqa: E402
+from scripts._records import write_text  # noqa: E402
 from scripts.deck_data import TRAIN_SEED0, random_seas, sample_series  # noqa: E402
 from scripts.irregular_benchmark import SINE, SeaSet, make_set  # noqa: E402
 from scripts.irregular_data import measure, sea_seeds, sea_series  # noqa: E402

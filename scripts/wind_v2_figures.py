@@ -26,9 +26,10 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
+from agents.evaluation.provenance import commit_label  # noqa: E402
 from agents.figures import save_png  # noqa: E402
 from agents.jsontext import json_text  # noqa: E402
-from scripts._records import commit_label, write_text  # noqa: E402
+from scripts._records import write_text  # noqa: E402
 from ship_landing_env.sim.airwake import Airwake, dryden_scales  # noqa: E402
 from ship_landing_env.sim.marine_wind import (  # noqa: E402
     HOVER_HEIGHT_M,

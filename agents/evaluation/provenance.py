@@ -2,7 +2,12 @@
 
 Every results JSON of ``ship-landing evaluate`` and ``ship-landing envelope`` carries
 :func:`provenance` under ``"provenance"``, so a table can be traced to the exact code
-and to the exact forecaster and policy weights behind it."""
+and to the exact forecaster and policy weights behind it.
+
+This is the one place that asks git which code a result came from: the command line
+and every script under ``scripts/`` take the commit from :func:`git_commit` (or its
+short form, :func:`commit_label`), each naming the tracked paths whose uncommitted
+changes matter to its result."""
 
 from __future__ import annotations
 
@@ -14,7 +19,7 @@ from typing import Any
 
 from assets import ASSETS_DIR
 
-__all__ = ["CODE_PATHS", "file_sha256", "git_commit", "provenance"]
+__all__ = ["CODE_PATHS", "commit_label", "file_sha256", "git_commit", "provenance"]
 
 _REPO = Path(__file__).resolve().parents[2]
 CODE_PATHS = ("ship_landing_env", "predictors", "agents", "assets", "pyproject.toml")
@@ -30,26 +35,40 @@ def file_sha256(path: Path) -> str:
     return h.hexdigest()
 
 
-def git_commit() -> tuple[str | None, bool | None]:
+def _git(*args: str) -> str | None:
+    """``git ARGS`` in the checkout the package runs from, stripped; None when git is
+    missing, fails or takes longer than 10 s."""
+    try:
+        out = subprocess.run(
+            ["git", "-C", str(_REPO), *args], capture_output=True, text=True, timeout=10
+        )
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return out.stdout.strip() if out.returncode == 0 else None
+
+
+def git_commit(
+    paths: Iterable[str] = CODE_PATHS, *, short: bool = False
+) -> tuple[str | None, bool | None]:
     """``(commit, dirty)`` of the checkout the package runs from; ``(None, None)``
-    for an installed wheel or without git. ``dirty`` means tracked code or asset
-    files (:data:`CODE_PATHS`) differ from the commit; results written into
-    ``docs/`` do not count."""
-
-    def git(*args: str) -> str | None:
-        try:
-            out = subprocess.run(
-                ["git", "-C", str(_REPO), *args], capture_output=True, text=True, timeout=10
-            )
-        except (OSError, subprocess.SubprocessError):
-            return None
-        return out.stdout.strip() if out.returncode == 0 else None
-
-    commit = git("rev-parse", "HEAD")
+    for an installed wheel or without git. ``dirty`` means tracked files under
+    ``paths`` (paths from the repository root; by default the code and assets,
+    :data:`CODE_PATHS`) differ from the commit; results written into ``docs/`` do
+    not count. ``short``: the abbreviated hash (``git rev-parse --short``)."""
+    commit = _git("rev-parse", *(["--short"] if short else []), "HEAD")
     if commit is None:
         return None, None
-    status = git("status", "--porcelain", "--untracked-files=no", "--", *CODE_PATHS)
+    status = _git("status", "--porcelain", "--untracked-files=no", "--", *paths)
     return commit, bool(status)
+
+
+def commit_label(paths: Iterable[str] = CODE_PATHS) -> str:
+    """The short commit, with ``+changes`` when tracked files under ``paths`` differ
+    from it (:func:`git_commit`); ``"unknown"`` without git."""
+    commit, dirty = git_commit(paths, short=True)
+    if commit is None:
+        return "unknown"
+    return commit + ("+changes" if dirty else "")
 
 
 def _policy_files(policies: Iterable[str]) -> list[Path]:

@@ -29,21 +29,15 @@ What changes against the irregular sea of ``-v1``
   recovery speed); its heading relative to the wind is the env's drawn wind direction.
 * **Six dofs.** Each wave component's motion solves the six coupled equations of the
   capytaine table at the encounter frequency (:mod:`~ship_landing_env.seas.raos`) with a
-  heading autopilot added to the yaw row (below); sway, yaw and surge are kept.
+  heading autopilot added to the yaw row (:mod:`~ship_landing_env.seas.ship_response`);
+  sway, yaw and surge are kept.
 * **No resolvable lines.** 2,000 components (v1: 200) in equal-energy frequency bins, so
   the realised heave autocorrelation ``R(τ) = Σ a² cos ωτ / Σ a²`` stays below 0.15 at
   every lag of 60–300 s (0.3 for v1): a long-history forecaster cannot lock on to lines.
 
-Heading autopilot
------------------
-Yaw has no hydrostatic restoring; a ship on a recovery course holds it with a PD
-autopilot, which acts on the yaw motion as a spring ``K_p`` and a damper ``K_d``. By pole
-placement on ``(I_zz + A_66) ψ̈ + K_d ψ̇ + K_p ψ = N`` (Fossen 2011, "Handbook of Marine
-Craft Hydrodynamics and Motion Control", Wiley, §15.3 (PID pole placement):
-``K_p = m ω_n²``, ``K_d = 2ζω_n m − d``), with the closed-loop natural period
-``T_n = 30 s`` and damping ratio ``ζ = 0.7``: a course-keeping autopilot whose bandwidth
-(0.21 rad/s) lies below the wave band, so it leaves the wave-frequency yaw to the waves
-and removes the unbounded low-frequency drift. The rudder's sway force is neglected.
+The heading autopilot and the six-dof solution are in
+:mod:`~ship_landing_env.seas.ship_response`, the spectrum and the draw of its components
+in :mod:`~ship_landing_env.seas.ship_waves`; this module builds the deck model from them.
 
 Construction, per episode (all draws from ``rng``, in this order): Hs, Tp (NATO table,
 :func:`~.spectrum.draw_hs_tp`, unless given); the speed; the swell direction (with
@@ -58,7 +52,6 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
-from functools import lru_cache
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -72,13 +65,23 @@ from ship_landing_env.seas.options import (
     fail,
     value_or_range,
 )
-from ship_landing_env.seas.raos import RaoTable, _bracket, load_rao_table
-from ship_landing_env.seas.spectrum import (
-    KNOT,
-    draw_hs_tp,
-    encounter_frequency,
-    jonswap,
+from ship_landing_env.seas.raos import load_rao_table
+from ship_landing_env.seas.ship_response import (
+    AUTOPILOT_DAMPING_RATIO,
+    AUTOPILOT_PERIOD_S,
+    autopilot_gains,
+    block_columns,
+    table_gains,
+    wave_response,
 )
+from ship_landing_env.seas.ship_waves import (
+    SWELL_SPREADING_S,
+    WIND_SPREADING_S,
+    Partition,
+    draw_components,
+    torsethaugen_partitions,
+)
+from ship_landing_env.seas.spectrum import KNOT, draw_hs_tp, encounter_frequency
 from ship_landing_env.validation import check_number
 
 __all__ = [
@@ -107,19 +110,6 @@ SHIP_SEA_SPEED_RANGE_KN: tuple[float, float] = (5.0, 15.0)
 """Ship speed drawn uniformly from this range by default (kn)."""
 SHIP_SEA_DEFAULT_N_COMPONENTS = 2000
 """Wave components of a sea (shared out between the spectrum's partitions)."""
-WIND_SPREADING_S = 10.0
-"""cos-2s exponent of the wind sea (Mitsuyasu et al. 1975; Goda 2010: s ≈ 10)."""
-SWELL_SPREADING_S = 50.0
-"""cos-2s exponent of the swell (Goda 2010: 25 short, 75 long decay distance)."""
-AUTOPILOT_PERIOD_S = 30.0
-"""Closed-loop natural period of the yaw autopilot (s); see the module docstring."""
-AUTOPILOT_DAMPING_RATIO = 0.7
-"""Closed-loop damping ratio of the yaw autopilot."""
-_BIN_FLOOR = 0.05  # uniform part of the bin-placing density (tails still sampled)
-_MIN_PARTITION_COMPONENTS = 32
-_YAW = 5  # index of yaw in the table's dofs (surge, sway, heave, roll, pitch, yaw)
-_DOF_OF = {"surge": 0, "sway": 1, "heave": 2, "roll": 3, "pitch": 4, "yaw": 5}
-
 SHIP_SEA_OPTIONS: tuple[str, ...] = (
     "sea_state",
     "wind_from_deg",
@@ -135,117 +125,8 @@ SHIP_SEA_OPTIONS: tuple[str, ...] = (
 """Keyword options of :func:`ship_sea_deck` besides ``rng`` (``sea_options`` keys)."""
 
 _SWELL_KEYS = ("from_deg", "spreading_s")
-
-
-# --- the two-peak spectrum ---------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class Partition:
-    """One peak of the sea: a spectrum of significant height ``hs_m`` and peak period
-    ``tp_s`` with peak enhancement ``gamma``, in the ``"jonswap"`` (ω⁻⁵ tail) or
-    ``"torsethaugen"`` (ω⁻⁴ tail) form, coming FROM ``from_deg`` (from the bow, + port)
-    with cos-2s exponent ``spreading_s``; ``kind`` is ``"wind"`` or ``"swell"``."""
-
-    kind: str
-    hs_m: float
-    tp_s: float
-    gamma: float
-    form: str
-    from_deg: float
-    spreading_s: float
-
-    def spectrum(self, omega: ArrayLike) -> NDArray[np.float64]:
-        """Spectral density S(ω) (m²·s/rad) of this partition."""
-        if self.form == "jonswap":
-            return jonswap(omega, self.hs_m, self.tp_s, self.gamma)
-        return torsethaugen_peak(omega, self.hs_m, self.tp_s, self.gamma)
-
-
-def torsethaugen_peak(omega: ArrayLike, hs_m: float, tp_s: float, gamma: float) -> NDArray:
-    """One peak of the simplified Torsethaugen spectrum (m²·s/rad), DNV-RP-C205 (2021)
-    §3.5.7 after Torsethaugen & Haver (2004):
-    ``S(ω) = E G₀ A_γ ω̃⁻⁴ exp(−ω̃⁻⁴) γ^r``, ``ω̃ = ω Tp / 2π``, ``E = Hs² Tp / (32π)``,
-    ``G₀ = 3.26``, ``A_γ = (1 + 1.1 (ln γ)^1.19) / γ``,
-    ``r = exp(−(ω̃ − 1)² / (2σ²))``, σ = 0.07 below the peak and 0.09 above.
-    With γ = 1 its variance is exactly Hs²/16 (G₀ = 4/Γ(3/4) to 3 digits)."""
-    w = np.asarray(omega, dtype=float)
-    pos = w > 0
-    every = bool(pos.all())
-    wn = (w if every else w[pos]) * tp_s / (2.0 * math.pi)
-    sigma = np.where(wn <= 1.0, 0.07, 0.09)
-    r = np.exp(-((wn - 1.0) ** 2) / (2.0 * sigma**2))
-    a_gamma = (1.0 + 1.1 * math.log(gamma) ** 1.19) / gamma
-    e = hs_m**2 * tp_s / (32.0 * math.pi)
-    w4 = wn**-4.0
-    value = e * 3.26 * a_gamma * w4 * np.exp(-w4) * gamma**r
-    if every:
-        return np.asarray(value, dtype=float).reshape(w.shape)
-    out = np.zeros_like(w)
-    out[pos] = value
-    return out
-
-
-def torsethaugen_partitions(
-    hs_m: float,
-    tp_s: float,
-    wind_from_deg: float,
-    swell_from_deg: float,
-    wind_spreading_s: float = WIND_SPREADING_S,
-    swell_spreading_s: float = SWELL_SPREADING_S,
-) -> list[Partition]:
-    """Wind-sea and swell partitions of a sea of total ``hs_m`` and peak ``tp_s``.
-
-    Torsethaugen & Haver (2004), as in DNV-RP-C205 (2021) §3.5.7: with
-    ``T_f = 6.6 Hs^{1/3}`` (the peak period of a fully developed sea),
-
-    * wind-dominated, ``Tp ≤ T_f``: the wind sea ``H₁ = r Hs`` at Tp with
-      ``γ = 35 (2π H₁ / g Tp²)^0.857``, ``r = 0.7 + 0.3 exp(−(2 ε_l)²)``,
-      ``ε_l = (T_f − Tp) / (T_f − 2√Hs)``; a swell ``√(1 − r²) Hs`` at ``T_f + 2 s``, γ = 1;
-    * swell-dominated, ``Tp > T_f``: the primary peak ``H₁ = r Hs`` at Tp with
-      ``γ = 35 (2π Hs / g T_f²)^0.857 (1 + 6 ε_u)``, ``r = 0.6 + 0.4 exp(−(ε_u / 0.3)²)``,
-      ``ε_u = (Tp − T_f) / (25 − T_f)``; a wind sea ``√(1 − r²) Hs`` at ``6.6 H₂^{1/3}``, γ = 1.
-
-    ε is clamped to [0, 1] and γ to [1, 10]. At ``Tp = T_f`` both regimes give one peak
-    holding all the energy: a fully developed wind sea. Its direction must then be the
-    wind's, so the swell-dominated primary peak is given two directions, the swell's
-    for a share ``w = 1 − exp(−(ε_u / 0.3)²)`` of its variance and the wind's for the
-    rest (our choice: the same Gaussian as Torsethaugen's ``r``, so a peak well beyond
-    the fully developed period, ε_u ≳ 0.5, is swell). Returns the partitions with
-    non-zero height; their variances add up to Hs²/16.
-    """
-    tf = 6.6 * hs_m ** (1.0 / 3.0)
-    wind = dict(kind="wind", form="torsethaugen", from_deg=wind_from_deg,
-                spreading_s=wind_spreading_s)  # fmt: skip
-    swell = dict(kind="swell", form="torsethaugen", from_deg=swell_from_deg,
-                 spreading_s=swell_spreading_s)  # fmt: skip
-    g = 9.81
-    parts: list[Partition] = []
-    if tp_s <= tf:
-        tl = 2.0 * math.sqrt(hs_m)
-        eps = min(max((tf - tp_s) / max(tf - tl, 1e-9), 0.0), 1.0)
-        r = 0.7 + 0.3 * math.exp(-((2.0 * eps) ** 2))
-        h1, h2 = r * hs_m, math.sqrt(max(1.0 - r * r, 0.0)) * hs_m
-        gam = _clamp_gamma(35.0 * (2.0 * math.pi * h1 / (g * tp_s**2)) ** 0.857)
-        parts.append(Partition(hs_m=h1, tp_s=tp_s, gamma=gam, **wind))  # type: ignore[arg-type]
-        parts.append(Partition(hs_m=h2, tp_s=tf + 2.0, gamma=1.0, **swell))  # type: ignore[arg-type]
-    else:
-        eps = min(max((tp_s - tf) / (25.0 - tf), 0.0), 1.0)
-        r = 0.6 + 0.4 * math.exp(-((eps / 0.3) ** 2))
-        h1, h2 = r * hs_m, math.sqrt(max(1.0 - r * r, 0.0)) * hs_m
-        gam = _clamp_gamma(35.0 * (2.0 * math.pi * hs_m / (g * tf**2)) ** 0.857 * (1 + 6 * eps))
-        share = 1.0 - math.exp(-((eps / 0.3) ** 2))
-        # the primary peak keeps its spectrum; its variance is shared by two directions
-        for kind, frac in ((swell, share), (wind, 1.0 - share)):
-            parts.append(Partition(hs_m=h1 * math.sqrt(frac), tp_s=tp_s, gamma=gam, **kind))  # type: ignore[arg-type]
-        tp2 = 6.6 * h2 ** (1.0 / 3.0)
-        if h2 > 0 and tp2 >= 1.0:
-            parts.append(Partition(hs_m=h2, tp_s=tp2, gamma=1.0, **wind))  # type: ignore[arg-type]
-    return [p for p in parts if p.hs_m > 1e-6 * hs_m]
-
-
-def _clamp_gamma(gamma: float) -> float:
-    return min(max(gamma, 1.0), 10.0)
+_CHANNEL_COLUMNS = block_columns(CHANNELS + EXTRA_CHANNELS)
+"""Columns of a block-ordered response holding the deck's channels, in their order."""
 
 
 # --- the deck model ---------------------------------------------------------------------
@@ -366,183 +247,6 @@ class ShipSeaDeck(CompositeSineDeck):
         return out
 
 
-def autopilot_gains(
-    period_s: float = AUTOPILOT_PERIOD_S,
-    damping_ratio: float = AUTOPILOT_DAMPING_RATIO,
-    table: RaoTable | None = None,
-) -> tuple[float, float]:
-    """``(K_p N·m/rad, K_d N·m·s/rad)`` of the yaw autopilot by pole placement
-    (Fossen 2011, §15.3): ``K_p = (I_zz + A₆₆) ω_n²``, ``K_d = 2ζω_n (I_zz + A₆₆) − B₆₆``
-    with the added mass and radiation damping at ω_n (clamped to the table's range)."""
-    tab = load_rao_table() if table is None else table
-    wn = 2.0 * math.pi / period_s
-    i = int(np.clip(np.searchsorted(tab.omega, wn), 0, len(tab.omega) - 1))
-    inertia = float(tab.mass_matrix[_YAW, _YAW] + tab.added_mass[i, _YAW, _YAW])
-    kp = inertia * wn * wn
-    kd = max(2.0 * damping_ratio * wn * inertia - float(tab.radiation_damping[i, _YAW, _YAW]), 0.0)
-    return kp, kd
-
-
-@lru_cache(maxsize=16)
-def _table_gains(period_s: float, damping_ratio: float) -> tuple[float, float]:
-    """:func:`autopilot_gains` of the shipped table (computed once per gain choice)."""
-    return autopilot_gains(period_s, damping_ratio)
-
-
-_BLOCKS = ((0, 2, 4), (1, 3, 5))
-"""The table's symmetric (surge, heave, pitch) and antisymmetric (sway, roll, yaw) dofs:
-the hull is port/starboard symmetric, so the table has no coupling between them and
-the six equations are two independent 3 × 3 systems."""
-
-
-_FINE_DW = 0.002
-"""Spacing (rad/s) of the encounter-frequency grid of the inverse impedance."""
-_FINE_MAX = 9.0
-"""Top of that grid: 2 rad/s waves met head on at 30 kn are met at 8.3 rad/s."""
-
-
-@lru_cache(maxsize=8)
-def _inverse_impedance(gains: tuple[float, float]) -> tuple[NDArray[np.complex128], ...]:
-    """``H(ω)⁻¹`` per block, (G, 9) row-major, on the grid ``0.2 + k·_FINE_DW`` rad/s.
-
-    ``H = C − ω²(M + A(ω)) − iω(B(ω) + B_visc)`` with A and B linear between the table's
-    frequencies (clamped above 2 rad/s) and the autopilot's ``K_p``, ``K_d`` in the yaw
-    row: exactly the equations of :meth:`RaoTable.response`, inverted once per gain
-    pair. Between grid points the inverse is interpolated linearly: the narrowest
-    feature, the roll resonance (half-width ζω ≈ 0.04 rad/s), spans 40 grid steps, so
-    the interpolation is within 0.1 % of the exact solve."""
-    tab = load_rao_table()
-    w = tab.omega[0] + _FINE_DW * np.arange(int(round((_FINE_MAX - tab.omega[0]) / _FINE_DW)) + 1)
-    wc = np.clip(w, tab.omega[0], tab.omega[-1])
-    i = np.clip(np.searchsorted(tab.omega, wc, side="right") - 1, 0, len(tab.omega) - 2)
-    fr = ((wc - tab.omega[i]) / (tab.omega[i + 1] - tab.omega[i]))[:, None, None]
-    added = (1.0 - fr) * tab.added_mass[i] + fr * tab.added_mass[i + 1]
-    rad = (1.0 - fr) * tab.radiation_damping[i] + fr * tab.radiation_damping[i + 1]
-    out = []
-    for dofs in _BLOCKS:
-        ix = np.ix_(dofs, dofs)
-        c = np.array(tab.stiffness[ix], dtype=float)
-        b0 = np.array(tab.viscous_damping[ix], dtype=float)
-        if _YAW in dofs:
-            k = dofs.index(_YAW)
-            c[k, k] += gains[0]
-            b0[k, k] += gains[1]
-        m = tab.mass_matrix[ix][None] + added[:, dofs][:, :, dofs]
-        b = rad[:, dofs][:, :, dofs] + b0[None]
-        h = c[None] - (w * w)[:, None, None] * m - 1j * w[:, None, None] * b
-        inv = np.linalg.inv(h).reshape(-1, 9)
-        inv.setflags(write=False)
-        out.append(inv)
-    return tuple(out)
-
-
-_BLOCK_ORDER = _BLOCKS[0] + _BLOCKS[1]
-"""The table's dofs in block order (surge, heave, pitch, sway, roll, yaw)."""
-_CHANNEL_COLUMNS = [_BLOCK_ORDER.index(_DOF_OF[ch]) for ch in CHANNELS + EXTRA_CHANNELS]
-"""Columns of a block-ordered response holding the deck's channels, in their order."""
-
-
-@lru_cache(maxsize=1)
-def _excitation_corners() -> tuple[NDArray[np.float64], ...]:
-    """The table's excitation at the four corners of every (frequency, heading) cell,
-    (ω_i, μ_j), (ω_{i+1}, μ_j), (ω_i, μ_{j+1}), (ω_{i+1}, μ_{j+1}): four arrays of
-    ``(4·C, 12)`` rows (the real and imaginary parts of the six dofs in block order) for
-    the ``C = (W − 1)(H − 1)`` cells as tabulated, mirrored (sway, roll and yaw negated:
-    waves from the other side), conjugated (met with ω_e < 0) and both: one gather per
-    corner and component gives the interpolation's ends with the signs already applied."""
-    f = load_rao_table().excitation[:, :, list(_BLOCK_ORDER)]
-    sign = np.array([1.0, 1.0, 1.0, -1.0, -1.0, -1.0])
-    out = []
-    for corner in (f[:-1, :-1], f[1:, :-1], f[:-1, 1:], f[1:, 1:]):
-        c = corner.reshape(-1, 6)
-        rows = np.concatenate([c, c * sign, np.conj(c), np.conj(c * sign)])
-        arr = np.ascontiguousarray(rows).view(np.float64)
-        arr.setflags(write=False)
-        out.append(arr)
-    return tuple(out)
-
-
-@lru_cache(maxsize=8)
-def _inverse_ends(gains: tuple[float, float]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Both blocks' inverses of :func:`_inverse_impedance` as (G − 1, 36) real rows at grid
-    points ``g`` and at ``g + 1``: the two ends of an interpolation, one gather each."""
-    inv = np.concatenate(_inverse_impedance(gains), axis=1).view(np.float64)  # (G, 36)
-    lo, hi = np.ascontiguousarray(inv[:-1]), np.ascontiguousarray(inv[1:])
-    lo.setflags(write=False)
-    hi.setflags(write=False)
-    return lo, hi
-
-
-def _response(
-    table: RaoTable,
-    omega: NDArray[np.float64],
-    heading: NDArray[np.float64],
-    omega_e: NDArray[np.float64],
-    gains: tuple[float, float],
-) -> NDArray[np.complex128]:
-    """Six-dof motion (N, 6) per metre of wave amplitude at |ω_e|, dofs in block order
-    (:data:`_BLOCK_ORDER`): the equations of :meth:`RaoTable.response` (the excitation
-    bilinear in (ω, μ) exactly as :meth:`RaoTable.excitation_at` gives it, conjugated
-    where ω_e < 0; the radiation coefficients at |ω_e|) with the autopilot in the yaw
-    row, through the tabulated inverse of :func:`_inverse_impedance`."""
-    n, n_cells = len(omega), (len(table.omega) - 1) * (len(table.heading_deg) - 1)
-    mu = np.mod(heading, 2.0 * np.pi)
-    mirrored = mu > np.pi
-    mu_deg = np.degrees(np.where(mirrored, 2.0 * np.pi - mu, mu))
-    iw, fw = _bracket(table.omega, omega)
-    ih, fh = _bracket(table.heading_deg, mu_deg)
-    cell = iw * (len(table.heading_deg) - 1) + ih
-    cell += n_cells * (mirrored + 2 * (omega_e < 0))
-    gw, gh = (1 - fw)[:, None], (1 - fh)[:, None]
-    fw, fh = fw[:, None], fh[:, None]
-    c00, c10, c01, c11 = (c.take(cell, axis=0) for c in _excitation_corners())
-    c00 *= gw * gh
-    c10 *= fw * gh
-    c01 *= gw * fh
-    c11 *= fw * fh
-    c00 += c10
-    c00 += c01
-    c00 += c11
-    force = c00.view(np.complex128).reshape(n, 2, 3)
-    pos = (np.abs(omega_e) - table.omega[0]) / _FINE_DW
-    lo, hi = _inverse_ends(gains)
-    i = np.clip(pos.astype(np.int64), 0, len(lo) - 1)
-    fr = np.clip(pos - i, 0.0, 1.0)[:, None]
-    inv = lo.take(i, axis=0)
-    inv *= 1.0 - fr
-    top = hi.take(i, axis=0)
-    top *= fr
-    inv += top
-    h = inv.view(np.complex128).reshape(n, 2, 3, 3)
-    return np.einsum("nbij,nbj->nbi", h, force).reshape(n, 6)
-
-
-def _bin_edges(lo: float, hi: float, n: int, part: Partition) -> NDArray[np.float64]:
-    """``n`` bins over [lo, hi] holding equal shares of ``S/max S + 0.05``: equal energy
-    where the partition has it, and a few components in the tails."""
-    grid = np.linspace(lo, hi, 201)
-    dens = part.spectrum(grid)
-    dens = dens / max(float(dens.max()), 1e-300) + _BIN_FLOOR
-    cdf = np.concatenate([[0.0], np.cumsum(0.5 * (dens[1:] + dens[:-1]) * np.diff(grid))])
-    return np.interp(np.linspace(0.0, cdf[-1], n + 1), cdf, grid)
-
-
-@lru_cache(maxsize=16)
-def _spreading_cdf(s: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Tabulated CDF of ``D(θ) ∝ cos^{2s}(θ/2)`` on (−π, π] (2,001 points)."""
-    theta = np.linspace(-math.pi, math.pi, 2001)
-    dens = np.cos(theta / 2.0) ** (2.0 * s)
-    cdf = np.concatenate([[0.0], np.cumsum(0.5 * (dens[1:] + dens[:-1]))])
-    return cdf / cdf[-1], theta
-
-
-def _spreading_offsets(s: float, u: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Direction offsets (rad) of the cos-2s function (Mitsuyasu et al. 1975) by
-    inverting its tabulated CDF at the uniform draws ``u``."""
-    cdf, theta = _spreading_cdf(float(s))
-    return np.asarray(np.interp(u, cdf, theta))
-
-
 def _swell_options(swell: Any) -> tuple[bool, Any, float]:
     """(on, from_deg option, spreading) from ``swell`` (bool or a mapping)."""
     if isinstance(swell, (bool, np.bool_)):
@@ -633,93 +337,8 @@ def ship_sea_deck(
         parts = torsethaugen_partitions(hs, tp, wind_from, swell_from, s_wind, swell_s)
     else:
         parts = [Partition("wind", hs, tp, 3.3, "jonswap", wind_from, s_wind)]
-    gains = _table_gains(t_ap, z_ap)
+    gains = table_gains(t_ap, z_ap)
     return _build(state, hs, tp, wind_from, swell_from, speed, parts, n, gains, gen)
-
-
-def _draw_components(
-    parts: list[Partition], n: int, w_min: float, w_max: float, gen: np.random.Generator
-) -> tuple[NDArray, NDArray, NDArray, NDArray]:
-    """Frequencies, travel headings, coefficients and partition index of every component."""
-    var = np.array([p.hs_m**2 / 16.0 for p in parts])
-    counts = np.maximum(np.round(n * var / var.sum()).astype(int), _MIN_PARTITION_COMPONENTS)
-    if any(p.form != "torsethaugen" for p in parts):
-        return _draw_each(parts, counts, w_min, w_max, gen)
-    bands = []
-    for part in parts:
-        wp = 2.0 * math.pi / part.tp_s
-        bands.append((max(w_min, 0.6 * wp), min(w_max, 5.0 * wp)))
-    lo, hi = np.array(bands).T
-    grid = np.linspace(lo, hi, 201, axis=1)
-    dens = _torsethaugen_rows(grid, parts)
-    dens = dens / np.maximum(dens.max(axis=1), 1e-300)[:, None] + _BIN_FLOOR
-    cdf = np.zeros_like(grid)
-    np.cumsum(0.5 * (dens[:, 1:] + dens[:, :-1]) * np.diff(grid, axis=1), axis=1, out=cdf[:, 1:])
-    left, width, u_bin, u_dir, normal = [], [], [], [], []
-    for k, cnt in enumerate(counts):  # the draws in the order of _draw_each
-        edges = np.interp(np.linspace(0.0, cdf[k, -1], cnt + 1), cdf[k], grid[k])
-        left.append(edges[:-1])
-        width.append(np.diff(edges))
-        u_bin.append(gen.uniform(size=cnt))
-        normal.append(gen.normal(size=(2, cnt)))
-        u_dir.append(gen.uniform(size=cnt))
-    dw, noise = np.concatenate(width), np.concatenate(normal, axis=1)
-    w = np.concatenate(left) + np.concatenate(u_bin) * dw
-    c = np.sqrt(_torsethaugen_rows(w, parts, counts) * dw) * (noise[0] + 1j * noise[1])
-    dirs = np.concatenate([
-        math.radians(p.from_deg) + math.pi + _spreading_offsets(p.spreading_s, u)
-        for p, u in zip(parts, u_dir)
-    ])  # fmt: skip
-    return w, dirs, c, np.repeat(np.arange(len(parts)), counts)
-
-
-def _torsethaugen_rows(
-    w: NDArray[np.float64], parts: list[Partition], counts: NDArray[np.int64] | None = None
-) -> NDArray[np.float64]:
-    """:func:`torsethaugen_peak` of every partition at once, each element through the
-    same operations as in a call per partition: ``w`` (frequencies > 0) holds one row
-    per partition, or (with ``counts``) ``counts[k]`` frequencies of partition ``k``
-    after each other."""
-    tp, gamma, scale = np.array([
-        (p.tp_s, p.gamma,
-         p.hs_m**2 * p.tp_s / (32.0 * math.pi) * 3.26
-         * ((1.0 + 1.1 * math.log(p.gamma) ** 1.19) / p.gamma))
-        for p in parts
-    ]).T  # fmt: skip
-    if counts is None:
-        tp, gamma, scale = tp[:, None], gamma[:, None], scale[:, None]
-    else:
-        tp, gamma, scale = (np.repeat(x, counts) for x in (tp, gamma, scale))
-    wn = w * tp / (2.0 * math.pi)
-    sigma = np.where(wn <= 1.0, 0.07, 0.09)
-    r = np.exp(-((wn - 1.0) ** 2) / (2.0 * sigma**2))
-    w4 = wn**-4.0
-    return np.asarray(scale * w4 * np.exp(-w4) * gamma**r)
-
-
-def _draw_each(
-    parts: list[Partition],
-    counts: NDArray[np.int64],
-    w_min: float,
-    w_max: float,
-    gen: np.random.Generator,
-) -> tuple[NDArray, NDArray, NDArray, NDArray]:
-    """:func:`_draw_components` one partition after the other (any spectral form)."""
-    om, dirs, coef, idx = [], [], [], []
-    for k, (part, cnt) in enumerate(zip(parts, counts)):
-        wp = 2.0 * math.pi / part.tp_s
-        lo, hi = max(w_min, 0.6 * wp), min(w_max, 5.0 * wp)
-        edges = _bin_edges(lo, hi, int(cnt), part)
-        dw = np.diff(edges)
-        w = edges[:-1] + gen.uniform(size=cnt) * dw
-        s = part.spectrum(w)
-        c = np.sqrt(s * dw) * (gen.normal(size=cnt) + 1j * gen.normal(size=cnt))
-        mu = math.radians(part.from_deg) + math.pi  # travel = from + 180°
-        om.append(w)
-        dirs.append(mu + _spreading_offsets(part.spreading_s, gen.uniform(size=cnt)))
-        coef.append(c)
-        idx.append(np.full(cnt, k))
-    return np.concatenate(om), np.concatenate(dirs), np.concatenate(coef), np.concatenate(idx)
 
 
 def _build(
@@ -736,7 +355,7 @@ def _build(
 ) -> ShipSeaDeck:
     table = load_rao_table()
     w_min, w_max = float(table.omega[0]), float(table.omega[-1])
-    omega, direction, coef, pidx = _draw_components(parts, n, w_min, w_max, gen)
+    omega, direction, coef, pidx = draw_components(parts, n, w_min, w_max, gen)
     omega_e = encounter_frequency(omega, direction, speed * KNOT)
     kept = np.abs(omega_e) >= w_min
     variance = np.abs(coef) ** 2
@@ -745,7 +364,7 @@ def _build(
         om, mu, om_e, c = omega, direction, omega_e, coef
     else:
         om, mu, om_e, c = omega[kept], direction[kept], omega_e[kept], coef[kept]
-    x = _response(table, om, mu, om_e, gains)
+    x = wave_response(table, om, mu, om_e, gains)
     wave = np.where(om_e < 0, np.conj(c), c)
     motion = x.T[_CHANNEL_COLUMNS] * wave  # (6, N), the channels' order
     freq = np.abs(om_e)

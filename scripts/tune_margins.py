@@ -10,7 +10,7 @@ tuning seed 77; the reported evaluations use seed 2026, which tuning never sees.
 The chosen setting per (env, rule) has the most successes; ties go to the fewest
 failed touchdowns (every outcome but success and timeout), then to the shorter
 median time to land. ``docs/eval/v1/tuning.md`` records the grid run for the
-``-v1`` tables of ``agents/policies/scripted.py``.
+``-v1`` tables of ``agents/policies/margins.py``.
 
 Run from the repository root: ``python -m scripts.tune_margins`` (writes the
 JSON after every finished setting; a rerun reuses the finished settings of the

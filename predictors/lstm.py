@@ -1,8 +1,8 @@
 """Torch-free inference of the composite LSTM forecaster (numpy only).
 
-The export is one ``.npz`` holding the torch-layout weights, the per-channel
-normalisation fitted on training data, and the model config as JSON. At load
-time the weights are *fused* for a fast forward:
+The export (:mod:`predictors.lstm_export`) is one ``.npz`` holding the torch-layout
+weights, the per-channel normalisation fitted on training data, and the model config
+as JSON. At load time the weights are *fused* for a fast forward:
 
 * inputs are normalised per channel with the training statistics (and, when
   ``scale_window`` is set, divided by each window's own RMS per channel, the
@@ -22,9 +22,10 @@ holds the calibration factor fitted on validation seas.
 
 With ``context`` (rows of a longer history, e.g. 600 = 300 s) the forecaster
 reads that many rows: a spectral summary of all of them
-(:func:`context_features`) is embedded, and the embedding sets the LSTM's initial
-state, feeds the heads and, with ``experts`` > 1, weights a softmax mixture of
-linear highways; the LSTM and the highways still read the newest ``window`` rows.
+(:func:`~predictors.lstm_context.context_features`) is embedded, and the embedding
+sets the LSTM's initial state, feeds the heads and, with ``experts`` > 1, weights a
+softmax mixture of linear highways; the LSTM and the highways still read the newest
+``window`` rows.
 
 ``chunk`` consecutive samples form one LSTM input vector (``3·chunk``
 features), so a 40-sample window is ``40 / chunk`` recurrent steps; every
@@ -36,36 +37,48 @@ from __future__ import annotations
 
 import json
 import os
-import zipfile
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from predictors._validation import ArgumentTypeError, check_integer, check_number, describe
+from predictors._validation import ArgumentTypeError, check_integer, describe
 from predictors.base import check_history
 from predictors.lstm_batch1 import BatchOnePlan
+from predictors.lstm_context import (
+    _BAND_FLOOR,
+    _SCALE_EPS,
+    context_features,
+    context_filterbank,
+    context_size,
+)
+from predictors.lstm_export import (
+    CONFIG_KEYS,
+    CONTEXT_KEYS,
+    EXPORT_FORMAT_VERSION,
+    OPTIONAL_KEYS,
+    check_config,
+    load_export,
+    save_export,
+)
 
 __all__ = [
+    "CONFIG_KEYS",
+    "CONTEXT_KEYS",
     "EXPORT_FORMAT_VERSION",
+    "OPTIONAL_KEYS",
     "LSTMForecaster",
+    "check_config",
+    "context_features",
+    "context_filterbank",
+    "context_size",
     "default_lstm_path",
     "load_export",
     "load_lstm",
     "load_lstm_sea",
     "save_export",
 ]
-
-EXPORT_FORMAT_VERSION = 1
-_KIND = "ship_landing_env.lstm_forecaster"
-CONFIG_KEYS = ("dt", "window", "horizon", "hidden", "layers", "chunk")
-OPTIONAL_KEYS = {"scale_window": False, "skip": False, "gaussian": False}
-CONTEXT_KEYS = {"context": 0, "bands": 32, "embed": 64, "experts": 1}
-"""Integer keys of the long-history context (``context`` = 0: none)."""
-_SCALE_EPS = 1e-4  # added to the per-window mean square (normalised units)
-_BAND_FLOOR = 1e-3  # added to the band-power fractions × bands before the log
-_WARP_HZ = 0.05  # the filterbank is uniform in log(1 + f / _WARP_HZ)
 
 
 def lstm_sea_path() -> Path:
@@ -89,165 +102,6 @@ def default_lstm_path() -> Path:
     import assets
 
     return assets.asset_path("forecaster", "lstm_ss5.npz")
-
-
-def _expected_shapes(cfg: dict[str, Any]) -> dict[str, tuple[int, ...]]:
-    h, n_in = cfg["hidden"], 3 * cfg["chunk"]
-    shapes: dict[str, tuple[int, ...]] = {"mean": (3,), "std": (3,)}
-    for layer in range(cfg["layers"]):
-        shapes[f"w_ih_l{layer}"] = (4 * h, n_in if layer == 0 else h)
-        shapes[f"w_hh_l{layer}"] = (4 * h, h)
-        shapes[f"b_ih_l{layer}"] = (4 * h,)
-        shapes[f"b_hh_l{layer}"] = (4 * h,)
-    e = cfg["embed"] if cfg.get("context") else 0
-    shapes["head_multi_w"] = (3 * cfg["horizon"], h + e)
-    shapes["head_multi_b"] = (3 * cfg["horizon"],)
-    shapes["head_one_w"] = (3, h)
-    shapes["head_one_b"] = (3,)
-    experts = cfg.get("experts", 1) if e else 1
-    if cfg.get("skip"):
-        shapes["head_skip_w"] = (3 * cfg["horizon"] * experts, 3 * cfg["window"])
-        if experts > 1:
-            shapes["ctx_gate_w"], shapes["ctx_gate_b"] = (experts, e), (experts,)
-    if cfg.get("gaussian"):
-        shapes["head_logstd_w"] = (3 * cfg["horizon"], h + e)
-        shapes["head_logstd_b"] = (3 * cfg["horizon"],)
-    if e:
-        shapes["ctx_w"], shapes["ctx_b"] = (e, context_size(cfg["bands"])), (e,)
-        for part in ("h", "c"):
-            shapes[f"ctx_{part}_w"] = (cfg["layers"] * h, e)
-            shapes[f"ctx_{part}_b"] = (cfg["layers"] * h,)
-    return shapes
-
-
-def context_size(bands: int) -> int:
-    """Length of the context vector: ``bands`` band-power fractions per channel, plus
-    each channel's log RMS ratio of the long history to the recent window."""
-    return 3 * bands + 3
-
-
-def context_filterbank(
-    n: int, dt: float, bands: int
-) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """The Hann taper ``(n,)`` and triangular band weights ``(n // 2 + 1, bands)``.
-
-    Bands are uniform in ``log(1 + f / 0.05 Hz)`` from 0 to the Nyquist frequency, so
-    they are narrow (a few periodogram bins) at ship-motion frequencies and wide
-    above; neighbouring triangles overlap by half and every bin belongs to one."""
-    freq = np.fft.rfftfreq(n, dt)
-    warp = np.log1p(freq / _WARP_HZ)
-    centres = np.linspace(0.0, warp[-1], bands)
-    width = centres[1] - centres[0] if bands > 1 else warp[-1] + 1.0
-    weights = np.clip(1.0 - np.abs(warp[:, None] - centres[None, :]) / width, 0.0, None)
-    taper = np.hanning(n + 2)[1:-1]
-    return taper, weights
-
-
-def context_features(xn: NDArray, taper: NDArray, weights: NDArray, recent: int) -> NDArray:
-    """The context vector of normalised histories ``(B, n, 3)``: ``(B, 3·bands + 3)``.
-
-    Per channel, the Hann-tapered periodogram of the de-meaned history is summed
-    into the bands and divided by its total (so the vector does not depend on the
-    amplitude, like the per-window RMS scaling); then ``log(bands · fraction + 1e-3)``.
-    The last three entries are ``log`` of the long history's RMS over the newest
-    ``recent`` rows' RMS (one per channel), how much the sea has changed."""
-    b, n = xn.shape[0], xn.shape[1]
-    x = np.ascontiguousarray(np.swapaxes(xn, 1, 2))  # (B, 3, n): each series contiguous
-    x -= x.sum(axis=2, keepdims=True) * (1.0 / n)
-    sq = x * x
-    power = np.abs(np.fft.rfft(x * taper, axis=2))
-    power *= power
-    band = power.astype(xn.dtype, copy=False) @ weights  # (B, 3, bands)
-    band *= weights.shape[1] / (band.sum(axis=2, keepdims=True) + 1e-12)
-    band += _BAND_FLOOR
-    out = np.empty((b, 3 * weights.shape[1] + 3), dtype=xn.dtype)
-    np.log(band.reshape(b, -1), out=out[:, :-3])
-    ms_all = sq.sum(axis=2) * (1.0 / n) + _SCALE_EPS
-    ms_recent = sq[:, :, -recent:].sum(axis=2) * (1.0 / recent) + _SCALE_EPS
-    np.log(ms_all / ms_recent, out=out[:, -3:])
-    out[:, -3:] *= 0.5
-    return out
-
-
-def check_config(cfg: dict[str, Any]) -> dict[str, Any]:
-    """Validate a model config dict; raise ``ValueError`` naming the bad key."""
-    for key in CONFIG_KEYS:
-        if key not in cfg:
-            raise ValueError(f"config: missing key {key!r} (need {', '.join(CONFIG_KEYS)})")
-    out = {**OPTIONAL_KEYS, **cfg}
-    for key in OPTIONAL_KEYS:
-        if not isinstance(out[key], (bool, np.bool_)):
-            raise ValueError(f"config.{key}: must be true or false, got {out[key]!r}")
-        out[key] = bool(out[key])
-    out["dt"] = check_number("config.dt", cfg["dt"], 0.0, lo_open=True)
-    for key in ("window", "horizon", "hidden", "layers", "chunk"):
-        out[key] = check_integer(f"config.{key}", cfg[key], 1)
-    if out["window"] % out["chunk"]:
-        raise ValueError(f"config.chunk: must divide window={out['window']}, got {out['chunk']}")
-    if int(cfg.get("context", 0) or 0):
-        out["context"] = check_integer("config.context", cfg["context"], out["window"])
-        out["bands"] = check_integer("config.bands", cfg.get("bands", 32), 2)
-        out["embed"] = check_integer("config.embed", cfg.get("embed", 64), 1)
-        out["experts"] = check_integer("config.experts", cfg.get("experts", 1), 1)
-        if out["experts"] > 1 and not out["skip"]:
-            raise ValueError(f"config.experts: {out['experts']} highways need skip=true")
-    else:  # no context: the keys are left out, so older exports read unchanged
-        for key in CONTEXT_KEYS:
-            out.pop(key, None)
-    return out
-
-
-def save_export(path: str | Path, arrays: dict[str, NDArray], config: dict[str, Any]) -> Path:
-    """Write a torch-free export (``.npz``): weights, normalisation and config."""
-    cfg = check_config(config)
-    shapes = _expected_shapes(cfg)
-    for key, shape in shapes.items():
-        if key not in arrays or tuple(np.shape(arrays[key])) != shape:
-            got = None if key not in arrays else np.shape(arrays[key])
-            raise ValueError(f"arrays.{key}: expected shape {shape}, got {got}")
-    meta = {"kind": _KIND, "format_version": EXPORT_FORMAT_VERSION, "config": cfg}
-    p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    payload: dict[str, Any] = {k: np.asarray(arrays[k], dtype=np.float32) for k in shapes}
-    with open(p, "wb") as fh:
-        np.savez_compressed(fh, meta_json=np.array(json.dumps(meta)), **payload)
-    return p
-
-
-def load_export(path: str | Path) -> tuple[dict[str, NDArray[np.float64]], dict[str, Any]]:
-    """Read and validate an export; ``ValueError`` on a corrupt, truncated or mismatched file."""
-    p = Path(path)
-    if not p.is_file():
-        raise FileNotFoundError(f"path: no LSTM export at {p}")
-    try:
-        with np.load(p, allow_pickle=False) as data:
-            files = {k: data[k] for k in data.files}
-    except (OSError, ValueError, EOFError, zipfile.BadZipFile, KeyError) as exc:
-        raise ValueError(
-            f"path: {p} is not a readable LSTM export (corrupt or truncated): {exc}"
-        ) from exc
-    if "meta_json" not in files:
-        raise ValueError(f"path: {p} has no meta_json entry; not an LSTM export")
-    try:
-        meta = json.loads(str(files.pop("meta_json")))
-    except json.JSONDecodeError as exc:
-        raise ValueError(f"path: {p} has unreadable metadata: {exc}") from exc
-    if meta.get("kind") != _KIND:
-        raise ValueError(f"path: {p} holds kind {meta.get('kind')!r}, expected {_KIND!r}")
-    if meta.get("format_version") != EXPORT_FORMAT_VERSION:
-        raise ValueError(
-            f"path: {p} has format_version {meta.get('format_version')!r}; this code reads "
-            f"{EXPORT_FORMAT_VERSION}"
-        )
-    cfg = check_config(meta.get("config", {}))
-    for key, shape in _expected_shapes(cfg).items():
-        if key not in files or files[key].shape != shape:
-            got = None if key not in files else files[key].shape
-            raise ValueError(f"path: {p} entry {key!r} has shape {got}, config expects {shape}")
-    arrays = {k: v.astype(np.float64) for k, v in files.items()}
-    if not all(np.all(np.isfinite(v)) for v in arrays.values()) or np.any(arrays["std"] <= 0):
-        raise ValueError(f"path: {p} holds non-finite weights or a non-positive std")
-    return arrays, cfg
 
 
 def _fuse_gates(w: NDArray[np.float64], hidden: int) -> NDArray[np.float64]:

@@ -12,6 +12,10 @@ noise-free truth). Training windows are drawn at random offsets inside the
 training series; validation uses other series (split by realisation), so no
 window straddles the split. Optionally fresh sensor noise is added to the
 inputs of every batch (``input_noise_std``).
+
+The network is :class:`~predictors.lstm_net.LSTMNet`, its checkpoint and export
+files are written by :mod:`predictors.lstm_checkpoint`; both are importable from
+here too.
 """
 
 from __future__ import annotations
@@ -20,7 +24,6 @@ import copy
 import math
 import time
 from dataclasses import asdict, dataclass, field, fields
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -29,15 +32,15 @@ from numpy.typing import NDArray
 from torch import nn
 from tqdm.auto import tqdm
 
-from predictors.lstm import (
-    _SCALE_EPS,
-    LSTMForecaster,
-    check_config,
-    context_features,
-    context_filterbank,
-    context_size,
-    save_export,
+from predictors.lstm_checkpoint import (
+    CHECKPOINT_FORMAT_VERSION,
+    export_numpy,
+    load_checkpoint,
+    save_checkpoint,
+    to_numpy_forecaster,
 )
+from predictors.lstm_export import check_config
+from predictors.lstm_net import LSTMNet
 
 __all__ = [
     "CHECKPOINT_FORMAT_VERSION",
@@ -49,11 +52,9 @@ __all__ = [
     "load_checkpoint",
     "save_checkpoint",
     "series_windows",
+    "to_numpy_forecaster",
     "train_lstm",
 ]
-
-CHECKPOINT_FORMAT_VERSION = 1
-_KIND = "ship_landing_env.lstm_checkpoint"
 
 
 @dataclass
@@ -106,121 +107,6 @@ class TrainConfig:
     def history(self) -> int:
         """Rows of history per forecast: the long context, or else the window."""
         return max(self.window, self.context)
-
-
-class LSTMNet(nn.Module):
-    """Composite LSTM on normalised inputs ``(B, window, 3)`` → heads in normalised units.
-
-    With ``context`` the input is ``(B, context, 3)``: the whole of it is summarised
-    (:meth:`context_features`) into an embedding that sets the initial state, feeds
-    the heads and (``experts`` > 1) weights a mixture of linear highways; the LSTM
-    and the highways read its newest ``window`` rows."""
-
-    def __init__(
-        self,
-        window: int,
-        horizon: int,
-        hidden: int,
-        layers: int,
-        chunk: int,
-        scale_window: bool = False,
-        skip: bool = False,
-        gaussian: bool = False,
-        context: int = 0,
-        bands: int = 32,
-        embed: int = 64,
-        experts: int = 1,
-        dt: float = 0.5,
-    ) -> None:
-        super().__init__()
-        if window % chunk:
-            raise ValueError(f"chunk: must divide window={window}, got {chunk}")
-        self.window, self.horizon, self.chunk = window, horizon, chunk
-        self.scale_window = scale_window
-        self.context, self.layers, self.hidden = context, layers, hidden
-        e = embed if context else 0
-        self.lstm = nn.LSTM(3 * chunk, hidden, num_layers=layers, batch_first=True)
-        self.head_multi = nn.Linear(hidden + e, 3 * horizon)
-        self.head_one = nn.Linear(hidden, 3)
-        self.experts = experts if (context and skip) else 1
-        self.head_skip = (
-            nn.Linear(3 * window, 3 * horizon * self.experts, bias=False) if skip else None
-        )
-        if self.head_skip is not None:
-            nn.init.zeros_(self.head_skip.weight)
-            if self.experts > 1:  # small distinct starts, so the experts can part
-                nn.init.normal_(self.head_skip.weight, 0.0, 1e-3)
-        self.head_logstd = nn.Linear(hidden + e, 3 * horizon) if gaussian else None
-        self.ctx: nn.Linear | None = None
-        if context:
-            self._filterbank = tuple(
-                v.astype(np.float32) for v in context_filterbank(context, dt, bands)
-            )
-            self.ctx = nn.Linear(context_size(bands), e)
-            self.ctx_h = nn.Linear(e, layers * hidden)
-            self.ctx_c = nn.Linear(e, layers * hidden)
-            if self.experts > 1:
-                self.ctx_gate = nn.Linear(e, self.experts)
-
-    @classmethod
-    def from_config(cls, cfg: dict[str, Any]) -> LSTMNet:
-        c = check_config(cfg)
-        keys = (
-            "window", "horizon", "hidden", "layers", "chunk", "scale_window", "skip", "gaussian",
-        )  # fmt: skip
-        extra = {k: c[k] for k in ("context", "bands", "embed", "experts") if k in c}
-        return cls(**{k: c[k] for k in keys}, **extra, dt=c["dt"])
-
-    def context_features(self, x: torch.Tensor) -> torch.Tensor:
-        """The numpy runtime's :func:`predictors.lstm.context_features` of ``x``: the
-        summary is an input, with no gradient, so both sides share one definition."""
-        taper, weights = self._filterbank
-        xn = x.detach().cpu().numpy().astype(np.float32, copy=False)
-        return torch.from_numpy(context_features(xn, taper, weights, self.window))
-
-    def forward(self, x: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        """Return ``(multi (B, horizon, 3), one_step (B, 3))``."""
-        multi, one, _, _ = self.forward_full(x)
-        return multi, one
-
-    def forward_full(
-        self, x: torch.Tensor
-    ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor | None, torch.Tensor]:
-        """``(multi, one_step, log_std or None, r)``: ``log_std`` (B, horizon, 3) in
-        per-window units (add ``log r`` for normalised units); ``r`` (B, 1, 3) is the
-        per-window RMS (ones without ``scale_window``)."""
-        b = x.shape[0]
-        r, state, e = None, None, None
-        if self.ctx is not None:
-            e = torch.tanh(self.ctx(self.context_features(x)))
-            shape = (b, self.layers, self.hidden)
-            h0 = torch.tanh(self.ctx_h(e)).reshape(shape).transpose(0, 1).contiguous()
-            c0 = self.ctx_c(e).reshape(shape).transpose(0, 1).contiguous()
-            state = (h0, c0)
-            x = x[:, -self.window :]
-        if self.scale_window:
-            r = torch.sqrt(torch.mean(x * x, dim=1, keepdim=True) + _SCALE_EPS)
-            x = x / r
-        seq = x.reshape(b, self.window // self.chunk, 3 * self.chunk)
-        out, _ = self.lstm(seq, state)
-        last = out[:, -1]
-        feat = last if e is None else torch.cat([last, e], dim=1)
-        multi = self.head_multi(feat)
-        if self.head_skip is not None:
-            lin = self.head_skip(x.reshape(b, -1))
-            if self.experts > 1:  # a mixture of linear highways, weighted by the context
-                gate = torch.softmax(self.ctx_gate(e), dim=1)
-                lin = torch.einsum("bm,bmk->bk", gate, lin.reshape(b, self.experts, -1))
-            multi = multi + lin
-        multi, one = multi.reshape(b, self.horizon, 3), self.head_one(last)
-        log_std = None
-        if self.head_logstd is not None:
-            log_std = self.head_logstd(feat).reshape(b, self.horizon, 3)
-        if r is not None:
-            multi, one = multi * r, one * r[:, 0]
-        else:
-            r = torch.ones((b, 1, 3), dtype=x.dtype)
-        return multi, one, log_std, r
 
 
 def fit_normalisation(inputs: NDArray) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -388,28 +274,6 @@ def _evaluate(net: LSTMNet, x: torch.Tensor, y: torch.Tensor, batch: int = 4096)
     return total / float(y.numel())
 
 
-def _arrays(net: LSTMNet, mean: NDArray, std: NDArray) -> dict[str, NDArray]:
-    sd = {k: v.detach().cpu().numpy() for k, v in net.state_dict().items()}
-    out: dict[str, NDArray] = {"mean": np.asarray(mean), "std": np.asarray(std)}
-    names = {"w_ih": "weight_ih", "w_hh": "weight_hh", "b_ih": "bias_ih", "b_hh": "bias_hh"}
-    for layer in range(net.lstm.num_layers):
-        for ours, theirs in names.items():
-            out[f"{ours}_l{layer}"] = sd[f"lstm.{theirs}_l{layer}"]
-    out["head_multi_w"], out["head_multi_b"] = sd["head_multi.weight"], sd["head_multi.bias"]
-    out["head_one_w"], out["head_one_b"] = sd["head_one.weight"], sd["head_one.bias"]
-    if net.head_skip is not None:
-        out["head_skip_w"] = sd["head_skip.weight"]
-    if net.head_logstd is not None:
-        out["head_logstd_w"], out["head_logstd_b"] = (
-            sd["head_logstd.weight"],
-            sd["head_logstd.bias"],
-        )
-    if net.ctx is not None:
-        for name in ("ctx", "ctx_h", "ctx_c") + (("ctx_gate",) if net.experts > 1 else ()):
-            out[f"{name}_w"], out[f"{name}_b"] = sd[f"{name}.weight"], sd[f"{name}.bias"]
-    return out
-
-
 @torch.no_grad()
 def calibrate_spread(
     net: LSTMNet, inputs: NDArray, targets: NDArray, mean: NDArray, std: NDArray
@@ -433,77 +297,3 @@ def calibrate_spread(
     factor = torch.sqrt(z2 / xn.shape[0])
     net.head_logstd.bias.add_(torch.log(factor).reshape(-1).float())
     return factor.numpy()
-
-
-def export_numpy(
-    net: LSTMNet, mean: NDArray, std: NDArray, config: dict[str, Any], path: str | Path
-) -> Path:
-    """Write the torch-free export read by :class:`predictors.lstm.LSTMForecaster`."""
-    return save_export(path, _arrays(net, mean, std), config)
-
-
-def to_numpy_forecaster(
-    net: LSTMNet, mean: NDArray, std: NDArray, config: dict[str, Any], dtype: Any = np.float32
-) -> LSTMForecaster:
-    """The numpy runtime of a trained net, without a file round trip."""
-    return LSTMForecaster(_arrays(net, mean, std), config, dtype=dtype)
-
-
-def save_checkpoint(
-    path: str | Path,
-    net: LSTMNet,
-    mean: NDArray,
-    std: NDArray,
-    config: dict[str, Any],
-    metrics: dict[str, float] | None = None,
-) -> Path:
-    """One file: weights, normalisation, model config and format version."""
-    p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    torch.save(
-        {
-            "kind": _KIND,
-            "format_version": CHECKPOINT_FORMAT_VERSION,
-            "config": check_config(config),
-            "state_dict": net.state_dict(),
-            "mean": torch.as_tensor(np.asarray(mean, dtype=np.float64)),
-            "std": torch.as_tensor(np.asarray(std, dtype=np.float64)),
-            "metrics": dict(metrics or {}),
-        },
-        p,
-    )
-    return p
-
-
-def load_checkpoint(path: str | Path) -> tuple[LSTMNet, NDArray, NDArray, dict[str, Any]]:
-    """Load with ``weights_only=True``; ``ValueError`` on corrupt, truncated or mismatched files.
-
-    Returns ``(net, mean, std, config)``.
-    """
-    p = Path(path)
-    if not p.is_file():
-        raise FileNotFoundError(f"path: no checkpoint at {p}")
-    try:
-        ck = torch.load(p, map_location="cpu", weights_only=True)
-    except Exception as exc:  # torch raises several types for damaged files
-        raise ValueError(
-            f"path: {p} is not a readable checkpoint (corrupt or truncated): {exc}"
-        ) from exc
-    if not isinstance(ck, dict) or ck.get("kind") != _KIND:
-        raise ValueError(f"path: {p} is not an LSTM forecaster checkpoint")
-    if ck.get("format_version") != CHECKPOINT_FORMAT_VERSION:
-        raise ValueError(
-            f"path: {p} has format_version {ck.get('format_version')!r}; this code reads "
-            f"{CHECKPOINT_FORMAT_VERSION}"
-        )
-    try:
-        cfg = check_config(ck["config"])
-        net = LSTMNet.from_config(cfg)
-        net.load_state_dict(ck["state_dict"], strict=True)
-        mean, std = ck["mean"].numpy(), ck["std"].numpy()
-    except (KeyError, RuntimeError, AttributeError, TypeError) as exc:
-        raise ValueError(f"path: {p} does not match its config: {exc}") from exc
-    if mean.shape != (3,) or std.shape != (3,):
-        raise ValueError(f"path: {p} normalisation must be 3 means and 3 stds")
-    net.eval()
-    return net, mean, std, cfg

@@ -143,7 +143,7 @@ def test_context_every_reuses_the_context_between_refreshes() -> None:
     two, while the LSTM and the heads read each history's own recent rows; any
     other history refreshes it at once, and batches always compute it."""
     from predictors.lstm import LSTMForecaster
-    from predictors.lstm_train import _arrays
+    from predictors.lstm_checkpoint import _arrays
 
     net, cfg = make_net()
     arrays = _arrays(net, MEAN, STD)

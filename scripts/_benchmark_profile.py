@@ -1,0 +1,132 @@
+"""Where one step of a ShipLanding env goes (``scripts/benchmark.py
+--profile-parts``): the exclusive wall time of each part of ``step`` (physics,
+controller, sensing, forecaster, ...), timed by wrapping the unwrapped env's bound
+methods on the instance, so the env code is unchanged.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from collections.abc import Callable
+from typing import Any
+
+import gymnasium as gym
+
+from predictors._validation import check_integer
+from scripts.reference_benchmark import timed_steps, zero_action
+
+__all__ = ["PARTS", "PART_LABELS", "PartTimer", "profile_all", "profile_parts"]
+
+
+PARTS: tuple[tuple[str, str, str], ...] = (
+    ("physics", "world", "step"),
+    ("controller", "", "_controller_command"),
+    ("sensing", "", "_sense"),
+    ("forecaster", "observer", "_forecast"),
+    ("air force", "", "_air_force"),
+    ("deck", "", "_move_deck"),
+    ("deck", "", "_deck_poses"),
+    ("observation", "", "_observe"),
+)
+"""``(part, owner, method)``: the bound methods timed by ``profile_parts``; owner ""
+is the unwrapped env, else the env's attribute of that name (``world.step`` is
+``World.step``, ``observer._forecast`` the forecaster's call inside ``_sense``)."""
+
+PART_LABELS: dict[str, str] = {
+    "physics": "physics (`World.step`)",
+    "controller": "controller (`_controller_command`)",
+    "sensing": "sensing (`_sense`, less the forecaster)",
+    "forecaster": "forecaster (`DeckObserver._forecast`, called by `_sense`)",
+    "air force": "air force (`_air_force`)",
+    "deck": "deck (`_move_deck`, `_deck_poses`)",
+    "observation": "observation (`_observe`)",
+    "rest": "rest of `step` (wrappers, truth, reward, episode end)",
+}
+
+
+class PartTimer:
+    """Exclusive wall time of wrapped bound methods: a call's time less that of the
+    wrapped calls it makes (so nested parts are not counted twice)."""
+
+    def __init__(self) -> None:
+        self.seconds: dict[str, float] = {}
+        self.calls: dict[str, int] = {}
+        self.on = True
+        self._inner: list[float] = []
+
+    def wrap(self, owner: Any, name: str, part: str) -> bool:
+        """Replace ``owner.name`` by a timed call to it (on the instance); False
+        when ``owner`` has no such method."""
+        method = getattr(owner, name, None)
+        if not callable(method):
+            return False
+        self.seconds.setdefault(part, 0.0)
+        self.calls.setdefault(part, 0)
+        inner, clock = self._inner, time.perf_counter
+
+        def timed(*a: Any, **kw: Any) -> Any:
+            inner.append(0.0)
+            t = clock()
+            try:
+                return method(*a, **kw)
+            finally:
+                dt = clock() - t
+                nested = inner.pop()
+                if inner:
+                    inner[-1] += dt
+                if self.on:
+                    self.seconds[part] += dt - nested
+                    self.calls[part] += 1
+
+        setattr(owner, name, timed)
+        return True
+
+
+def profile_parts(env_id: str, steps: int, seed: int) -> dict[str, Any]:
+    """Where one zero-action step of ``env_id`` goes: the exclusive time of each
+    of :data:`PARTS` in µs per step, and the rest of ``env.step``. The methods of
+    the unwrapped env are wrapped on the instance (the env code is unchanged); the
+    plain step time is measured first, without the wrappers, on the same env."""
+    steps = check_integer("profile_steps", steps, 1)
+    env = gym.make(env_id)
+    u = env.unwrapped
+    action = [zero_action(env.action_space)]
+    env.reset(seed=seed)
+    timed_steps(env, action, 500)
+    plain = timed_steps(env, action, steps)[0]
+    timer = PartTimer()
+    for part, owner, name in PARTS:
+        timer.wrap(getattr(u, owner) if owner else u, name, part)
+    reset: Callable[..., Any] = env.reset
+    total, t_step = 0.0, time.perf_counter
+    for _ in range(steps):
+        t = t_step()
+        _, _, term, trunc, _ = env.step(action[0])
+        total += t_step() - t
+        if term or trunc:
+            timer.on = False
+            reset()
+            timer.on = True
+    env.close()
+    per_step = {k: v / steps * 1e6 for k, v in timer.seconds.items()}
+    step_us = total / steps * 1e6
+    per_step["rest"] = step_us - sum(per_step.values())
+    return {
+        "steps": steps,
+        "step_us": step_us,
+        "step_us_unwrapped": 1e6 / plain,
+        "parts_us": per_step,
+        "calls_per_step": {k: v / steps for k, v in timer.calls.items()},
+    }
+
+
+def profile_all(env_ids: tuple[str, ...], steps: int, seed: int) -> dict[str, Any]:
+    """``profile_parts`` of each id that can be built; the others are skipped with a note."""
+    out: dict[str, Any] = {}
+    for env_id in env_ids:
+        try:
+            out[env_id] = profile_parts(env_id, steps, seed)
+        except Exception as exc:  # an id being built elsewhere: note it and go on
+            print(f"profile-parts: skipping {env_id}: {type(exc).__name__}: {exc}", file=sys.stderr)
+    return out

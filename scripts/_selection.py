@@ -12,6 +12,7 @@ FORECASTER_CODE = (
     "predictors",
     "assets/forecaster",
     "scripts/forecast_benchmark.py",
+    "scripts/_forecast_report.py",
     "scripts/forecast_validation.py",
     "scripts/irregular_benchmark.py",
     "scripts/irregular_data.py",

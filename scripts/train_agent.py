@@ -22,8 +22,10 @@ one decision (``--decision-hz``), and ``--features`` is ``obs``, ``obs_row_margi
 same N seas (seeds ``--curve-seed`` …, full-length episodes of the env id) and writes
 the learning curve to ``curve.jsonl`` (:mod:`agents.training.curves`).
 
-This script imports nothing from ``scripts/``, so the commands recorded with the
-shipped policies (``python scripts/train_agent.py ...``) still run as written.
+Run by path, as the commands recorded with the shipped policies do
+(``python scripts/train_agent.py ...``), it puts the repository root on ``sys.path``
+first, so those commands still run as written. Building or loading the model
+(``--init-from``) is in ``scripts/_train_model.py``.
 
 Outputs in ``out``: ``model.zip``, ``vecnormalize.pkl``, ``train.json`` (the exact
 command, seed, wrapper and wall time), ``best/``, ``checkpoints/``, ``tb/``,
@@ -50,6 +52,13 @@ if str(ROOT) not in sys.path:  # run by path (python scripts/train_agent.py), no
     sys.path.insert(0, str(ROOT))
 
 from scripts._cli import argv_of as _argv_of  # noqa: E402
+from scripts._train_model import (  # noqa: E402
+    init_files,
+    init_record,
+    load_model,
+    make_model,
+    normalized,
+)
 from ship_landing_env.validation import check_integer, check_number  # noqa: E402
 
 __all__ = ["Args", "main", "make_env"]
@@ -253,119 +262,6 @@ def _vec_env(args: Args, n: int, seed: int) -> Any:
     return DummyVecEnv(thunks)
 
 
-def _hyperparameters(args: Args, out: Path) -> dict[str, Any]:
-    """The algorithm's keyword arguments from ``args`` (a new model's and a loaded one's)."""
-    common: dict[str, Any] = {
-        "learning_rate": args.learning_rate,
-        "gamma": args.gamma,
-        "tensorboard_log": str(out / "tb") if args.tensorboard else None,
-        "seed": args.seed,
-        "verbose": args.verbose,
-    }
-    if args.algo == "ppo":
-        common |= {
-            "n_steps": args.n_steps,
-            "batch_size": args.batch_size,
-            "n_epochs": args.n_epochs,
-            "ent_coef": args.ent_coef,
-            "gae_lambda": args.gae_lambda,
-            "clip_range": args.clip_range,
-            "target_kl": args.target_kl,
-        }
-    elif args.algo == "sac":
-        common["batch_size"] = max(args.batch_size, 256)
-    else:
-        raise ValueError(f"algo: unknown {args.algo!r}; allowed: ppo, sac")
-    return common
-
-
-def _algorithm(args: Args) -> Any:
-    from stable_baselines3 import PPO, SAC
-
-    return PPO if args.algo == "ppo" else SAC
-
-
-def _make_model(args: Args, venv: Any, out: Path) -> Any:
-    policy_kwargs = {"net_arch": list(args.net_arch), "log_std_init": args.log_std_init}
-    params = _hyperparameters(args, out)
-    policy: Any = "MlpPolicy"
-    if args.commit_head:
-        from agents.policies.commit_head import CommitHeadPolicy
-
-        policy = CommitHeadPolicy
-    return _algorithm(args)(policy, venv, policy_kwargs=policy_kwargs, device="cpu", **params)
-
-
-def _init_paths(args: Args) -> tuple[Path, Path]:
-    """The model zip of ``init_from`` and its VecNormalize statistics; errors name the field."""
-    from agents.policies.sb3 import vecnormalize_path
-
-    zip_path = Path(str(args.init_from))
-    if not zip_path.is_file():
-        raise FileNotFoundError(f"init_from: no model zip at {zip_path}")
-    stats = vecnormalize_path(zip_path)
-    if stats is None:
-        raise FileNotFoundError(
-            f"init_from: no VecNormalize statistics beside {zip_path} "
-            f"({zip_path.stem}_vecnormalize.pkl, vecnormalize.pkl, or a checkpoint's "
-            "PREFIX_vecnormalize_N_steps.pkl)"
-        )
-    return zip_path, stats
-
-
-def _init_files(args: Args, raw: Any, out: Path) -> tuple[Path, Path, slice | None]:
-    """The model and statistics to start from: ``init_from``'s, or, when this env's
-    observation has the wind block that the saved agent's lacks, a widened copy of
-    them in ``out/init_widened`` (:mod:`agents.training.transfer`; the new entries'
-    statistics from 64 resets of this env). Also returns the inserted block."""
-    import pickle
-
-    from agents.training.transfer import inserted_block, widen_agent
-
-    zip_path, stats_path = _init_paths(args)
-    with open(stats_path, "rb") as f:
-        old_space = pickle.load(f).observation_space  # the run's own saved statistics
-    new_space = raw.observation_space
-    if old_space.shape == new_space.shape:
-        return zip_path, stats_path, None
-    if args.algo != "ppo" or args.wrapper not in ("end_to_end", "none"):
-        raise ValueError(
-            f"init_from: the saved agent's observation {old_space.shape} is not this env's "
-            f"{new_space.shape}; widening it is for PPO with --wrapper end_to_end or none"
-        )
-    probe = make_env(args, 0, args.seed + 30_000, full_episodes=True)()
-    try:
-        layout = probe.unwrapped.layout
-        block = inserted_block(int(old_space.shape[0]), int(new_space.shape[0]), layout)
-        assert block is not None  # the shapes differ
-        samples = [probe.reset(seed=args.seed + 30_000 + i)[0] for i in range(64)]
-    finally:
-        probe.close()
-    print(f"init_from: inserting zero-weight inputs {block.start}:{block.stop} (wind)")
-    zip_w, stats_w = widen_agent(
-        zip_path, stats_path, new_space, block, samples, out / "init_widened"
-    )
-    return zip_w, stats_w, block
-
-
-def _normalized(args: Args, raw: Any, stats: Path | None) -> Any:
-    """The training envs behind ``VecNormalize``: new statistics, or ``stats``
-    (``init_from``'s)."""
-    from stable_baselines3.common.vec_env import VecNormalize
-
-    if stats is None:
-        return VecNormalize(raw, gamma=args.gamma)
-    venv = VecNormalize.load(str(stats), raw)
-    venv.training, venv.norm_reward, venv.gamma = True, True, args.gamma
-    return venv
-
-
-def _load_model(args: Args, venv: Any, out: Path, zip_path: Path) -> Any:
-    """``init_from``'s model on ``venv``, with this run's hyperparameters (the network
-    and its initial spread are the saved model's); its step count carries on."""
-    return _algorithm(args).load(zip_path, env=venv, device="cpu", **_hyperparameters(args, out))
-
-
 def main(args: Args) -> Path:
     """Train, save ``model.zip`` + ``vecnormalize.pkl`` + ``train.json``; return ``out``."""
     import torch
@@ -396,8 +292,9 @@ def main(args: Args) -> Path:
     if args.init_from is not None and args.bc_steps > 0:
         raise ValueError("init_from, bc_steps: a warm start is either a saved model or cloning")
     raw = _vec_env(args, args.n_envs, args.seed)
-    init = _init_files(args, raw, out) if args.init_from is not None else None
-    venv = _normalized(args, raw, None if init is None else init[1])
+    probe = make_env(args, 0, args.seed + 30_000, full_episodes=True)
+    init = init_files(args, raw, out, probe) if args.init_from is not None else None
+    venv = normalized(args, raw, None if init is None else init[1])
     callbacks: list[Any] = []
     eval_env = None
     if args.eval_freq > 0:
@@ -430,7 +327,7 @@ def main(args: Args) -> Path:
         from agents.training.warmup import CriticWarmup
 
         callbacks.append(CriticWarmup(args.critic_warmup_steps, verbose=1))
-    model = _make_model(args, venv, out) if init is None else _load_model(args, venv, out, init[0])
+    model = make_model(args, venv, out) if init is None else load_model(args, venv, out, init[0])
     bc: dict[str, float] = {}
     if args.bc_steps > 0:
         bc = _warm_start(args, model, venv)
@@ -463,7 +360,7 @@ def _meta(
     init: tuple[Path, Path, slice | None] | None = None,
 ) -> dict[str, Any]:
     """The training record (``train.json``); ``wall_time_s`` None while training;
-    ``init``: :func:`_init_files`' answer (a run with ``init_from``)."""
+    ``init``: :func:`~scripts._train_model.init_files`' answer (a run with ``init_from``)."""
     return {
         "command": "python -m scripts.train_agent " + shlex.join(_argv_of(args)),
         "seed": args.seed,
@@ -476,7 +373,7 @@ def _meta(
         "episode_seconds": args.episode_seconds,
         "timesteps": args.timesteps,
         "behaviour_cloning": bc,
-        "init_from": _init_record(args, None if init is None else init[2]),
+        "init_from": init_record(args, None if init is None else init[2]),
         "curriculum": {
             "start_scale": args.curriculum_start_scale,
             "approach_scale": args.curriculum_approach_scale,
@@ -488,22 +385,6 @@ def _meta(
         else None,
         "wall_time_s": wall_time_s,
         "code_commit": _git_commit(),
-    }
-
-
-def _init_record(args: Args, widened: slice | None = None) -> dict[str, Any] | None:
-    """The saved model a run went on from: its path and the hashes of its files, and
-    the observation entries inserted to carry it over (``widened_inputs``)."""
-    if args.init_from is None:
-        return None
-    from agents.evaluation.provenance import file_sha256
-
-    zip_path, stats = _init_paths(args)
-    return {
-        "model": str(zip_path),
-        "model_sha256": file_sha256(zip_path),
-        "vecnormalize_sha256": file_sha256(stats),
-        "widened_inputs": None if widened is None else [widened.start, widened.stop],
     }
 
 

@@ -6,12 +6,13 @@ from __future__ import annotations
 
 from typing import Any
 
-from scripts._records import commit_label
+from agents.evaluation.provenance import commit_label
 
 FORECASTER_CODE = (
     "predictors",
     "assets/forecaster",
     "scripts/forecast_benchmark.py",
+    "scripts/_forecast_report.py",
     "scripts/forecast_validation.py",
     "scripts/irregular_benchmark.py",
     "scripts/irregular_data.py",

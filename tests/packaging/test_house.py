@@ -32,9 +32,7 @@ SKIPPED_DIRS = frozenset(
     }
 )
 """Folders the walk without git never enters (and any ``*.egg-info``)."""
-BEING_SPLIT: dict[str, str] = {
-    "agents/evaluation/envelope.py": "split on its own branch, with the envelope's other changes",
-}
+BEING_SPLIT: dict[str, str] = {}
 """Files over the limit whose split is under way elsewhere, and why they wait. An entry
 must go as soon as its file is within the limit (the test says so)."""
 

@@ -21,9 +21,10 @@ argument sees it too.
 
 from __future__ import annotations
 
+import difflib
 import math
 import reprlib
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from typing import Any
 
 import numpy as np
@@ -34,6 +35,8 @@ __all__ = [
     "check_number",
     "check_vector",
     "describe",
+    "did_you_mean",
+    "join_or",
 ]
 
 _NUMBER_TYPES = (int, float, np.integer, np.floating)
@@ -53,6 +56,23 @@ def describe(value: Any) -> str:
     if isinstance(value, np.ndarray):
         return f"an array of shape {value.shape} and dtype {value.dtype}"
     return f"{_repr.repr(value)} ({type(value).__name__})"
+
+
+def join_or(words: list[str]) -> str:
+    """``"a"``, ``"a or b"``, ``"a, b or c"``."""
+    return words[0] if len(words) == 1 else f"{', '.join(words[:-1])} or {words[-1]}"
+
+
+def did_you_mean(word: object, choices: Iterable[str], n: int = 3) -> str:
+    """``"did you mean 'forecaster'?"`` for the names of ``choices`` nearest to
+    ``word`` (:func:`difflib.get_close_matches`, up to ``n``), ``""`` when none is
+    near or ``word`` is not a string."""
+    if not isinstance(word, str):
+        return ""
+    near = difflib.get_close_matches(word, list(choices), n=n, cutoff=0.6)
+    if not near:
+        return ""
+    return f"did you mean {join_or([repr(c) for c in near])}?"
 
 
 def _scalar(value: Any) -> Any:

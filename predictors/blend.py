@@ -291,7 +291,7 @@ class BlendForecaster:
 
 def load_member(name: str) -> DistributionForecaster:
     """A registered forecaster by name, checked to have ``predict_distribution``."""
-    from predictors import load_forecaster
+    from predictors.registry import load_forecaster
 
     f = load_forecaster(name)
     if not isinstance(f, DistributionForecaster):

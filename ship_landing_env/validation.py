@@ -21,15 +21,14 @@ same checks, and ``predictors`` never imports ``ship_landing_env``.
 
 from __future__ import annotations
 
-import difflib
-from collections.abc import Iterable
-
 from predictors._validation import (
     ArgumentTypeError,
     check_integer,
     check_number,
     check_vector,
     describe,
+    did_you_mean,
+    join_or,
 )
 
 __all__ = [
@@ -41,20 +40,3 @@ __all__ = [
     "did_you_mean",
     "join_or",
 ]
-
-
-def join_or(words: list[str]) -> str:
-    """``"a"``, ``"a or b"``, ``"a, b or c"``."""
-    return words[0] if len(words) == 1 else f"{', '.join(words[:-1])} or {words[-1]}"
-
-
-def did_you_mean(word: object, choices: Iterable[str], n: int = 3) -> str:
-    """``"did you mean 'forecaster'?"`` for the names of ``choices`` nearest to
-    ``word`` (:func:`difflib.get_close_matches`, up to ``n``), ``""`` when none is
-    near or ``word`` is not a string."""
-    if not isinstance(word, str):
-        return ""
-    near = difflib.get_close_matches(word, list(choices), n=n, cutoff=0.6)
-    if not near:
-        return ""
-    return f"did you mean {join_or([repr(c) for c in near])}?"

@@ -22,6 +22,7 @@ last sample instead of by the history: evaluation only."""
 
 from __future__ import annotations
 
+import textwrap
 from typing import Any
 
 import numpy as np
@@ -29,12 +30,20 @@ from numpy.typing import NDArray
 
 from predictors._validation import check_integer, check_number
 from predictors.base import Forecaster, TruthForecaster
+from predictors.registry import forecaster_entries, forecaster_entry, forecaster_names
 from ship_landing_env.deck import CompositeSineDeck
 from ship_landing_env.envs import config as cfg
 from ship_landing_env.obs import FORECAST_SCALE
 from ship_landing_env.sim.sensors import Measurement
 
-__all__ = ["DeckObserver", "ObserverAttributes", "check_spread_forecaster", "resolve_forecaster"]
+__all__ = [
+    "DeckObserver",
+    "ObserverAttributes",
+    "check_spread_forecaster",
+    "fill_forecaster_names",
+    "resolve_forecaster",
+    "spread_forecaster_text",
+]
 
 _NO_FORECASTER_DT = 0.5
 """Sample interval of the (unused) history when the env has no forecaster (s)."""
@@ -42,27 +51,20 @@ _EPS_S = 1e-9
 
 
 def resolve_forecaster(value: Any) -> Forecaster | None:
-    """A :class:`~predictors.Forecaster` from a name (``predictors.forecaster_names()``
-    or ``"oracle"``), an instance, or ``None``.
+    """A :class:`~predictors.Forecaster` from a name of :mod:`predictors.registry`
+    (``predictors.forecaster_names(privileged=True)``: the names
+    ``load_forecaster`` builds and ``"oracle"``), an instance, or ``None``.
 
-    Raises ``ValueError`` naming the field for an unknown name or an object that
-    is not a forecaster."""
+    Raises ``ValueError`` naming the field for an unknown name (with the nearest
+    names) or an object that is not a forecaster."""
     if value is None:
         return None
     if isinstance(value, str):
-        from predictors import forecaster_names, load_forecaster
-
-        allowed = (*forecaster_names(), "oracle")
-        if value not in allowed:
-            raise ValueError(
-                f"forecaster: unknown name {value!r}; allowed: {', '.join(allowed)}, "
-                "a Forecaster instance or None"
-            )
-        if value == "oracle":
-            from predictors import OracleForecaster
-
-            return OracleForecaster()
-        return load_forecaster(value)
+        entry = forecaster_entry(
+            value, "forecaster", tail=", a Forecaster instance or None"
+        )  # the oracle too: the env binds it to each episode's deck
+        built: Forecaster = entry.builder(**entry.defaults)
+        return built
     if not isinstance(value, Forecaster):
         missing = [a for a in ("dt", "window", "horizon", "predict") if not hasattr(value, a)]
         raise ValueError(
@@ -73,6 +75,29 @@ def resolve_forecaster(value: Any) -> Forecaster | None:
     check_integer("forecaster.window", value.window, 1, 100_000)
     check_integer("forecaster.horizon", value.horizon, 1, 10_000)
     return value
+
+
+def spread_forecaster_text() -> str:
+    """``"ar_long, kalman, ... and lstm_ar_blend"``: the registered forecasters with
+    a spread (``predict_distribution``), for messages and docstrings."""
+    names = [e.name for e in forecaster_entries() if e.distribution]
+    return names[0] if len(names) == 1 else f"{', '.join(names[:-1])} and {names[-1]}"
+
+
+def fill_forecaster_names(cls: type, indent: str = "\n      ") -> None:
+    """Put the registered forecaster names into ``cls``'s docstring, in place of
+    ``{forecaster_names}`` and ``{spread_forecasters}``, wrapped to 80 columns with
+    ``indent`` (no-op under ``python -OO``)."""
+    if not cls.__doc__:
+        return
+
+    def names(entries: list[str]) -> str:
+        return indent.join(textwrap.wrap(", ".join(f"``{n}``" for n in entries), 72))
+
+    spread = [e.name for e in forecaster_entries() if e.distribution]
+    cls.__doc__ = cls.__doc__.replace(
+        "{forecaster_names}", names(list(forecaster_names()))
+    ).replace("{spread_forecasters}", names(spread))
 
 
 def check_spread_forecaster(forecaster: Forecaster | None, spread: Any) -> bool:
@@ -93,8 +118,7 @@ def check_spread_forecaster(forecaster: Forecaster | None, spread: Any) -> bool:
     if not callable(getattr(forecaster, "predict_distribution", None)):
         raise ValueError(
             f"forecast_spread: True needs a forecaster with predict_distribution; {name} has "
-            "none (ar_long, kalman, linear_direct, linear_irregular, lstm_sea, lstm_sea_long "
-            "and lstm_ar_blend have one)"
+            f"none ({spread_forecaster_text()} have one)"
         )
     if getattr(forecaster, "gaussian", True) is False:
         raise ValueError(

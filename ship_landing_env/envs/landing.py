@@ -11,6 +11,7 @@ from gymnasium.utils import EzPickle
 
 from ship_landing_env.envs import config as cfg
 from ship_landing_env.envs.base import ShipLandingBase
+from ship_landing_env.envs.deck_observer import fill_forecaster_names
 from ship_landing_env.envs.docs import fill_docstring
 from ship_landing_env.obs import ObservationLayout
 from ship_landing_env.rest import rest_ratios
@@ -153,11 +154,12 @@ class LandingEnv(ShipLandingBase):
     - ``sea``: ``"sea_state_5"`` (random per episode, default), ``"sea_state_5_paper"``,
       ``"knox"``, or a ``CompositeSineDeck``.
     - ``forecaster``: a name of ``predictors.forecaster_names()``, ``"oracle"``, an
-      instance (``dt``, ``window``, ``horizon``, ``predict``) or ``None`` (no forecast block).
+      instance (``dt``, ``window``, ``horizon``, ``predict``) or ``None`` (no forecast
+      block). The names:
+      {forecaster_names}.
     - ``forecast_spread``: ``False`` (default) or ``True``: add the forecast's standard
       deviations to the observation (a forecaster with ``predict_distribution``:
-      ``ar_long``, ``kalman``, ``linear_direct``, ``linear_irregular``, ``lstm_sea``,
-      ``lstm_sea_long``, ``lstm_ar_blend``; zeros for ``"oracle"``).
+      {spread_forecasters}; zeros for ``"oracle"``).
     - ``sensor_noise``: ``"mru"`` (default), ``"none"`` or three standard deviations.
     - ``rest_criteria``: ``RestCriteria`` or a dict of its fields; ``landing_criteria``:
       ``LandingCriteria``.
@@ -366,3 +368,4 @@ class LandingEnv(ShipLandingBase):
 
 
 fill_docstring(LandingEnv, ObservationLayout(20, wind=True))
+fill_forecaster_names(LandingEnv)

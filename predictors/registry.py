@@ -93,10 +93,11 @@ class ForecasterEntry:
         """The keyword arguments the builder takes."""
         return tuple(inspect.signature(self.builder).parameters)
 
-    def gives(self) -> str:
-        """What it gives, in a few words (``ship-landing list``, the docstrings)."""
+    def gives(self, history: bool = True) -> str:
+        """What it gives, in a few words (``ship-landing list``, the docstrings);
+        ``history=False`` leaves out the long history (a caller that states it)."""
         parts = ["mean and spread" if self.distribution else "mean"]
-        if self.long_history:
+        if self.long_history and history:
             parts.append(f"history > {LONG_HISTORY_S:g} s")
         if self.needs_torch:
             parts.append("needs torch")

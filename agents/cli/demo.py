@@ -86,14 +86,17 @@ def _namespace(
 def demo_evaluate(args: argparse.Namespace) -> int:
     """Fly the groups of :data:`DEMO_GROUPS` (a group with 0 episodes is left
     out) and print one table per env; 130 if Ctrl-C cut a group short."""
-    from agents.cli.evaluate import _trained_env, fly, write_flight_json
+    from agents.cli.evaluate import fly, write_flight_json
     from agents.evaluation.scoring import format_legend, format_seas, format_table
-    from agents.policies.registry import policy_names
+    from agents.policies.registry import policy_entries
 
     out = Path(args.out)
     ids = _demo_ids()
-    trained_on = {name: _trained_env(name) for name in policy_names()}
-    elsewhere = [(n, t) for n, t in trained_on.items() if t is not None and t not in ids]
+    entries = policy_entries()
+    suits = {e.name: e.suits for e in entries}  # empty: every id
+    elsewhere = [  # the shipped agents trained on ids the demo does not fly
+        (e.name, e.suits[0]) for e in entries if e.path and e.suits and not set(e.suits) & set(ids)
+    ]
     print(
         f"Landing evaluation, seed {args.seed}: the scripted rules, and the shipped agents "
         "trained for each id."
@@ -108,7 +111,7 @@ def demo_evaluate(args: argparse.Namespace) -> int:
         if n == 0:
             continue
         env_ids = [env for env, _ in envs]
-        policies = [p for p, t in trained_on.items() if t is None or t in env_ids]
+        policies = [p for p, t in suits.items() if not t or set(t) & set(env_ids)]
         ns = _namespace(args, policies, env_ids, n, out / f"demo_{group}.json")
         flight = fly(ns)
         for env, what in envs:

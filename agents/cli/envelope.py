@@ -69,7 +69,7 @@ def _fraction(text: str) -> float:
 
 def add_envelope_parser(sub: Any, func: Any) -> None:
     """Register the ``envelope`` subcommand on the ``ship-landing`` parser."""
-    from agents.cli.evaluate import POLICY_HELP
+    from agents.cli.evaluate import policy_help
     from agents.evaluation.backends import ADDRESS_HELP, BACKEND_HELP, BACKENDS
     from ship_landing_env.sim.wind import WIND_SPEED_MAX_KN
 
@@ -82,7 +82,7 @@ def add_envelope_parser(sub: Any, func: Any) -> None:
         'state. Ctrl-C keeps the finished cells (written with "complete": false) and exits '
         "with status 130; --resume skips the cells already in --json.",
     )
-    sp.add_argument("--policy", action="append", required=True, help=POLICY_HELP)
+    sp.add_argument("--policy", action="append", required=True, help=policy_help())
     sp.add_argument("--env", default=DEFAULT_ENV, help=f"environment id (default {DEFAULT_ENV})")
     sp.add_argument(
         "--sea-states",
@@ -204,15 +204,19 @@ def _check_policies(cfg: Any) -> None:
     the highest values of every axis): a bad policy or a value the env rejects
     fails here, in one line, not in a worker. A saved agent runs on the id it was
     trained on only, as in ``ship-landing evaluate``."""
-    from agents.cli.evaluate import _trained_env
     from agents.evaluation.envelope import cell_spec, make_cell_env
-    from agents.policies.registry import make_policy
+    from agents.policies.registry import make_policy, policy_env_ids, resolve_policy_path
 
     for policy in cfg.policies:
-        trained = _trained_env(policy)
-        if trained is not None and trained != cfg.env_id:
+        suits = policy_env_ids(policy, "--policy")  # raises for unknown names / missing files
+        if suits and cfg.env_id not in suits:
+            if resolve_policy_path(policy, "--policy") is None:  # a registered policy
+                raise ValueError(
+                    f"--policy {policy}: flies only on {', '.join(suits)}, not on --env "
+                    f"{cfg.env_id}"
+                )
             raise ValueError(
-                f"--policy {policy}: trained on {trained}, not on --env {cfg.env_id}; a saved "
+                f"--policy {policy}: trained on {suits[0]}, not on --env {cfg.env_id}; a saved "
                 "agent's envelope runs on the id it was trained on"
             )
     cells = cfg.grid.cells()

@@ -44,15 +44,41 @@ DEFAULT_ENV = "ShipLanding/TimingIrregular-v2"
 """The newest Timing id: ``evaluate`` flies it unless ``--env`` names others."""
 DEFAULT_SEA = "sea_state_5"
 
-POLICY_HELP = (
-    "naive, reactive, forecast, oracle, a shipped SB3 policy or ensemble (ppo_timing, "
-    "ppo_landing, e2e_bc_ensemble_landing_v1, ...; the README lists them), a path to an "
-    "SB3 .zip or to an ensemble manifest (NAME.ensemble.json), or a run folder (rl-zoo3's "
-    "logs/ALGO/ENV_N, or scripts/train_agent.py's --out); repeat to compare. A saved "
-    "agent comes with its VecNormalize statistics (vecnormalize.pkl), which are "
-    "unpickled: unpickling can run arbitrary code, so load only agents from sources you "
-    "trust (as with SB3's load)."
-)
+
+def policy_help() -> str:
+    """``--policy``'s help, from the policy registry (:mod:`agents.policies.registry`)."""
+    from agents.policies.registry import policy_entries
+
+    registered = [e for e in policy_entries() if e.path is None]
+    shipped = [e.name for e in policy_entries() if e.path is not None]
+    own = ", ".join(
+        f"{e.name}" + (f" (on {', '.join(e.suits)})" if e.suits else "") for e in registered
+    )
+    return (
+        f"a registered policy ({own}), a shipped SB3 policy or ensemble ({', '.join(shipped)}; "
+        "ship-landing list shows the id each was trained on), a path to an SB3 .zip or to an "
+        "ensemble manifest (NAME.ensemble.json), or a run folder (rl-zoo3's logs/ALGO/ENV_N, "
+        "or scripts/train_agent.py's --out); repeat to compare. A saved agent comes with its "
+        "VecNormalize statistics (vecnormalize.pkl), which are unpickled: unpickling can run "
+        "arbitrary code, so load only agents from sources you trust (as with SB3's load)."
+    )
+
+
+def env_kwargs_help() -> str:
+    """``--env-kwargs``'s help, naming the registered forecasters (:mod:`predictors.registry`)."""
+    from predictors.registry import forecaster_names
+
+    return (
+        "extra keyword arguments of the env constructor, as a JSON object "
+        '(e.g. \'{"sensor_noise": null}\' or \'{"forecaster": "ar_long"}\'; forecasters: '
+        f'{", ".join(forecaster_names(privileged=True))}); a "sea" here is the same as --sea'
+    )
+
+
+def __getattr__(name: str) -> Any:
+    if name == "POLICY_HELP":  # the help of the registry as it is now
+        return policy_help()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def add_evaluate_parser(sub: Any, func: Any) -> None:
@@ -65,7 +91,7 @@ def add_evaluate_parser(sub: Any, func: Any) -> None:
         'the run, keeps the finished episodes (written with "complete": false) and exits '
         "with status 130.",
     )
-    sp.add_argument("--policy", action="append", required=True, help=POLICY_HELP)
+    sp.add_argument("--policy", action="append", required=True, help=policy_help())
     sp.add_argument(
         "--env",
         action="append",
@@ -118,8 +144,7 @@ def add_evaluate_parser(sub: Any, func: Any) -> None:
         "--env-kwargs",
         type=json_object,
         default={},
-        help="extra keyword arguments of the env constructor, as a JSON object "
-        '(e.g. \'{"sensor_noise": null}\'); a "sea" here is the same as --sea',
+        help=env_kwargs_help(),
     )
     from agents.evaluation.backends import ADDRESS_HELP, BACKEND_HELP, BACKENDS
 
@@ -195,9 +220,8 @@ def _check_args(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _trained_env(policy: str) -> str | None:
-    """The env id a saved SB3 policy was trained on (None for scripted ones)."""
-    from agents.policies.registry import resolve_policy_path
-    from agents.policies.sb3 import policy_metadata
+    """The env id a saved SB3 policy was trained on (None for registered ones)."""
+    from agents.policies.registry import policy_metadata, resolve_policy_path
 
     path = resolve_policy_path(policy, "--policy")  # raises for unknown names / missing files
     if path is None:
@@ -205,18 +229,30 @@ def _trained_env(policy: str) -> str | None:
     return str(policy_metadata(path).get("env_id") or "") or None
 
 
+def suited_envs(policy: str, envs: list[str], where: str = "in --env") -> list[str]:
+    """The ids of ``envs`` that ``policy`` flies on (the registry's ``suits``; a
+    saved agent: the id it was trained on). ``ValueError`` if none, and for an
+    unknown name or a missing file."""
+    from agents.policies.registry import policy_env_ids, resolve_policy_path
+
+    suits = policy_env_ids(policy, "--policy")
+    fit = [e for e in envs if not suits or e in suits]
+    if not fit:
+        saved = resolve_policy_path(policy, "--policy") is not None
+        what = f"trained on {suits[0]}" if saved else f"flies only on {', '.join(suits)}"
+        raise ValueError(f"--policy {policy}: {what}, not {where} {envs}")
+    return fit
+
+
 def _specs(args: argparse.Namespace, kwargs: dict[str, Any]) -> list[Any]:
-    """Every (policy, env) pair that fits: a saved policy runs on its training env."""
+    """Every (policy, env) pair that fits: a saved policy runs on its training env,
+    a registered one on the ids it suits."""
     from agents.evaluation.run import EvalSpec, make_eval_env
     from agents.policies.registry import make_policy
 
     specs = []
     for policy in args.policy:
-        trained = _trained_env(policy)
-        envs = [e for e in args.env if trained in (None, e)]
-        if not envs:
-            raise ValueError(f"--policy {policy}: trained on {trained}, not in --env {args.env}")
-        for env_id in envs:
+        for env_id in suited_envs(policy, args.env):
             spec = EvalSpec(policy, env_id, args.sea, kwargs)  # None: the id's own sea
             env = make_eval_env(spec)  # fail here, in one line, not in a worker
             try:

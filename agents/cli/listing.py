@@ -1,5 +1,6 @@
 """``ship-landing list``: the registered ids with their spaces, the forecasters with
-what they give, and the policies with the ids they suit.
+what they give (:mod:`predictors.registry`), and the policies with their family and
+the ids they suit (:mod:`agents.policies.registry`).
 
 The README's table of ids and spaces is :func:`ids_markdown`'s output
 (``ship-landing list --markdown``); ``tests/docs/test_readme.py`` checks that the two agree,
@@ -84,33 +85,49 @@ def ids_markdown() -> str:
     return "\n".join(lines)
 
 
-def forecaster_rows() -> list[tuple[str, str]]:
-    """(name, what it gives) of every forecaster :func:`predictors.load_forecaster` builds."""
-    from predictors import forecaster_names, load_forecaster
+def default_forecasters() -> dict[str, str]:
+    """Env id → the name of the forecaster it is built with by default: its
+    registered ``forecaster`` keyword, else the environments' default
+    (``ship_landing_env.envs.config.DEFAULT_FORECASTER``)."""
+    import gymnasium as gym
 
-    out = []
-    for name in forecaster_names():
-        f = load_forecaster(name)
-        gives = "mean and spread" if hasattr(f, "predict_distribution") else "mean"
-        out.append((name, f"{gives}, {f.window} samples of history at {f.dt:g} s"))
-    out.append(("oracle", "the true future (evaluation only: forecaster='oracle' in gym.make)"))
+    from ship_landing_env.envs.config import DEFAULT_FORECASTER
+
+    out = {}
+    for env_id in env_ids():
+        name = gym.spec(env_id).kwargs.get("forecaster", DEFAULT_FORECASTER)
+        if isinstance(name, str):
+            out[env_id] = name
     return out
 
 
-def policy_rows() -> list[tuple[str, str]]:
-    """(name, the ids it suits) of every policy name :func:`make_policy` accepts."""
-    from agents.policies.registry import policy_names, resolve_policy_path
-    from agents.policies.sb3 import policy_metadata
+def forecaster_rows() -> list[tuple[str, str, str]]:
+    """(name, what it gives, description) of every forecaster of
+    :mod:`predictors.registry`, the ones :func:`predictors.load_forecaster` builds
+    first (each is built, to read its history), then the oracle; with the ids
+    that use it by default."""
+    from predictors.registry import forecaster_entries, load_forecaster
 
+    defaults = default_forecasters()
     out = []
-    for name in policy_names():
-        path = resolve_policy_path(name)
-        if path is None:
-            out.append((name, "every id (a scripted rule)"))
-        else:
-            trained = str(policy_metadata(path).get("env_id") or "")
-            out.append((name, f"{trained} (trained there)" if trained else "any id"))
+    for entry in forecaster_entries(privileged=True):
+        gives = entry.gives(history=entry.privileged)
+        if not entry.privileged:
+            f = load_forecaster(entry.name)
+            gives += f", {f.window * f.dt:g} s of history ({f.window} samples at {f.dt:g} s)"
+        ids = [i.removeprefix(ENV_PREFIX) for i, n in defaults.items() if n == entry.name]
+        if ids:
+            gives += f"; default of {', '.join(ids)}"
+        out.append((entry.name, gives, entry.description))
     return out
+
+
+def policy_rows() -> list[tuple[str, str, str, str]]:
+    """(name, family, the ids it suits, description) of every policy of
+    :mod:`agents.policies.registry` (the names :func:`make_policy` accepts)."""
+    from agents.policies.registry import policy_entries
+
+    return [(e.name, e.family, e.suits_text(), e.description) for e in policy_entries()]
 
 
 def run_list(args: argparse.Namespace) -> int:
@@ -123,11 +140,20 @@ def run_list(args: argparse.Namespace) -> int:
         plain = f"{action}; observation {obs}".replace("`", "")
         print(f"  {env_id:<{width}}  {task}; {plain}")
     print("\nForecasters (gym.make(..., forecaster=NAME)):")
-    for name, gives in forecaster_rows():
+    for name, gives, description in forecaster_rows():
         print(f"  {name:<18} {gives}")
-    print("\nPolicies (ship-landing evaluate --policy NAME):")
-    for name, suits in policy_rows():
-        print(f"  {name:<34} {suits}")
+        print(f"  {'':<18} {description}")
+    print(
+        "\nPolicies (ship-landing evaluate --policy NAME), with their family and the ids they suit:"
+    )
+    rows = policy_rows()
+    name_w = max(len(r[0]) for r in rows)
+    family_w = max(len(r[1]) for r in rows)
+    for name, family, suits, description in rows:
+        print(f"  {name:<{name_w}}  {family:<{family_w}}  {suits}")
+        if family in ("sb3", "ensemble"):
+            continue  # the family says what a shipped agent is
+        print(f"  {'':<{name_w}}  {'':<{family_w}}  {description}")
     return 0
 
 

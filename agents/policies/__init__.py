@@ -1,6 +1,7 @@
 """Landing policies: the scripted rules (:mod:`~agents.policies.scripted`), shipped
-and saved SB3 agents, and the registry that makes either by name
-(:func:`make_policy`, :mod:`~agents.policies.registry`).
+and saved SB3 agents, and the registry that makes any of them by name
+(:func:`make_policy`, :mod:`~agents.policies.registry`: one table of every policy,
+to which :func:`register_policy` adds one).
 
 The registry is imported on first use, so the decision features can import the
 scripted rules without a cycle.
@@ -14,20 +15,30 @@ from typing import TYPE_CHECKING, Any
 if TYPE_CHECKING:
     from agents.policies.registry import (
         Policy,
+        PolicyEntry,
         SB3Policy,
         make_policy,
         needs_oracle_forecast,
+        policy_entries,
+        policy_entry,
         policy_names,
+        register_policy,
         resolve_policy_path,
+        unregister_policy,
     )
 
 __all__ = [
     "Policy",
+    "PolicyEntry",
     "SB3Policy",
     "make_policy",
     "needs_oracle_forecast",
+    "policy_entries",
+    "policy_entry",
     "policy_names",
+    "register_policy",
     "resolve_policy_path",
+    "unregister_policy",
 ]
 
 

@@ -40,6 +40,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from agents.envinfo import EnvFacts
+from agents.policies.registry import ENSEMBLE_SUFFIX, resolve_policy_path
 
 __all__ = [
     "COMBINES",
@@ -51,8 +52,6 @@ __all__ = [
     "read_manifest",
 ]
 
-ENSEMBLE_SUFFIX = ".ensemble.json"
-"""How an ensemble manifest's file name ends."""
 COMBINES: tuple[str, ...] = ("median", "mean")
 """Ways to combine the members' commands (per component)."""
 
@@ -93,8 +92,6 @@ def read_manifest(path: Path) -> dict[str, Any]:
 
 def _member_zips(path: Path, members: list[str]) -> list[Path]:
     """The ``.zip`` files of a manifest's ``members`` (names and relative paths resolved)."""
-    from agents.policies.registry import resolve_policy_path
-
     base = Path(path).parent
     out: list[Path] = []
     for m in members:
@@ -135,10 +132,10 @@ def _common_env(path: Path, data: dict[str, Any], metas: list[dict[str, Any]]) -
 
 def ensemble_metadata(path: Path) -> dict[str, Any]:
     """The manifest, with ``env_id`` taken from the members' own records."""
-    from agents.policies.sb3 import policy_metadata
+    from agents.policies.sb3 import zip_metadata
 
     data = read_manifest(path)
-    metas = [policy_metadata(z) for z in _member_zips(path, data["members"])]
+    metas = [zip_metadata(z) for z in _member_zips(path, data["members"])]
     return data | {"env_id": _common_env(path, data, metas)}
 
 

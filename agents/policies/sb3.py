@@ -40,10 +40,11 @@ from agents.features.end_to_end import (
     end_to_end_size,
     steps_per_decision,
 )
+from agents.policies.registry import policy_metadata as registry_metadata
 from agents.policies.scripted import LandingFlight, landing_command
 from ship_landing_env.obs import unpack_observation
 
-__all__ = ["ALGOS", "SB3Policy", "policy_metadata", "saved_agent_zip"]
+__all__ = ["ALGOS", "SB3Policy", "policy_metadata", "saved_agent_zip", "zip_metadata"]
 
 ALGOS: tuple[str, ...] = ("a2c", "ddpg", "dqn", "ppo", "sac", "td3")
 """``algo`` values a saved agent may name (the Stable-Baselines3 algorithms)."""
@@ -198,15 +199,17 @@ def _zoo_metadata(params: Path) -> dict[str, Any]:
 
 
 def policy_metadata(zip_path: Path) -> dict[str, Any]:
+    """How the agent in ``zip_path`` was trained (:func:`zip_metadata`); for an
+    ensemble manifest (:mod:`agents.policies.ensemble`), the manifest with its
+    members' common ``env_id`` (:func:`agents.policies.registry.policy_metadata`,
+    which reads any saved policy file by its family)."""
+    return registry_metadata(zip_path)
+
+
+def zip_metadata(zip_path: Path) -> dict[str, Any]:
     """How the agent in ``zip_path`` was trained, in the ``train.json`` format
     (see :class:`SB3Policy`): its ``NAME.json`` / ``train.json`` sidecar, else
-    rl-zoo3's saved ``config.yml`` and ``args.yml`` translated; ``{}`` if neither.
-    For an ensemble manifest (:mod:`agents.policies.ensemble`), the manifest with
-    its members' common ``env_id``."""
-    from agents.policies.ensemble import ensemble_metadata, is_manifest
-
-    if is_manifest(zip_path):
-        return ensemble_metadata(Path(zip_path))
+    rl-zoo3's saved ``config.yml`` and ``args.yml`` translated; ``{}`` if neither."""
     meta_path = _sidecar(zip_path, ".json", "train.json")
     if meta_path is not None:
         try:
@@ -302,7 +305,7 @@ class SB3Policy:
     def __init__(self, path: Path, facts: EnvFacts) -> None:
         import stable_baselines3
 
-        meta = policy_metadata(path)
+        meta = zip_metadata(path)
         algo_name = str(meta.get("algo", "ppo")).lower()
         if algo_name not in ALGOS:
             raise ValueError(

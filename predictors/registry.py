@@ -18,6 +18,10 @@ all read this table. A new forecaster is its own module plus one call::
 after which ``load_forecaster("my_fc")`` and ``gym.make(id, forecaster="my_fc")``
 build it. :func:`unregister_forecaster` takes an entry out again (tests).
 
+A registration lives in the process that made it: spawned worker processes
+(an evaluation with ``--workers N``, N > 1) know it only if the main script makes
+it at its top level (see :mod:`agents.policies.registry`).
+
 Builders sit below this module or are named by path, and this module imports
 no builder: :mod:`predictors.blend` loads its members through
 :func:`load_forecaster` without an import circle.

@@ -22,8 +22,16 @@ Two kinds of entries:
   families of :data:`FILE_FAMILIES`). They suit the id they were trained on.
 
 :func:`make_policy` builds any of them, or a saved agent by path.
-``ship-landing list``, ``ship-landing evaluate``'s help and errors, and the names
-the README lists come from this table.
+``ship-landing list``, ``ship-landing evaluate``'s and ``envelope``'s help and
+errors come from this table; ``tests/docs/test_registry_lists.py`` checks the
+names the README and ``docs/agents.md`` list against it.
+
+A registration lives in the process that made it. The worker processes of an
+evaluation with ``--workers N`` (N > 1) are spawned: they import the package and
+re-import the main script, not what ran under its ``if __name__ == "__main__":``.
+So register at the top level of the script (or of a module it imports), or
+evaluate with ``--workers 1``; a worker that does not know a name says so in one
+line (``policy: unknown name ...``).
 
 This module imports none of the saved-agent modules: they are named by path in
 :data:`FILE_FAMILIES` and imported when an agent is loaded, so

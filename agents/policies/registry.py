@@ -55,7 +55,7 @@ from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 import numpy as np
 from numpy.typing import NDArray
 
-from agents.envinfo import env_facts
+from agents.envinfo import EnvFacts, env_facts
 from agents.policies.scripted import ScriptedPolicy
 from predictors.base import TruthForecaster
 from ship_landing_env.validation import did_you_mean
@@ -283,7 +283,7 @@ def _shipped_entry(name: str, path: Path) -> PolicyEntry:
     return PolicyEntry(
         name,
         family.family,
-        family.load,
+        _saved(path),
         f"{family.description} (assets/policies/{path.name})",
         (trained,) if trained else (),
         path=path,
@@ -379,12 +379,26 @@ def make_policy(name_or_path: str, env: Any) -> Policy:
     entry = _ENTRIES.get(name_or_path)
     if entry is not None:
         return entry.builder(env)
-    facts = env_facts(env)
+    facts = env_facts(env)  # first: a wrong env is the error, whatever the name
     path = resolve_policy_path(name_or_path)
     assert path is not None
+    return _load(path, facts)
+
+
+def _load(path: Path, facts: EnvFacts) -> Policy:
+    """The saved policy in ``path``, loaded by its file family's ``load``."""
     family = file_family(path) or FILE_FAMILIES[-1]  # any other file: an SB3 zip
     policy: Policy = _import(family.load)(path, facts)
     return policy
+
+
+def _saved(path: Path) -> Builder:
+    """The builder of the saved policy in ``path`` (a shipped entry's)."""
+
+    def build(env: Any) -> Policy:
+        return _load(path, env_facts(env))
+
+    return build
 
 
 def _scripted(rule: str) -> Builder:

@@ -182,3 +182,53 @@ def test_ship_landing_evaluate_flies_the_registered_policy_and_forecaster(
     (result,) = json.loads(out.read_text())["results"]
     assert (result["policy"], result["env"], result["episodes"]) == (POLICY, POLICY_ENV, 1)
     assert result["success_rate"] == 0.0  # it holds until the time limit
+
+
+# --- the table itself --------------------------------------------------------------
+
+
+def test_the_shipped_agents_are_entries_of_their_file_family() -> None:
+    from agents.policies.registry import policy_entries, shipped_policy_names
+
+    shipped = [e for e in policy_entries() if e.path is not None]
+    assert [e.name for e in shipped] == list(shipped_policy_names())
+    assert {e.family for e in shipped} == {"sb3", "ensemble"}
+    assert all(len(e.suits) == 1 and e.suits[0].startswith("ShipLanding/") for e in shipped)
+    entry = policy_entry("ppo_timing")
+    env = gym.make(entry.suits[0])
+    try:
+        assert type(entry.builder(env)).__name__ == "SB3Policy"
+    finally:
+        env.close()
+
+
+def test_the_scripted_rules_are_the_scripted_family() -> None:
+    from agents.policies.registry import needs_oracle_forecast, policy_entries
+    from agents.policies.scripted import RULES
+
+    scripted = [e for e in policy_entries() if e.family == "scripted"]
+    assert tuple(e.name for e in scripted) == RULES
+    assert all(not e.suits and e.path is None for e in scripted)
+    assert [e.name for e in scripted if needs_oracle_forecast(e.name)] == ["oracle"]
+
+
+@pytest.mark.parametrize(
+    ("name", "kwargs", "match"),
+    [
+        ("forecast", {}, "already registered"),
+        ("ppo_timing", {}, "already registered"),
+        ("ppo_timing", {"replace": True}, "already registered"),
+        ("two words", {}, "letters, digits"),
+        ("fresh", {"family": ""}, "family: policy 'fresh' needs one"),
+        ("fresh", {"description": ""}, "description: policy 'fresh' needs one"),
+        ("fresh", {"build": "no_colon"}, "'module:function'"),
+        ("fresh", {"suits": ("",)}, "suits: env ids"),
+    ],
+)
+def test_registering_a_policy_checks_its_arguments(
+    name: str, kwargs: dict[str, Any], match: str
+) -> None:
+    given = {"build": "m:f", "family": "f", "description": "d", **kwargs}
+    with pytest.raises(ValueError, match=match):
+        register_policy(name, **given)
+    assert "fresh" not in policy_names()

@@ -93,6 +93,10 @@ class ForecasterEntry:
         built: Builder = getattr(importlib.import_module(module), attr)
         return built
 
+    def make(self, **kwargs: Any) -> Forecaster:
+        """Build it: the builder called with :attr:`defaults` and ``kwargs``."""
+        return self.builder(**{**self.defaults, **kwargs})
+
     def keywords(self) -> tuple[str, ...]:
         """The keyword arguments the builder takes."""
         return tuple(inspect.signature(self.builder).parameters)
@@ -207,15 +211,14 @@ def forecaster_entry(
 def load_forecaster(name: str, **kwargs: Any) -> Forecaster:
     # the docstring is written from the table (_document)
     entry = forecaster_entry(name, privileged=False)
-    build = entry.builder
-    allowed = list(inspect.signature(build).parameters)
+    allowed = entry.keywords()
     unknown = sorted(set(kwargs) - set(allowed))
     if unknown:
         raise ValueError(
             f"load_forecaster({name!r}): unknown keyword(s) {unknown}; "
             f"allowed: {', '.join(allowed)}"
         )
-    return build(**{**entry.defaults, **kwargs})
+    return entry.make(**kwargs)
 
 
 _LOAD_DOC = """Build a forecaster by name (see :func:`forecaster_names`).

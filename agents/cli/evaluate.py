@@ -47,10 +47,10 @@ DEFAULT_SEA = "sea_state_5"
 
 def policy_help() -> str:
     """``--policy``'s help, from the policy registry (:mod:`agents.policies.registry`)."""
-    from agents.policies.registry import policy_entries
+    from agents.policies.registry import policy_entries, shipped_policy_names
 
-    registered = [e for e in policy_entries() if e.path is None]
-    shipped = [e.name for e in policy_entries() if e.path is not None]
+    registered = policy_entries(shipped=False)
+    shipped = shipped_policy_names()
     own = ", ".join(
         f"{e.name}" + (f" (on {', '.join(e.suits)})" if e.suits else "") for e in registered
     )

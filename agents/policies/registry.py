@@ -309,10 +309,11 @@ def policy_entry(name: str, field_name: str = "policy") -> PolicyEntry:
     raise _unknown(field_name, name)
 
 
-def policy_entries() -> tuple[PolicyEntry, ...]:
-    """Every entry, registered first (in registration order), then shipped (by name)."""
-    shipped = _shipped_files()
-    return (*_ENTRIES.values(), *(_shipped_entry(n, shipped[n]) for n in sorted(shipped)))
+def policy_entries(shipped: bool = True) -> tuple[PolicyEntry, ...]:
+    """Every entry, registered first (in registration order), then shipped (by name;
+    each reads its file's training record); ``shipped=False``: the registered only."""
+    files = _shipped_files() if shipped else {}
+    return (*_ENTRIES.values(), *(_shipped_entry(n, files[n]) for n in sorted(files)))
 
 
 def resolve_policy_path(name_or_path: str, field: str = "policy") -> Path | None:

@@ -60,11 +60,8 @@ def resolve_forecaster(value: Any) -> Forecaster | None:
     if value is None:
         return None
     if isinstance(value, str):
-        entry = forecaster_entry(
-            value, "forecaster", tail=", a Forecaster instance or None"
-        )  # the oracle too: the env binds it to each episode's deck
-        built: Forecaster = entry.builder(**entry.defaults)
-        return built
+        # any registered name, the oracle too: the env binds it to each episode's deck
+        return forecaster_entry(value, "forecaster", tail=", a Forecaster instance or None").make()
     if not isinstance(value, Forecaster):
         missing = [a for a in ("dt", "window", "horizon", "predict") if not hasattr(value, a)]
         raise ValueError(

@@ -141,18 +141,18 @@ def registered_sea(env_id: str) -> str:
 
 
 def make_eval_env(spec: EvalSpec) -> Any:
-    """``gym.make`` the spec's environment; ``oracle`` policies get the oracle forecast."""
+    """``gym.make`` the spec's environment, with the keywords the policy's registry
+    entry asks for (``oracle``: the oracle forecast)."""
     import gymnasium as gym
 
     import ship_landing_env  # noqa: F401  (registers the environments)
-    from agents.policies.registry import needs_oracle_forecast
+    from agents.policies.registry import policy_env_kwargs
 
     kwargs = dict(spec.env_kwargs)
     kwargs.setdefault("sea", spec.sea)
     if kwargs["sea"] != registered_sea(spec.env_id):  # another sea: not the id's options
         kwargs.setdefault("sea_options", None)
-    if needs_oracle_forecast(spec.policy):
-        kwargs["forecaster"] = "oracle"
+    kwargs.update(policy_env_kwargs(spec.policy))
     return gym.make(spec.env_id, **kwargs)
 
 

@@ -54,7 +54,7 @@ limit by less costs less), plus the shaping's Φ(end) − Φ(start) (about +8 to
 for a touchdown on the pad), so a mean of 85 needs about 80 % success (at +14 of
 shaping and −50 per failure: (85 + 50 − 14) / 150 = 81 %). The ``forecast``
 scripted rule scores a mean return of 92.0 at 85 % success on the 20 learning-curve
-seas of ``docs/rl/`` (``docs/rl/reference_forecast_landing_v1.json``)."""
+seas of ``docs/rl/`` (``results/rl/reference_forecast_landing_v1.json``)."""
 
 IRREGULAR_KWARGS: dict[str, Any] = {
     "sea": "irregular",

@@ -34,7 +34,7 @@ def git_commit() -> tuple[str | None, bool | None]:
     """``(commit, dirty)`` of the checkout the package runs from; ``(None, None)``
     for an installed wheel or without git. ``dirty`` means tracked code or asset
     files (:data:`CODE_PATHS`) differ from the commit; results written into
-    ``docs/`` do not count."""
+    ``results/`` (or tables and figures into ``docs/``) do not count."""
 
     def git(*args: str) -> str | None:
         try:

@@ -147,7 +147,7 @@ the deck must be at rest along the mean forecast and along mean ± ``spread_z``
 standard deviations. Chosen for Timing-v1 and TimingIrregular-v1 together (most
 successes summed over both, tuning seed 77, 100 episodes per setting and env,
 forecaster ``lstm_sea_long``; ``python -m scripts.tune_margins ... --spread-zs``,
-``docs/forecasters/closed_loop/tuning_spread_seed77.json``), never on seed 2026:
+``results/forecasters/closed_loop/tuning_spread_seed77.json``), never on seed 2026:
 scale 0.9/1.0 × vz_scale 0.7/0.85 × spread_z 0/0.25/0.5/1, lead = lag 0.3 s, then
 spread_z 1.5. On the irregular seas every (scale, vz_scale) pair landed more with
 spread_z 1 than with 0 (44–49 % against 37–42 %); on the sine seas spread_z
@@ -175,7 +175,7 @@ observation has no spread.
 smaller (NRMSE), they mostly wait: 85 % on the tuning seas, 15 timeouts and no landing
 outside a rest period. Chosen on seed 77 only (100 episodes per setting; scale
 0.9/0.98 × lead = lag 0.15/0.3 s × vz_scale 0.7/0.85/0.98;
-``docs/forecasters/closed_loop/tuning_ar_long_seed77.json``): 97 % (3 timeouts,
+``results/forecasters/closed_loop/tuning_ar_long_seed77.json``): 97 % (3 timeouts,
 no failed touchdown). With lead = lag 0.15 s, 84–95 %; vz_scale 0.98 let 3–15 %
 land outside a rest period. Scale 0.98 is the grid's edge. Not tuned, so not
 listed: TimingIrregular-v1, where ``ar_long`` keeps the frozen margins.
@@ -184,7 +184,7 @@ listed: TimingIrregular-v1, where ``ar_long`` keeps the frozen margins.
 ``ar_long``, and with the frozen margins it waited too (86 % on the tuning seas,
 14 timeouts). Chosen on seed 77 only (100 episodes per setting; scale 0.9/0.98 ×
 vz_scale 0.7/0.85 at lead = lag 0.3 s;
-``docs/forecasters/closed_loop/tuning_lstm_ar_blend_seed77.json``): 96 % (4
+``results/forecasters/closed_loop/tuning_lstm_ar_blend_seed77.json``): 96 % (4
 timeouts, no failed touchdown), the same setting as ``ar_long``'s. The irregular
 id keeps the frozen margins."""
 

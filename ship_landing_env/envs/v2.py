@@ -68,7 +68,7 @@ LANDING_ROLL_LIMIT_RAD = math.radians(5.0)
 """The landing roll limit (a tilt-rotor rolls for lateral acceleration; forward
 acceleration comes from nacelle tilt): the UAV touches down nearly level with the
 deck, as PX4's landing tilt limit ``MPC_TILTMAX_LND`` keeps a multicopter. On the
-validation seed (313, 60 oracle episodes, ``docs/eval/v2/validation/roll_limit.json``)
+validation seed (313, 60 oracle episodes, ``results/eval/v2/validation/roll_limit.json``)
 5°, 8° and no limit landed alike (54, 55 and 54); 5° is kept for the fewest tipped
 touchdowns (0, 1 and 2)."""
 

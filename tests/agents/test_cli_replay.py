@@ -75,7 +75,7 @@ def test_a_record_that_does_not_reproduce_exits_1(
 def test_an_older_file_with_its_env_kwargs_as_text_replays(
     results: Path, tmp_path: Path, capsys: pytest.CaptureFixture
 ) -> None:
-    """Files written before the arguments kept their dicts (docs/eval/...) hold
+    """Files written before the arguments kept their dicts (results/eval/...) hold
     ``env_kwargs`` as its Python text; the 30-s limit is read back from it."""
     doc = json.loads(results.read_text())
     args = doc["provenance"]["arguments"]

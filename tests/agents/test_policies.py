@@ -129,7 +129,7 @@ def test_v0_margins_are_the_first_release_ones_and_v1_forecast_margins_differ() 
         env_version,
     )
 
-    # the margins the recorded docs/eval/*.json were flown with
+    # the margins the recorded results/eval/*.json were flown with
     assert DEFAULT_MARGINS == {
         "reactive": RestMargins(scale=1.0),
         "forecast": RestMargins(scale=0.9, lead_s=0.25, lag_s=0.25, vz_scale=0.75),

@@ -39,7 +39,7 @@ def _summary_rows() -> list[tuple[str, str, str, str]]:
     """(env, policy, success text, linked file) of the README's results summary."""
     row = re.compile(
         r"^\| `(?P<env>[\w-]+)` \| `(?P<policy>[\w.-]+)` \| (?P<rate>[\d.]+) % \| \d+ \| "
-        r"\[[^]]+\]\((?P<file>docs/[^)]+\.json)\) \|$"
+        r"\[[^]]+\]\((?P<file>results/[^)]+\.json)\) \|$"
     )
     return [
         (m["env"], m["policy"], m["rate"], m["file"])

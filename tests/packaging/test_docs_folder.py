@@ -1,7 +1,9 @@
-"""``docs/`` holds documentation and the data behind its figures, not training logs:
-the files git tracks there stay under 3 MB, none is a training artefact (TensorBoard
-event file, model archive, pickle, torch checkpoint), and every relative link of a
-page in ``docs/`` or of ``README.md`` points to a tracked file or folder."""
+"""``docs/`` holds documentation (pages, tables, figures) and ``results/`` the data
+behind it, neither training logs: the files git tracks in ``docs/`` stay under 3 MB and
+include no result record (they go to ``results/``), neither folder holds a training
+artefact (TensorBoard event file, model archive, pickle, torch checkpoint) and
+``results/`` holds text only, and every relative link of a page in ``docs/`` or of
+``README.md`` points to a tracked file or folder (into ``results/`` too)."""
 
 from __future__ import annotations
 
@@ -17,6 +19,8 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 DOCS_LIMIT_BYTES = 3_000_000
 ARTEFACTS = ("events.out.tfevents*", "*.zip", "*.pkl", "*.pt", "*.pth", "*.ckpt")
+RECORDS = (".json", ".jsonl", ".csv")
+"""Suffixes of the result records, which live in ``results/``, not in ``docs/``."""
 
 _FENCE = re.compile(r"^(```|~~~).*?^\1", re.M | re.S)
 _CODE = re.compile(r"`[^`\n]*`")
@@ -37,8 +41,13 @@ def tracked() -> tuple[str, ...]:
     return tuple(p for p in out.stdout.split("\0") if p)
 
 
+def files_under(folder: str) -> list[str]:
+    """Tracked files under ``folder`` (``"docs"``, ``"results"``) that are in the checkout."""
+    return [p for p in tracked() if p.startswith(folder + "/") and (ROOT / p).is_file()]
+
+
 def docs_files() -> list[str]:
-    return [p for p in tracked() if p.startswith("docs/") and (ROOT / p).is_file()]
+    return files_under("docs")
 
 
 def link_targets(text: str) -> list[str]:
@@ -69,13 +78,6 @@ def broken_links(root: Path, page: str, files: set[str]) -> list[str]:
     return broken
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="docs/ tracks ~7.2 MB: ~4.7 MB of result records (per-episode, kept whole: "
-    "the v0 and v2 evaluations, the envelopes), ~1.6 MB of palette PNGs, 0.4 MB of pages, "
-    "the 0.29 MB landing.gif. Strict: once docs/ is under the limit this passes and the "
-    "marker must go.",
-)
 def test_docs_stays_under_its_size_limit() -> None:
     sizes = {p: (ROOT / p).stat().st_size for p in docs_files()}
     total = sum(sizes.values())
@@ -85,12 +87,39 @@ def test_docs_stays_under_its_size_limit() -> None:
     )
 
 
-def test_docs_holds_no_training_artefacts() -> None:
-    found = [p for p in docs_files() if any(fnmatch.fnmatch(Path(p).name, a) for a in ARTEFACTS)]
+def test_result_records_live_in_results_not_docs() -> None:
+    found = [p for p in docs_files() if p.endswith(RECORDS)]
     assert not found, (
-        f"training artefacts in docs/ (write them to the run's --out folder; "
+        f"result records in docs/ (write them to the same sub-path under results/, "
+        f"and link them from the page): {found}"
+    )
+
+
+@pytest.mark.parametrize("folder", ["docs", "results"])
+def test_no_training_artefacts(folder: str) -> None:
+    found = [
+        p for p in files_under(folder) if any(fnmatch.fnmatch(Path(p).name, a) for a in ARTEFACTS)
+    ]
+    assert not found, (
+        f"training artefacts in {folder}/ (write them to the run's --out folder; "
         f"shipped agents go to assets/): {found}"
     )
+
+
+def test_results_holds_text_only() -> None:
+    files = files_under("results")
+    assert files, "results/ (the data behind docs/) is missing"
+    binary = []
+    for p in files:
+        data = (ROOT / p).read_bytes()
+        try:
+            data.decode("utf-8")
+        except UnicodeDecodeError:
+            binary.append(p)
+            continue
+        if b"\0" in data:
+            binary.append(p)
+    assert not binary, f"binary files in results/ (records are JSON, JSONL, CSV or text): {binary}"
 
 
 def test_relative_links_of_docs_and_readme_resolve() -> None:
@@ -108,11 +137,12 @@ def test_the_link_check_finds_broken_markdown_and_html_links(tmp_path: Path) -> 
         "[ok](img/p.png) ![fig](img/missing.png) [up](../README.md#top) [dir](img/)\n"
         '<img src="img/p.png" width="49%"> <a href="gone.md">x</a> [web](https://x.org/a)\n'
         "[far](../../elsewhere.md) `[code](nothing.md)`\n```\n[fenced](nothing.md)\n```\n"
+        "[data](../results/eval/r.json) [runs](../results/eval/) [old](eval/r.json)\n"
     )
     (tmp_path / "docs" / "img").mkdir(parents=True)
     (tmp_path / "docs" / "a.md").write_text(text)
-    files = {"docs/a.md", "docs/img/p.png", "README.md"}
+    files = {"docs/a.md", "docs/img/p.png", "README.md", "results/eval/r.json"}
     assert "nothing.md" not in " ".join(link_targets(text))  # code is not a link
     assert broken_links(tmp_path, "docs/a.md", files) == [
-        "img/missing.png", "../../elsewhere.md (outside the repository)", "gone.md",
+        "img/missing.png", "../../elsewhere.md (outside the repository)", "eval/r.json", "gone.md",
     ]  # fmt: skip

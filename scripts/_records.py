@@ -1,13 +1,16 @@
-"""What the scripts' result files share: the commit they ran at, and writing them."""
+"""What the scripts' result files share: the commit they ran at, where they go, and
+writing them."""
 
 from __future__ import annotations
 
 import subprocess
 from pathlib import Path
 
-__all__ = ["commit_label", "git", "write_text"]
+__all__ = ["commit_label", "git", "results_twin", "write_text"]
 
 REPO = Path(__file__).resolve().parents[1]
+DOCS = REPO / "docs"
+RESULTS = REPO / "results"
 
 
 def git(*cmd: str) -> str:
@@ -35,3 +38,20 @@ def write_text(path: str | Path, text: str) -> None:
         return
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     Path(path).write_text(text)
+
+
+def results_twin(path: str | Path) -> Path:
+    """Where the data behind a figure or table written to ``path`` goes: the same place
+    under ``results/`` for a ``path`` under ``docs/`` (``docs/rl/x`` gives
+    ``results/rl/x``; an absolute path under the repository's ``docs/`` its absolute
+    twin), and ``path`` itself anywhere else. ``docs/`` keeps the pages and figures,
+    ``results/`` the records they are made from."""
+    p = Path(path)
+    if p.is_absolute():
+        try:
+            return RESULTS / p.relative_to(DOCS)
+        except ValueError:
+            return p
+    if p.parts[:1] == ("docs",):
+        return Path("results", *p.parts[1:])
+    return p

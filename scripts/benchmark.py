@@ -3,7 +3,7 @@ throughput of 1, 2 and 4 environments in subprocesses, a side-by-side comparison
 with PyFlyt and gym-pybullet-drones, and where one step's time goes.
 
 Run from the repository root: ``python -m scripts.benchmark`` (writes
-``docs/benchmark.json`` and ``docs/benchmark.md``); ``--help`` lists the options.
+``results/benchmark.json`` and ``docs/benchmark.md``); ``--help`` lists the options.
 With ``--reference-python`` / ``--gpd-python`` (interpreters of the peers' venvs,
 see ``scripts/reference_benchmark.py``) the comparison times each env in its own
 worker process with one BLAS thread, zero actions, in interleaved rounds, so that
@@ -86,7 +86,7 @@ class Args:
     """Ids whose zero-action step is split into its parts (physics, controller, sensing, ...)."""
     profile_steps: int = 3_000
     """Steps timed per id for the per-part breakdown."""
-    out_json: Path = ROOT / "docs" / "benchmark.json"
+    out_json: Path = ROOT / "results" / "benchmark.json"
     """JSON output."""
     out_md: Path = ROOT / "docs" / "benchmark.md"
     """Markdown output (the table of the README's Speed section)."""
@@ -700,7 +700,7 @@ def _command_line(command: str | None) -> str:
     """The Markdown's last line: the command that made it (the headline one by default)."""
     if command is None or command == HEADLINE_COMMAND:
         return (
-            f"Command: `{HEADLINE_COMMAND}` (writes `docs/benchmark.json` and this file; the "
+            f"Command: `{HEADLINE_COMMAND}` (writes `results/benchmark.json` and this file; the "
             "PyFlyt and gym-pybullet-drones rows need those venvs, see "
             "`scripts/reference_benchmark.py`)."
         )

@@ -14,7 +14,7 @@ rule's own commits in that episode: ``extra_commits_near_rule`` counts those wit
 came at states the rule did not accept anywhere near. Example::
 
     python -m scripts.commit_agreement --policy e2e_bc_landing_v1 --episodes 20 \\
-        --seed 20000 --out docs/rl/probes/commit_agreement/e2e_bc_landing_v1.json
+        --seed 20000 --out results/rl/probes/commit_agreement/e2e_bc_landing_v1.json
 """
 
 from __future__ import annotations

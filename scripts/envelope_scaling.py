@@ -26,7 +26,7 @@ average before and after. Run from the repository root::
 
     OMP_NUM_THREADS=1 python -m scripts.envelope_scaling
 
-which writes ``docs/envelope/scaling.json`` and ``docs/envelope/scaling.md``
+which writes ``results/envelope/scaling.json`` and ``docs/envelope/scaling.md``
 (about 5 minutes on 2 shared cores); ``--help`` lists the options.
 """
 
@@ -86,7 +86,7 @@ class Args:
     """Backends to measure, of local1, local2, ray2."""
     rounds: int = 2
     """Times every backend is measured, in turn (local1, local2, ray2, local1, ...)."""
-    out_json: Path = field(default_factory=lambda: ROOT / "docs" / "envelope" / "scaling.json")
+    out_json: Path = field(default_factory=lambda: ROOT / "results" / "envelope" / "scaling.json")
     """JSON record to write."""
     out_md: Path = field(default_factory=lambda: ROOT / "docs" / "envelope" / "scaling.md")
     """Markdown table to write."""

@@ -24,8 +24,11 @@ doi:10.2514/1.C031525) are published as figures, not numbers, and are not redraw
 
 Run (after the envelope)::
 
-    python -m scripts.envelope_shol --envelope docs/envelope/v2/envelope.json \\
+    python -m scripts.envelope_shol --envelope results/envelope/v2/envelope.json \\
         --out docs/envelope/v2
+
+which draws the figures into ``docs/envelope/v2`` and writes ``shol.json`` (every number
+drawn) to ``results/envelope/v2``.
 """
 
 from __future__ import annotations
@@ -45,7 +48,7 @@ if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
 from agents.figures import save_png  # noqa: E402
-from scripts._records import commit_label  # noqa: E402
+from scripts._records import commit_label, results_twin  # noqa: E402
 
 PUBLISHED_LABEL = "published limit, Green 60: 30–35 kt (Watson et al. 2025)"
 PUBLISHED_DIRECTION_DEG = -60.0  # + to port here; Green 60 = 60° to starboard
@@ -58,11 +61,13 @@ class Args:
     """Draw falloff.png and shol.png from an envelope JSON."""
 
     envelope: Path = field(
-        default_factory=lambda: ROOT / "docs" / "envelope" / "v2" / "envelope.json"
+        default_factory=lambda: ROOT / "results" / "envelope" / "v2" / "envelope.json"
     )
     """The envelope JSON (``ship-landing envelope --json``)."""
     out: Path = field(default_factory=lambda: ROOT / "docs" / "envelope" / "v2")
-    """Folder for the figures and ``shol.json`` (the cells' wind over the deck)."""
+    """Folder for the figures."""
+    data_out: Path | None = None
+    """Folder for shol.json, the cells' wind over the deck (default: --out's results/ twin)."""
     sea_state: int = 5
     """Sea state of the SHOL polar."""
     threshold: float = 0.9
@@ -124,6 +129,8 @@ def main(args: Args) -> dict[str, Any]:
     speeds = sorted({float(c["wind_speed_kn"]) for c in cells})
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
+    data_out = Path(args.data_out) if args.data_out is not None else results_twin(out)
+    data_out.mkdir(parents=True, exist_ok=True)
 
     # --- fall-off with wind and sea --------------------------------------------------------
     falloff: dict[str, dict[str, list[dict[str, float]]]] = {}
@@ -220,8 +227,8 @@ def main(args: Args) -> dict[str, Any]:
             "speed_kn": PUBLISHED_SPEEDS_KN,
         },
     }
-    (out / "shol.json").write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
-    print(f"wrote {out / 'falloff.png'}, {out / 'shol.png'} and {out / 'shol.json'}")
+    (data_out / "shol.json").write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
+    print(f"wrote {out / 'falloff.png'}, {out / 'shol.png'} and {data_out / 'shol.json'}")
     return record
 
 

@@ -1,7 +1,10 @@
 """Multi-horizon forecaster benchmark on held-out random sea-state-5 seas.
 
-    python -m scripts.forecast_benchmark          # writes docs/forecast_benchmark.{md,json}
-    python -m scripts.forecast_benchmark --suite irregular   # docs/forecast_benchmark_irregular.*
+    python -m scripts.forecast_benchmark          # the sine suite
+    python -m scripts.forecast_benchmark --suite irregular   # the irregular suite
+
+Each writes its table to ``docs/`` and its record to ``results/``:
+``forecast_benchmark.{md,json}`` and ``forecast_benchmark_irregular.{md,json}``.
 
 Two suites. ``sine`` (the default) is the first release's table, unchanged:
 every forecaster on a 40-sample window of random Table-1 sine seas. ``irregular``
@@ -86,7 +89,7 @@ class Args:
     """predict calls per timing measurement (irregular suite: 0 skips timing)"""
     out_md: str = str(REPO / "docs" / "forecast_benchmark.md")
     """Markdown output ("" to skip)"""
-    out_json: str = str(REPO / "docs" / "forecast_benchmark.json")
+    out_json: str = str(REPO / "results" / "forecast_benchmark.json")
     """JSON output ("" to skip)"""
     progress: bool = True
     """show a tqdm progress bar"""
@@ -125,7 +128,7 @@ class Args:
     """irregular suite: record of each sea its per-sea limit is fitted on (s)"""
     out_md_irregular: str = str(REPO / "docs" / "forecast_benchmark_irregular.md")
     """irregular suite: Markdown output ("" to skip)"""
-    out_json_irregular: str = str(REPO / "docs" / "forecast_benchmark_irregular.json")
+    out_json_irregular: str = str(REPO / "results" / "forecast_benchmark_irregular.json")
     """irregular suite: JSON output ("" to skip)"""
 
 

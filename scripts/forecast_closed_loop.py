@@ -1,6 +1,9 @@
 """Closed loop: the ``forecast`` rule flown with each forecaster, beside the oracle.
 
-    python -m scripts.forecast_closed_loop      # writes docs/forecasters/closed_loop.{md,json}
+    python -m scripts.forecast_closed_loop
+
+writes the table to ``docs/forecasters/closed_loop.md`` and its record to
+``results/forecasters/closed_loop.json``.
 
 For every env id and forecaster this runs ``ship-landing evaluate --policy forecast
 --env ID --env-kwargs '{"forecaster": NAME}'`` on the same seeded episodes (episode
@@ -19,7 +22,7 @@ where the rule takes the spread-aware margins
 along mean ± ``spread_z`` standard deviations, tuned on seed 77).
 
 The env's default-forecaster row and the oracle row are not flown again when a
-table in ``tables`` (the README's v1 tables in ``docs/eval/v1/``) has them for the
+table in ``tables`` (the README's v1 tables in ``results/eval/v1/``) has them for the
 same env, episode count and seed: those are the same episodes, and the env and
 rule code has not changed since. Their JSONs record their own commit.
 
@@ -67,18 +70,18 @@ class Args:
     """seed of the episode seeds (2026: the README's reporting seed)"""
     workers: int = 2
     """worker processes per run"""
-    runs_dir: str = str(REPO / "docs" / "forecasters" / "closed_loop")
+    runs_dir: str = str(REPO / "results" / "forecasters" / "closed_loop")
     """one results JSON per (env, forecaster) goes here"""
     reuse: bool = True
     """skip a run whose JSON exists with the same episodes and seed"""
     tables: tuple[str, ...] = (
-        str(REPO / "docs" / "eval" / "v1" / "Timing-v1_results.json"),
-        str(REPO / "docs" / "eval" / "v1" / "TimingIrregular-v1_results.json"),
+        str(REPO / "results" / "eval" / "v1" / "Timing-v1_results.json"),
+        str(REPO / "results" / "eval" / "v1" / "TimingIrregular-v1_results.json"),
     )
     """README v1 tables whose forecast (default forecaster) and oracle rows are reused"""
     out_md: str = str(REPO / "docs" / "forecasters" / "closed_loop.md")
     """Markdown table ("" to skip)"""
-    out_json: str = str(REPO / "docs" / "forecasters" / "closed_loop.json")
+    out_json: str = str(REPO / "results" / "forecasters" / "closed_loop.json")
     """collected JSON ("" to skip)"""
     env_kwargs: str = "{}"
     """JSON object of gym.make kwargs for every run, e.g. '{"wind": null}' (no table is reused)"""
@@ -238,7 +241,7 @@ def to_markdown(result: dict[str, Any]) -> str:
         "forecast's spread and the rule takes `SPREAD_MARGIN_TABLES`. "
         f"Command: `{command_line(a)}`. "
         f"Per-run JSONs (with provenance) are in `{_rel(a.get('runs_dir', Args().runs_dir))}/`; "
-        "rows marked * are the README's v1 tables (`docs/eval/v1/`, the same episodes, the "
+        "rows marked * are the README's v1 tables (`results/eval/v1/`, the same episodes, the "
         "env's default forecaster).",
     ]
     if a.get("env_kwargs", "{}") != "{}":
@@ -257,7 +260,8 @@ def to_markdown(result: dict[str, Any]) -> str:
             r = env_rows[name]
             ci = r.get("ci95")
             ci_s = f" ({100 * ci[0]:.1f}–{100 * ci[1]:.1f})" if ci else ""
-            star = "*" if r.get("source", "").startswith("docs/eval") else ""
+            # the v1 tables' JSONs, read from results/ (from docs/ before they moved there)
+            star = "*" if r.get("source", "").startswith(("results/eval", "docs/eval")) else ""
             star += "†" if (env_id, name) in FORECASTER_MARGINS else ""
             cells.append(f"{100 * r['success_rate']:.1f} %{star}{ci_s}")
         if name == "oracle":

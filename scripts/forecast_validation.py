@@ -24,8 +24,8 @@ seas, which adds ``ar_long``'s refit interval to ``ar_long.json`` and chooses
 
 Outputs: ``assets/forecaster/ar_long.json`` and ``kalman.json`` (read by
 ``load_forecaster``), ``assets/forecaster/linear_irregular.{npz,json}``, and the
-history-length study in ``docs/forecasters/validation.{md,json}`` and
-``docs/forecasters/history_length.png``.
+history-length study in ``docs/forecasters/validation.md`` (its record in
+``results/forecasters/validation.json``) and ``docs/forecasters/history_length.png``.
 """
 
 from __future__ import annotations
@@ -112,7 +112,7 @@ class Args:
     """where the chosen settings go"""
     out_md: str = str(REPO / "docs" / "forecasters" / "validation.md")
     """Markdown report ("" to skip)"""
-    out_json: str = str(REPO / "docs" / "forecasters" / "validation.json")
+    out_json: str = str(REPO / "results" / "forecasters" / "validation.json")
     """JSON report ("" to skip)"""
     out_png: str = str(REPO / "docs" / "forecasters" / "history_length.png")
     """history-length figure ("" to skip)"""
@@ -122,7 +122,7 @@ class Args:
     """lstm_sea_long context intervals tried in the same study (empty to skip)"""
     refresh_out_md: str = str(REPO / "docs" / "forecasters" / "refresh.md")
     """refresh_validation's Markdown report ("" to skip)"""
-    refresh_out_json: str = str(REPO / "docs" / "forecasters" / "refresh.json")
+    refresh_out_json: str = str(REPO / "results" / "forecasters" / "refresh.json")
     """refresh_validation's JSON report ("" to skip)"""
     progress: bool = True
     """show tqdm progress bars"""

@@ -2,7 +2,9 @@
 
 Reads the ``curve.jsonl`` of ``scripts/train_agent.py --curve-episodes N`` runs
 (one per training seed, all on the same fixed evaluation seas), writes their
-points to one JSON and one CSV, and draws the mean over runs with a min–max band.
+points to one JSON and one CSV, and draws the mean over runs with a min–max band. The
+figure goes to ``--out``'s stem, the JSON and CSV to its twin under ``results/``
+(``--out docs/rl/x`` writes ``docs/rl/x.png``, ``results/rl/x.json`` and ``.csv``).
 Optionally runs the ``forecast`` scripted rule on the same seas as a reference
 line (``--reference-rule forecast``).
 
@@ -25,6 +27,7 @@ import tyro
 
 from agents.figures import save_png
 from agents.jsontext import json_text
+from scripts._records import results_twin
 
 __all__ = ["Args", "main", "read_curve"]
 
@@ -42,7 +45,9 @@ class Args:
     other_label: str = "PPO, other recipe"
     """Legend label of the second recipe."""
     out: str = "docs/rl/learning_curves_landing_v1"
-    """Output stem: writes STEM.png, STEM.json and STEM.csv."""
+    """Output stem: writes STEM.png (STEM.json and STEM.csv too, unless --data-out says where)."""
+    data_out: str = ""
+    """Stem of the JSON and CSV ("": --out's twin under results/ for an --out under docs/)."""
     title: str = "PPO from scratch, end-to-end, ShipLanding/Landing-v1 (300-s episodes)"
     """Figure title."""
     reference_rule: str | None = None
@@ -180,7 +185,7 @@ def plot(
 
 
 def main(args: Args) -> Path:
-    """Write STEM.json, STEM.csv and STEM.png; return the figure's path."""
+    """Write STEM.png and the JSON and CSV of its data; return the figure's path."""
     if not args.runs:
         raise ValueError("runs: give at least one run folder")
     groups = [(args.label, [read_curve(Path(r)) for r in args.runs])]
@@ -194,6 +199,8 @@ def main(args: Args) -> Path:
         ref = reference(args.reference_rule, env_id, first, episodes)
     stem = Path(args.out)
     stem.parent.mkdir(parents=True, exist_ok=True)
+    data = Path(args.data_out) if args.data_out else results_twin(stem)
+    data.parent.mkdir(parents=True, exist_ok=True)
     doc = {
         "env_id": env_id,
         "curve_seeds": [first, first + episodes - 1],
@@ -203,8 +210,8 @@ def main(args: Args) -> Path:
             "notes": c["train"].get("notes"), "chain": c["train"].get("chain")} for c in cs]}
             for label, cs in groups],
     }  # fmt: skip
-    stem.with_suffix(".json").write_text(json_text(doc, indent=1))
-    with stem.with_suffix(".csv").open("w", newline="") as fh:
+    data.with_suffix(".json").write_text(json_text(doc, indent=1))
+    with data.with_suffix(".csv").open("w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["recipe", "seed", "agent_steps", "control_steps", "train_wall_s",
                     "success_rate", "mean_return"])  # fmt: skip

@@ -29,8 +29,8 @@ summary is as old as it would be in the env. The per-call wall time is recorded 
 Outputs: ``refit_every`` in ``assets/forecaster/ar_long.json``'s config (everything
 else in it is left as :mod:`scripts.forecast_validation` wrote it),
 ``context_every`` in ``assets/forecaster/lstm_sea_long.json`` (the export's
-sidecar; the weights file is not touched), and the tables in
-``docs/forecasters/refresh.{md,json}``.
+sidecar; the weights file is not touched), and the table in
+``docs/forecasters/refresh.md`` with its record in ``results/forecasters/refresh.json``.
 """
 
 from __future__ import annotations
@@ -92,7 +92,7 @@ class Args:
     """write the chosen intervals into choice_file and the export's sidecar"""
     out_md: str = str(REPO / "docs" / "forecasters" / "refresh.md")
     """Markdown report ("" to skip)"""
-    out_json: str = str(REPO / "docs" / "forecasters" / "refresh.json")
+    out_json: str = str(REPO / "results" / "forecasters" / "refresh.json")
     """JSON report ("" to skip)"""
     progress: bool = True
     """show tqdm progress bars"""

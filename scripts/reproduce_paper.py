@@ -1,6 +1,6 @@
 """Reproduce the paper's experiment end to end (Yu et al., composite LSTM, Figs. 2-7).
 
-    python -m scripts.reproduce_paper             # writes docs/paper/*.png and results.md
+    python -m scripts.reproduce_paper   # docs/paper/*.png, results.md; results/paper/results.json
 
 Protocol (the paper's): a Knox-class series of 2000 samples (noise-free, as in
 the paper), first 70 % train, last 30 % test; one composite LSTM predicts the
@@ -27,6 +27,7 @@ from numpy.typing import NDArray
 
 from agents.jsontext import json_text
 from predictors import AutoRegressive, Forecaster, LinearExtrapolation, Persistence
+from scripts._records import results_twin
 from ship_landing_env.deck import deck_model
 
 REPO = Path(__file__).resolve().parents[1]
@@ -71,6 +72,8 @@ class Args:
     """torch CPU threads (a 64-unit LSTM over 40 steps gains nothing from more)"""
     out_dir: str = str(REPO / "docs" / "paper")
     """where figures and the table go"""
+    data_dir: str = ""
+    """where results.json goes ("": out_dir's twin under results/, or out_dir itself)"""
     figures: bool = True
     """write the PNG figures"""
     progress: bool = True
@@ -129,7 +132,9 @@ def main(args: Args) -> dict[str, Any]:
     out = Path(args.out_dir)
     out.mkdir(parents=True, exist_ok=True)
     (out / "results.md").write_text(to_markdown(results))
-    (out / "results.json").write_text(json_text(results))
+    data = Path(args.data_dir) if args.data_dir else results_twin(out)
+    data.mkdir(parents=True, exist_ok=True)
+    (data / "results.json").write_text(json_text(results))
     if args.figures:
         from scripts.paper_figures import write_figures
 

@@ -1,6 +1,7 @@
 """Figures and statistics of the ``-v2`` ship sea (:mod:`ship_landing_env.seas.ship_sea`).
 
-Writes into ``--out`` (default ``docs/ship/v2``):
+Writes the figures into ``--out`` (default ``docs/ship/v2``) and the numbers into
+``--data-out`` (default ``results/ship/v2``):
 
 * ``autocorrelation.png``: the heave autocorrelation ``R(τ) = Σ a² cos ωτ / Σ a²`` of
   the realised components, v1 (200 components) against v2, and its largest |R| over
@@ -32,6 +33,7 @@ if str(ROOT) not in sys.path:
 
 from agents.figures import save_png  # noqa: E402
 from agents.jsontext import json_text  # noqa: E402
+from scripts._records import results_twin  # noqa: E402
 from ship_landing_env.deck import deck_model  # noqa: E402
 from ship_landing_env.seas.ship_sea import (  # noqa: E402
     heave_autocorrelation,
@@ -46,7 +48,9 @@ class Args:
     """Draw the v2 sea's figures and write their numbers."""
 
     out: Path = field(default_factory=lambda: ROOT / "docs" / "ship" / "v2")
-    """Output directory."""
+    """Output directory of the figures."""
+    data_out: Path | None = None
+    """Output directory of sea_v2.json (default: --out's twin under results/)."""
     seeds: int = 20
     """Seas per statistic."""
     sea_state: int = 5
@@ -183,7 +187,9 @@ def main(args: Args) -> dict:
         "lateral": lat,
         "seconds": time.perf_counter() - start,
     }
-    (args.out / "sea_v2.json").write_text(json_text(record, indent=1))
+    data_out = results_twin(args.out) if args.data_out is None else args.data_out
+    data_out.mkdir(parents=True, exist_ok=True)
+    (data_out / "sea_v2.json").write_text(json_text(record, indent=1))
     report(record)
     return record
 

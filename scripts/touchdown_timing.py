@@ -13,7 +13,7 @@ A policy that lands outside rest periods mostly a little *after* them is late;
 one whose offsets scatter both ways is guessing. Example::
 
     python -m scripts.touchdown_timing --policy e2e_scratch_landing_v1 \\
-        --episodes 60 --seed 20000 --out docs/rl/probes/touchdown_timing/e2e_scratch.jsonl
+        --episodes 60 --seed 20000 --out results/rl/probes/touchdown_timing/e2e_scratch.jsonl
 """
 
 from __future__ import annotations

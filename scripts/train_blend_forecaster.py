@@ -30,7 +30,8 @@ fewest inputs within it of the best).
 
 Outputs: ``assets/forecaster/lstm_ar_blend.json`` (read by
 ``load_forecaster("lstm_ar_blend")``; it records the members' sha256) and
-``docs/forecasters/blend_validation.{md,json}``.
+``docs/forecasters/blend_validation.md`` with its record in
+``results/forecasters/blend_validation.json``.
 """
 
 from __future__ import annotations
@@ -107,7 +108,7 @@ class Args:
     """the fitted blend ("" to skip)"""
     out_md: str = str(REPO / "docs" / "forecasters" / "blend_validation.md")
     """Markdown report ("" to skip)"""
-    out_json: str = str(REPO / "docs" / "forecasters" / "blend_validation.json")
+    out_json: str = str(REPO / "results" / "forecasters" / "blend_validation.json")
     """JSON report ("" to skip)"""
     progress: bool = True
     """show progress bars"""

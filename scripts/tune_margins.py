@@ -69,7 +69,7 @@ class Args:
     """Worker processes."""
     chunk: int = 5
     """Episodes per job sent to a worker."""
-    out: Path = field(default_factory=lambda: ROOT / "docs" / "eval" / "v1" / "tuning.json")
+    out: Path = field(default_factory=lambda: ROOT / "results" / "eval" / "v1" / "tuning.json")
     """JSON file of every setting's scores, rewritten after each finished setting."""
     resume: bool = True
     """Reuse the settings already in --out with the same seed and episode count."""

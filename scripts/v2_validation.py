@@ -9,7 +9,7 @@ index i use :func:`agents.evaluation.run.episode_seed` of the validation seed, a
 would print for it. Example::
 
     python -m scripts.v2_validation --variant roll_5 roll_8 roll_none --episodes 60 \\
-        --json docs/eval/v2/validation/roll_limit.json
+        --json results/eval/v2/validation/roll_limit.json
 """
 
 from __future__ import annotations

@@ -6,7 +6,8 @@ bands: the open-sea surface layer (σ/u* of Panofsky & Dutton 1984 over the drag
 Large & Pond 1981, Smith 1980 and Garratt 1977) and the
 MIL-F-8785C low-altitude σ_w levels.
 
-Writes ``sigmas.png`` and ``sigmas.json`` (the curves, the settings, the commit) to ``--out``;
+Writes ``sigmas.png`` to ``--out`` and ``sigmas.json`` (the curves, the settings, the commit)
+to ``--data-out`` (by default ``--out``'s twin under ``results/``);
 a simulated 30-Hz record at 30 kn checks ``sigmas_at`` and is stored in the JSON too.
 
 Run: ``python -m scripts.wind_v2_figures --out docs/wind/v2``; ``--help`` lists the options.
@@ -28,7 +29,7 @@ if str(ROOT) not in sys.path:
 
 from agents.figures import save_png  # noqa: E402
 from agents.jsontext import json_text  # noqa: E402
-from scripts._records import commit_label, write_text  # noqa: E402
+from scripts._records import commit_label, results_twin, write_text  # noqa: E402
 from ship_landing_env.sim.airwake import Airwake, dryden_scales  # noqa: E402
 from ship_landing_env.sim.marine_wind import (  # noqa: E402
     HOVER_HEIGHT_M,
@@ -52,7 +53,9 @@ class Args:
     """Draw sigmas.png and write sigmas.json: the v2 marine wind's σ against today's."""
 
     out: Path = field(default_factory=lambda: ROOT / "docs" / "wind" / "v2")
-    """Folder to write the figure and the JSON to."""
+    """Folder to write the figure to."""
+    data_out: Path | None = None
+    """Folder to write the JSON to (default: --out's twin under results/)."""
     ship_kn: float = 10.0
     """Ship speed (kn); below it the true wind is calm and the ship alone makes the wind."""
     step_kn: float = 1.0
@@ -201,8 +204,9 @@ def main(args: Args) -> dict[str, Any]:
     data = {"commit": commit_label(paths), "command": "python -m scripts.wind_v2_figures",
             "settings": settings, "deck_height_m": DECK_M, **data}  # fmt: skip
     figure(data, args, args.out / "sigmas.png")
-    write_text(args.out / "sigmas.json", json_text(data, indent=1))
-    print(args.out / "sigmas.png", args.out / "sigmas.json", sep="\n")
+    record = (results_twin(args.out) if args.data_out is None else args.data_out) / "sigmas.json"
+    write_text(record, json_text(data, indent=1))
+    print(args.out / "sigmas.png", record, sep="\n")
     return data
 
 

@@ -56,6 +56,15 @@ def test_falloff_and_relative_wind(tmp_path: Path) -> None:
     assert 5.0 <= calm["relative_speed_kn"] <= 15.0
 
 
+def test_the_record_goes_to_data_out(tmp_path: Path) -> None:
+    args = envelope_shol.Args(
+        envelope=_envelope(tmp_path), out=tmp_path / "fig", data_out=tmp_path / "data"
+    )
+    envelope_shol.main(args)
+    assert (tmp_path / "fig" / "shol.png").is_file() and (tmp_path / "data" / "shol.json").is_file()
+    assert not (tmp_path / "fig" / "shol.json").exists()
+
+
 def test_wilson_interval() -> None:
     lo, hi = envelope_shol.wilson(0, 10)
     assert lo == 0.0 and 0.25 < hi < 0.35

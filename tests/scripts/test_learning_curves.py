@@ -83,3 +83,21 @@ def test_chained_runs_join_into_one_curve(tmp_path: Path) -> None:
     (second / "curve.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
     with pytest.raises(ValueError, match="not a point"):
         main(Args(runs=[chain], out=str(tmp_path / "c")))
+
+
+def test_the_data_of_a_figure_under_docs_goes_to_results() -> None:
+    from scripts._records import DOCS, RESULTS, results_twin
+
+    assert results_twin("docs/rl/curves") == Path("results/rl/curves")
+    assert results_twin(DOCS / "rl" / "curves") == RESULTS / "rl" / "curves"
+    assert results_twin("runs/curves") == Path("runs/curves")
+    assert results_twin("/tmp/docs/curves") == Path("/tmp/docs/curves")
+
+
+def test_data_out_writes_the_json_and_csv_apart_from_the_figure(tmp_path: Path) -> None:
+    runs = [_run(tmp_path, s, [0.0, 0.5]) for s in range(2)]
+    png = main(Args(runs=[str(r) for r in runs], out=str(tmp_path / "fig" / "c"),
+                    data_out=str(tmp_path / "data" / "c")))  # fmt: skip
+    assert png == tmp_path / "fig" / "c.png" and png.is_file()
+    assert (tmp_path / "data" / "c.json").is_file() and (tmp_path / "data" / "c.csv").is_file()
+    assert not (tmp_path / "fig" / "c.json").exists()

@@ -205,7 +205,7 @@ def _command_line(command: str | None) -> str:
     """The Markdown's last line: the command that made it (the headline one by default)."""
     if command is None or command == HEADLINE_COMMAND:
         return (
-            f"Command: `{HEADLINE_COMMAND}` (writes `docs/benchmark.json` and this file; the "
+            f"Command: `{HEADLINE_COMMAND}` (writes `results/benchmark.json` and this file; the "
             "PyFlyt and gym-pybullet-drones rows need those venvs, see "
             "`scripts/reference_benchmark.py`)."
         )

@@ -3,7 +3,7 @@ throughput of 1, 2 and 4 environments in subprocesses, a side-by-side comparison
 with PyFlyt and gym-pybullet-drones, and where one step's time goes.
 
 Run from the repository root: ``python -m scripts.benchmark`` (writes
-``docs/benchmark.json`` and ``docs/benchmark.md``); ``--help`` lists the options.
+``results/benchmark.json`` and ``docs/benchmark.md``); ``--help`` lists the options.
 With ``--reference-python`` / ``--gpd-python`` (interpreters of the peers' venvs,
 see ``scripts/reference_benchmark.py``) the comparison times each env in its own
 worker process with one BLAS thread, zero actions, in interleaved rounds, so that
@@ -138,7 +138,7 @@ class Args:
     """Ids whose zero-action step is split into its parts (physics, controller, sensing, ...)."""
     profile_steps: int = 3_000
     """Steps timed per id for the per-part breakdown."""
-    out_json: Path = ROOT / "docs" / "benchmark.json"
+    out_json: Path = ROOT / "results" / "benchmark.json"
     """JSON output."""
     out_md: Path = ROOT / "docs" / "benchmark.md"
     """Markdown output (the table of the README's Speed section)."""

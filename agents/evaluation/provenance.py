@@ -53,8 +53,9 @@ def git_commit(
     """``(commit, dirty)`` of the checkout the package runs from; ``(None, None)``
     for an installed wheel or without git. ``dirty`` means tracked files under
     ``paths`` (paths from the repository root; by default the code and assets,
-    :data:`CODE_PATHS`) differ from the commit; results written into ``docs/`` do
-    not count. ``short``: the abbreviated hash (``git rev-parse --short``)."""
+    :data:`CODE_PATHS`) differ from the commit; results written into ``results/``
+    (or tables and figures into ``docs/``) do not count. ``short``: the abbreviated
+    hash (``git rev-parse --short``)."""
     commit = _git("rev-parse", *(["--short"] if short else []), "HEAD")
     if commit is None:
         return None, None

@@ -10,15 +10,15 @@ a ``TypeError`` that is also a ``ValueError``. Numbers follow the one rule of
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, fields
+from dataclasses import fields
 from typing import Any, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ship_landing_env.deck import SENSOR_NOISE_LEVELS, sensor_noise_std
+from ship_landing_env.envs.criteria import LandingCriteria
 from ship_landing_env.rest import RestCriteria
 from ship_landing_env.validation import (
     ArgumentTypeError,
@@ -80,29 +80,6 @@ class _RenderModes(list[str]):
 
 RENDER_MODES: list[str] = _RenderModes(["human", "rgb_array"])
 """The render modes (``None`` renders nothing); meant as ``metadata["render_modes"]``."""
-
-
-@dataclass(frozen=True)
-class LandingCriteria:
-    """Touchdown limits of a successful landing (the defaults of ``docs/design.md``).
-
-    Fields are numbers (numpy scalars are stored as ``float``) in the ranges below."""
-
-    max_sink_rate_mps: float = 1.5
-    """Sink rate relative to the deck at touchdown, m/s, in (0, 20]."""
-    max_miss_distance_m: float = 1.0
-    """Distance of the touchdown point from the pad centre, in the deck plane, m, in (0, 20]."""
-    max_tilt_rad: float = math.radians(10.0)
-    """Tilt of the UAV relative to the deck normal, rad, in (0, π/2]."""
-
-    def __post_init__(self) -> None:
-        for name, hi in (
-            ("max_sink_rate_mps", 20.0),
-            ("max_miss_distance_m", 20.0),
-            ("max_tilt_rad", math.pi / 2),
-        ):
-            v = check_range(f"landing_criteria.{name}", getattr(self, name), 0.0, hi)
-            object.__setattr__(self, name, v)
 
 
 def check_range(name: str, value: Any, lo: float, hi: float, lo_open: bool = True) -> float:

@@ -13,7 +13,7 @@ from collections.abc import Mapping
 from typing import Any, TypedDict
 
 from ship_landing_env.deck import CompositeSineDeck
-from ship_landing_env.envs.config import LandingCriteria
+from ship_landing_env.envs.criteria import LandingCriteria
 from ship_landing_env.rest import RestCriteria, rest_window_ok
 from ship_landing_env.sim.deck_kinematics import DeckPose
 from ship_landing_env.sim.world import UavState

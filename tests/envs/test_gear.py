@@ -20,7 +20,7 @@ import pytest
 from pybullet_utils import bullet_client
 
 from assets import asset_path
-from ship_landing_env.envs.config import LandingCriteria
+from ship_landing_env.envs.criteria import LandingCriteria
 from ship_landing_env.envs.gear import (
     LANDING_CRITERIA_PRESETS,
     PART29_LIMIT_DROP_M,

@@ -17,7 +17,7 @@ import pytest
 import ship_landing_env  # noqa: F401  (registers the ids)
 from ship_landing_env.deck import CompositeSineDeck, deck_model
 from ship_landing_env.envs.base import ShipLandingBase
-from ship_landing_env.envs.config import LandingCriteria
+from ship_landing_env.envs.criteria import LandingCriteria
 from ship_landing_env.envs.judge import (
     OUTCOMES,
     TouchdownRecord,

@@ -35,7 +35,7 @@ import pytest
 
 import ship_landing_env  # noqa: F401  (registers the ids)
 from ship_landing_env.deck import CompositeSineDeck
-from ship_landing_env.envs.config import LandingCriteria
+from ship_landing_env.envs.criteria import LandingCriteria
 from ship_landing_env.envs.securing import (
     BOUNCE_AIRBORNE_S,
     SecuringReport,

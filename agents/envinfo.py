@@ -16,8 +16,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ship_landing_env.deck.rest import RestCriteria, first_usable_rest
 from ship_landing_env.obs import ObservationLayout, unpack_observation
-from ship_landing_env.rest import RestCriteria, first_usable_rest
 
 __all__ = [
     "EnvFacts",

@@ -36,7 +36,7 @@ from scripts.deck_data import BENCH_SEED0, TRAIN_SEED0, VAL_SEED0, random_seas, 
 from scripts.irregular_data import link_noise_std, measure, sea_seeds, sea_series
 from ship_landing_env import FLIGHT_DECK_LEVER_ARM
 from ship_landing_env.deck import CompositeSineDeck
-from ship_landing_env.rest import RestCriteria, at_rest, model_at_rest, pad_height_from_motion
+from ship_landing_env.deck.rest import RestCriteria, at_rest, model_at_rest, pad_height_from_motion
 
 Z_LEVELS: tuple[float, ...] = (1.0, 1.6448536269514722, 2.0)
 """Half-widths (in σ) of the intervals whose coverage is reported."""

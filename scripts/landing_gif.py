@@ -3,9 +3,9 @@
 The rule reads only the observation (through ``unpack_observation``): commit
 when every forecast row between touchdown (``descent_duration_s`` after now) and
 the end of the securing time, widened by 0.5 s on both sides, shows the deck at
-rest with 20 % headroom (``ship_landing_env.rest.at_rest`` with limits 0.8; the
+rest with 20 % headroom (``ship_landing_env.deck.rest.at_rest`` with limits 0.8; the
 pad's vertical speed is the difference of consecutive forecast pad heights,
-``ship_landing_env.rest.pad_height_from_motion``). The demo uses the oracle
+``ship_landing_env.deck.rest.pad_height_from_motion``). The demo uses the oracle
 forecaster, the evaluation upper bound.
 
 Run from the repository root: ``python -m scripts.landing_gif`` (``--help`` lists the options).
@@ -23,8 +23,8 @@ import tyro
 from PIL import Image
 
 import ship_landing_env  # noqa: F401  (registers the ids)
+from ship_landing_env.deck.rest import at_rest, pad_height_from_motion
 from ship_landing_env.obs import unpack_observation
-from ship_landing_env.rest import at_rest, pad_height_from_motion
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -23,7 +23,7 @@ if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
 from agents.figures import save_png  # noqa: E402
-from ship_landing_env.rest import RestCriteria, at_rest, rest_periods  # noqa: E402
+from ship_landing_env.deck.rest import RestCriteria, at_rest, rest_periods  # noqa: E402
 from ship_landing_env.seas import (  # noqa: E402
     FLIGHT_DECK_LEVER_ARM,
     SEA_STATES,

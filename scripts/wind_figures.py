@@ -25,10 +25,10 @@ if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
 from agents.figures import save_png  # noqa: E402
+from ship_landing_env.deck.kinematics import deck_pose  # noqa: E402
 from ship_landing_env.envs.geometry import attitude_from_rotation, transpose_times  # noqa: E402
 from ship_landing_env.sim.airwake import Airwake, DrydenGust  # noqa: E402
 from ship_landing_env.sim.controller import InnerController  # noqa: E402
-from ship_landing_env.sim.deck_kinematics import deck_pose  # noqa: E402
 from ship_landing_env.sim.vehicle import load_vehicle_params  # noqa: E402
 from ship_landing_env.sim.wind import KNOT_MPS, Wind, air_force, body_air_velocity  # noqa: E402
 from ship_landing_env.sim.world import PHYSICS_HZ, World  # noqa: E402

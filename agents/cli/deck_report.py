@@ -12,7 +12,7 @@ from tqdm import tqdm
 
 from agents.figures import save_png
 from ship_landing_env.deck import CHANNELS, CompositeSineDeck, deck_model
-from ship_landing_env.rest import RestCriteria, first_usable_rest, model_rest_periods
+from ship_landing_env.deck.rest import RestCriteria, first_usable_rest, model_rest_periods
 
 __all__ = [
     "DeckSummary",

@@ -17,6 +17,7 @@ from gymnasium.utils import EzPickle
 from numpy.typing import NDArray
 
 from ship_landing_env.deck import CompositeSineDeck
+from ship_landing_env.deck.kinematics import DeckKinematics, DeckPose, deck_pose
 from ship_landing_env.envs import config as cfg
 from ship_landing_env.envs import securing
 from ship_landing_env.envs.deck_observer import (
@@ -36,7 +37,6 @@ from ship_landing_env.envs.sea import SeaSource
 from ship_landing_env.envs.sensing import SensingPipeline
 from ship_landing_env.obs import BASE_SIZE, ObservationLayout
 from ship_landing_env.sim.controller import MIXERS, InnerController
-from ship_landing_env.sim.deck_kinematics import DeckKinematics, DeckPose, deck_pose
 from ship_landing_env.sim.vehicle import body_drag, load_vehicle_params
 from ship_landing_env.sim.wind import KNOT_MPS, Wind, WindSpec, air_force, body_air_velocity
 from ship_landing_env.sim.world import PHYSICS_HZ, ContactEvent, UavState, World, display_available

@@ -18,8 +18,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ship_landing_env.deck import SENSOR_NOISE_LEVELS, sensor_noise_std
+from ship_landing_env.deck.rest import RestCriteria
 from ship_landing_env.envs.criteria import LandingCriteria
-from ship_landing_env.rest import RestCriteria
 from ship_landing_env.validation import (
     ArgumentTypeError,
     check_integer,
@@ -161,7 +161,7 @@ def check_landing_criteria(value: Any) -> LandingCriteria:
 
 
 def check_rest_criteria(value: Any) -> RestCriteria:
-    """A :class:`~ship_landing_env.rest.RestCriteria`, a dict of its fields or ``None``.
+    """A :class:`~ship_landing_env.deck.rest.RestCriteria`, a dict of its fields or ``None``.
     Ranges: ``max_roll_rad`` and ``max_pitch_rad`` in (0, π/2],
     ``max_pad_vertical_speed_mps`` in (0, 20], ``securing_time_s`` in [0, 60]."""
     return _criteria("rest_criteria", RestCriteria, value)

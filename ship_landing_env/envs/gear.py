@@ -68,9 +68,9 @@ from functools import lru_cache
 from pathlib import Path
 
 from assets import asset_path
+from ship_landing_env.deck.kinematics import DeckPose
 from ship_landing_env.envs.criteria import LandingCriteria
 from ship_landing_env.envs.securing import GearParams
-from ship_landing_env.sim.deck_kinematics import DeckPose
 from ship_landing_env.sim.world import UavState
 from ship_landing_env.validation import check_integer, check_number
 

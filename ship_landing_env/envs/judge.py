@@ -3,7 +3,7 @@
 The simulator is the judge, so it may use the true deck model (including its
 future, for the securing time of the rest period). The rest rules (at rest,
 inside a rest period, the pad point's vertical speed) are those of
-:mod:`ship_landing_env.rest`, through the deck model.
+:mod:`ship_landing_env.deck.rest`, through the deck model.
 """
 
 from __future__ import annotations
@@ -13,9 +13,9 @@ from collections.abc import Mapping
 from typing import Any, TypedDict
 
 from ship_landing_env.deck import CompositeSineDeck
+from ship_landing_env.deck.kinematics import DeckPose
+from ship_landing_env.deck.rest import RestCriteria, rest_window_ok
 from ship_landing_env.envs.criteria import LandingCriteria
-from ship_landing_env.rest import RestCriteria, rest_window_ok
-from ship_landing_env.sim.deck_kinematics import DeckPose
 from ship_landing_env.sim.world import UavState
 
 __all__ = ["OUTCOMES", "TouchdownRecord", "judge_touchdown", "touchdown_record"]
@@ -38,7 +38,7 @@ class TouchdownRecord(TypedDict):
     """``info["touchdown"]``: the numbers at the first contact with the ship.
 
     Plain Python floats and a bool; SI units except the ``_deg`` keys. Frames:
-    the deck frame is the pad frame of :mod:`ship_landing_env.sim.deck_kinematics`
+    the deck frame is the pad frame of :mod:`ship_landing_env.deck.kinematics`
     (origin at the pad centre, axes of the tilted deck)."""
 
     deck_roll_deg: float
@@ -58,7 +58,7 @@ class TouchdownRecord(TypedDict):
     """Episode time of the touchdown (s since reset)."""
     in_rest_period: bool
     """Whether the deck is at rest at touchdown and through the securing time
-    (:func:`ship_landing_env.rest.rest_window_ok` on the true model)."""
+    (:func:`ship_landing_env.deck.rest.rest_window_ok` on the true model)."""
 
 
 def touchdown_record(

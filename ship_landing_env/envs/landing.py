@@ -9,11 +9,11 @@ import gymnasium as gym
 import numpy as np
 from gymnasium.utils import EzPickle
 
+from ship_landing_env.deck.rest import rest_ratios
 from ship_landing_env.envs import config as cfg
 from ship_landing_env.envs.base import ShipLandingBase
 from ship_landing_env.envs.docs import fill_docstring
 from ship_landing_env.obs import ObservationLayout
-from ship_landing_env.rest import rest_ratios
 
 __all__ = ["LandingEnv"]
 
@@ -350,7 +350,7 @@ class LandingEnv(ShipLandingBase):
 
     def deck_rest_ratio(self) -> float:
         """The true deck's largest rest ratio now (|roll|, |pitch| and |pad vertical
-        speed| over their limits, :func:`~ship_landing_env.rest.rest_ratios`)."""
+        speed| over their limits, :func:`~ship_landing_env.deck.rest.rest_ratios`)."""
         c, s = self.rest, self._deck_state
         return max(
             abs(s[2]) / c.max_roll_rad,

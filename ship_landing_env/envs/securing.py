@@ -25,8 +25,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from ship_landing_env.deck.kinematics import DeckKinematics, DeckPose, deck_pose
 from ship_landing_env.envs.criteria import LandingCriteria
-from ship_landing_env.sim.deck_kinematics import DeckKinematics, DeckPose, deck_pose
 from ship_landing_env.sim.world import PHYSICS_HZ, UavState, World
 
 __all__ = [

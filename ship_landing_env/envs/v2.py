@@ -37,6 +37,7 @@ from gymnasium.utils import EzPickle
 from numpy.typing import NDArray
 
 from ship_landing_env.deck import deck_model
+from ship_landing_env.deck.kinematics import DeckKinematics, DeckPose, deck_pose
 from ship_landing_env.envs import config as cfg
 from ship_landing_env.envs.base import DeckState, ShipLandingBase
 from ship_landing_env.envs.docs import V2_VERSION_HISTORY, fill_docstring
@@ -48,7 +49,6 @@ from ship_landing_env.envs.timing import MAX_STATION_SPEED_MPS, POSITION_GAIN, T
 from ship_landing_env.obs import ObservationLayout
 from ship_landing_env.seas.ship_sea import ShipSeaDeck
 from ship_landing_env.sim.autopilot import AutopilotController
-from ship_landing_env.sim.deck_kinematics import DeckKinematics, DeckPose, deck_pose
 from ship_landing_env.sim.descent import CappedDescent, CappedDescentParams
 from ship_landing_env.sim.marine_wind import MarineWind, MarineWindSpec
 from ship_landing_env.sim.ship_kinematics import ShipKinematics

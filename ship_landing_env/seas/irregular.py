@@ -48,7 +48,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ship_landing_env import FLIGHT_DECK_LEVER_ARM
-from ship_landing_env.deck import CHANNELS, CompositeSineDeck, scaled_amplitudes
+from ship_landing_env.deck.models import CHANNELS, CompositeSineDeck, scaled_amplitudes
 from ship_landing_env.seas.options import (
     check_gamma,
     check_int,

@@ -64,7 +64,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ship_landing_env.deck import CHANNELS, CompositeSineDeck, scaled_amplitudes
+from ship_landing_env.deck.models import CHANNELS, CompositeSineDeck, scaled_amplitudes
 from ship_landing_env.seas.options import (
     check_int,
     check_real,

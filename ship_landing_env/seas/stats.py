@@ -10,7 +10,7 @@ landing pad:
   this is the period of the spectrum's second moment);
 * time at rest, rest periods of 3 s or more per minute, and whether the episode
   holds a usable rest (at rest for the whole securing time), with the criteria
-  of :mod:`ship_landing_env.rest`.
+  of :mod:`ship_landing_env.deck.rest`.
 
 Irregular seas are summarised over many random seas of one episode each
 (medians; the no-usable-rest share is a mean); the sine presets over one long
@@ -26,7 +26,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from ship_landing_env.deck import CompositeSineDeck, deck_model
-from ship_landing_env.rest import RestCriteria, at_rest, rest_periods
+from ship_landing_env.deck.rest import RestCriteria, at_rest, rest_periods
 from ship_landing_env.seas.irregular import FLIGHT_DECK_LEVER_ARM
 
 __all__ = [

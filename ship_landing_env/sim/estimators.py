@@ -20,6 +20,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from ship_landing_env.deck.pad import pad_height, pad_vertical_velocity
 from ship_landing_env.sim.sensors import Measurement, RelativeNavParams, ShipLinkParams
 from ship_landing_env.validation import check_number, check_vector
 
@@ -36,18 +37,16 @@ _UPPER = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
 
 def pad_height_m(deck: Sequence[float], lever_arm_m: tuple[float, float]) -> float:
     """Height of the pad at ``lever_arm_m = (x fwd, y port)`` from ``deck = [h, θ, φ, …]``:
-    ``h − x·sin θ + y·cos θ·sin φ`` (exact; ``≈ h − x·θ + y·φ``), as
-    :func:`ship_landing_env.rest.pad_height_from_motion`, in plain floats."""
-    x, y = lever_arm_m
-    return deck[0] - x * math.sin(deck[1]) + y * math.cos(deck[1]) * math.sin(deck[2])
+    :func:`ship_landing_env.deck.pad.pad_height` (``h − x·sin θ + y·cos θ·sin φ``), in
+    plain floats."""
+    return pad_height(deck[0], deck[1], deck[2], lever_arm_m)
 
 
 def pad_vertical_velocity_mps(deck: Sequence[float], lever_arm_m: tuple[float, float]) -> float:
-    """Time derivative of :func:`pad_height_m` from ``deck = [h, θ, φ, ḣ, θ̇, φ̇]``."""
-    x, y = lever_arm_m
+    """Time derivative of :func:`pad_height_m` from ``deck = [h, θ, φ, ḣ, θ̇, φ̇]``:
+    :func:`ship_landing_env.deck.pad.pad_vertical_velocity`, in plain floats."""
     _, th, ph, dh, dth, dph = deck[:6]
-    st, ct, sp, cp = math.sin(th), math.cos(th), math.sin(ph), math.cos(ph)
-    return dh - x * ct * dth + y * (-st * sp * dth + ct * cp * dph)
+    return pad_vertical_velocity(th, ph, dh, dth, dph, lever_arm_m)
 
 
 class PadEstimate(NamedTuple):

@@ -1,6 +1,6 @@
 """Ship kinematics of the ``-v2`` sea: the pad's six-dof pose from a :class:`ShipSeaDeck`.
 
-:class:`ShipKinematics` gives what :class:`~ship_landing_env.sim.deck_kinematics.DeckKinematics`
+:class:`ShipKinematics` gives what :class:`~ship_landing_env.deck.kinematics.DeckKinematics`
 gives (``state(t) = (h, θ, φ, ḣ, θ̇, φ̇)`` of the centre of gravity G: what the sensors,
 forecasters and rest logic see) and, in :meth:`ShipKinematics.pose`, the pose of the pad
 with everything the ship does:
@@ -12,7 +12,7 @@ with everything the ship does:
   y to port, z up, right-handed) are the same signs;
 * the pad sits at the lever arm ``(x_p, y_p)`` from G and ``deck_height_m`` above it,
   ``r = R·(x_p, y_p, d)``. G rests at world ``(0, 0, −d)``, so the pad rests at
-  ``(x_p, y_p, 0)`` as with :func:`~ship_landing_env.sim.deck_kinematics.deck_pose`.
+  ``(x_p, y_p, 0)`` as with :func:`~ship_landing_env.deck.kinematics.deck_pose`.
 
 Sideways, the pad moves by ``y_s + x_p·ψ − d·φ`` (small angles): sway, yaw times the
 55-m lever arm, and roll times the deck height. The pad frame (origin at the pad centre
@@ -20,7 +20,7 @@ on the deck surface, axes of the deck) is the ship body's frame, as in ``-v1``.
 
 Evaluation: the unit phasors ``e^{iωt}`` of all distinct frequencies live on the physics
 grid (``t_anchor + n/240`` s) and are advanced by exact rotations, recomputed from
-scratch every ``_RESYNC_STEPS`` steps, as in ``deck_kinematics._PhasorClock``; one
+scratch every ``_RESYNC_STEPS`` steps, as in ``deck.kinematics._PhasorClock``; one
 matrix product gives the position, rate and acceleration of all six dofs (and the jerk
 of heave, pitch, roll for the feed-forward's Taylor step) at a grid time, and a
 first-order Taylor step carries them over a round-off offset from the grid. These exact
@@ -43,7 +43,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from ship_landing_env import FLIGHT_DECK_LEVER_ARM
 from ship_landing_env.deck import CompositeSineDeck
-from ship_landing_env.sim.deck_kinematics import GRID_DT, DeckPose
+from ship_landing_env.deck.kinematics import GRID_DT, DeckPose
+from ship_landing_env.deck.pad import pad_vertical_acceleration_small_angle
 from ship_landing_env.validation import check_number, check_vector
 
 __all__ = ["DECK_HEIGHT_ABOVE_G_M", "ShipKinematics", "pad_pose"]
@@ -430,7 +431,7 @@ class ShipKinematics:
         """Small-angle vertical acceleration of the deck point at ``lever_arm``,
         ``ḧ − x θ̈ + y φ̈`` (m/s²), as :class:`DeckKinematics` gives it."""
         v = self._values(t)
-        return v[12] - lever_arm[0] * v[13] + lever_arm[1] * v[14]
+        return pad_vertical_acceleration_small_angle(v[12], v[13], v[14], lever_arm)
 
     # --- the pad -----------------------------------------------------------------------------
     def extra_state(self, t: float) -> tuple[float, float, float, float, float, float]:

@@ -22,7 +22,7 @@ import os
 from dataclasses import dataclass
 
 from assets import asset_path
-from ship_landing_env.sim.deck_kinematics import DeckPose
+from ship_landing_env.deck.kinematics import DeckPose
 from ship_landing_env.sim.quiet import silenced_fds
 from ship_landing_env.sim.vehicle import (
     VehicleParams,

@@ -21,8 +21,8 @@ from agents.features.end_to_end import (
     steps_per_decision,
 )
 from agents.policies.scripted import descent_touchdown_in_s
+from ship_landing_env.deck.rest import rest_ratios
 from ship_landing_env.obs import unpack_observation
-from ship_landing_env.rest import rest_ratios
 
 DOWN = np.array([0.0, 0.0, -0.5, 0.0], dtype=np.float32)
 

@@ -151,8 +151,8 @@ def test_naive_follows_the_deck_on_v0_and_descends_over_the_sea_on_v1() -> None:
     the pad is the descent rate minus the pad's measured vertical speed, so the deck
     rising into it adds to the sink rate (and makes hard landings)."""
     from agents.policies.scripted import LandingFlight, landing_command
+    from ship_landing_env.deck.rest import pad_vertical_velocity_from_motion
     from ship_landing_env.obs import unpack_observation
-    from ship_landing_env.rest import pad_vertical_velocity_from_motion
 
     for env_id, plain in [("ShipLanding/Landing-v0", False), ("ShipLanding/Landing-v1", True)]:
         env = gym.make(env_id)

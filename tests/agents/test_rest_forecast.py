@@ -9,7 +9,7 @@ import pytest
 
 from agents.policies.rest_forecast import RestMargins, forecast_rest_ok, rest_margin_profile
 from ship_landing_env.deck import deck_model
-from ship_landing_env.rest import RestCriteria, model_at_rest
+from ship_landing_env.deck.rest import RestCriteria, model_at_rest
 
 
 def test_spline_margin_matches_the_true_deck_inside_the_forecast() -> None:

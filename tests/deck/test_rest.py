@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from ship_landing_env.deck import CompositeSineDeck, deck_model
-from ship_landing_env.rest import (
+from ship_landing_env.deck.rest import (
     RestCriteria,
     at_rest,
     first_usable_rest,
@@ -119,7 +119,7 @@ def test_model_helpers_agree():
 
 
 def test_pad_height_and_vertical_velocity_by_hand() -> None:
-    from ship_landing_env.rest import pad_height_from_motion, pad_vertical_velocity_from_motion
+    from ship_landing_env.deck.rest import pad_height_from_motion, pad_vertical_velocity_from_motion
 
     th, ph = math.asin(0.6), math.radians(30.0)  # sin θ 0.6, cos θ 0.8, sin φ 0.5
     motion = np.array([0.5, th, ph])
@@ -148,7 +148,7 @@ def test_pad_height_and_vertical_velocity_by_hand() -> None:
 
 
 def test_pad_point_inputs_are_checked() -> None:
-    from ship_landing_env.rest import pad_height_from_motion, pad_vertical_velocity_from_motion
+    from ship_landing_env.deck.rest import pad_height_from_motion, pad_vertical_velocity_from_motion
 
     with pytest.raises(ValueError, match=r"^motion: last axis must hold 3"):
         pad_height_from_motion(np.zeros((4, 2)))
@@ -166,7 +166,7 @@ def test_pad_point_inputs_are_checked() -> None:
 
 
 def test_rest_ratios_and_limits() -> None:
-    from ship_landing_env.rest import rest_ratios, within_rest_limits
+    from ship_landing_env.deck.rest import rest_ratios, within_rest_limits
 
     c = RestCriteria(max_roll_rad=0.04, max_pitch_rad=0.02, max_pad_vertical_speed_mps=0.5)
     r = rest_ratios(np.array([-0.02, 0.06]), np.array([0.01, -0.005]), np.array([-0.25, 1.0]), c)
@@ -271,7 +271,7 @@ def test_criteria_bounds_are_inclusive_where_documented() -> None:
 
 def test_inputs_are_read_as_float64() -> None:
     """float32 inputs (observations are float32) are widened, not computed in float32."""
-    from ship_landing_env.rest import pad_height_from_motion, within_rest_limits
+    from ship_landing_env.deck.rest import pad_height_from_motion, within_rest_limits
 
     f32 = np.array([0.3, 0.02, -0.04], dtype=np.float32)
     z = pad_height_from_motion(f32, (-20.0, 3.0))
@@ -349,7 +349,7 @@ _TWO_SECOND_REST = _one_sine_roll(0.2, _W, -2.0 * _W)
 
 
 def test_criteria_and_lever_arm_reach_every_model_helper() -> None:
-    from ship_landing_env.rest import model_at_rest
+    from ship_landing_env.deck.rest import model_at_rest
 
     m = deck_model("sea_state_5_paper")
     strict = RestCriteria.from_degrees(1.5, 1.0, 0.5, 3.0)

@@ -12,9 +12,9 @@ import pytest
 
 import ship_landing_env  # noqa: F401  (registers the ids)
 from ship_landing_env.deck import deck_model
+from ship_landing_env.deck.rest import RestCriteria
 from ship_landing_env.envs import config as cfg
 from ship_landing_env.envs.criteria import LandingCriteria
-from ship_landing_env.rest import RestCriteria
 from ship_landing_env.validation import (
     ArgumentTypeError,
     check_integer,

@@ -20,6 +20,7 @@ import pytest
 from pybullet_utils import bullet_client
 
 from assets import asset_path
+from ship_landing_env.deck.kinematics import DeckPose, deck_pose
 from ship_landing_env.envs.criteria import LandingCriteria
 from ship_landing_env.envs.gear import (
     LANDING_CRITERIA_PRESETS,
@@ -32,7 +33,6 @@ from ship_landing_env.envs.gear import (
     spring_damper_drop,
 )
 from ship_landing_env.envs.securing import GearParams
-from ship_landing_env.sim.deck_kinematics import DeckPose, deck_pose
 from ship_landing_env.sim.quiet import silenced_fds
 from ship_landing_env.sim.vehicle import load_vehicle_params
 from ship_landing_env.sim.world import UavState, quaternion_to_matrix

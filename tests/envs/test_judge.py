@@ -16,6 +16,8 @@ import pytest
 
 import ship_landing_env  # noqa: F401  (registers the ids)
 from ship_landing_env.deck import CompositeSineDeck, deck_model
+from ship_landing_env.deck.kinematics import DeckKinematics, deck_pose
+from ship_landing_env.deck.rest import RestCriteria, model_rest_periods, rest_window_ok
 from ship_landing_env.envs.base import ShipLandingBase
 from ship_landing_env.envs.criteria import LandingCriteria
 from ship_landing_env.envs.judge import (
@@ -24,8 +26,6 @@ from ship_landing_env.envs.judge import (
     judge_touchdown,
     touchdown_record,
 )
-from ship_landing_env.rest import RestCriteria, model_rest_periods, rest_window_ok
-from ship_landing_env.sim.deck_kinematics import DeckKinematics, deck_pose
 from ship_landing_env.sim.world import UavState
 
 LIMITS = LandingCriteria()
@@ -311,7 +311,7 @@ def test_touchdown_geometry_on_a_tilted_moving_deck_with_a_lever_arm() -> None:
 def test_touchdown_geometry_holds_for_any_deck_attitude() -> None:
     """The record works in the deck frame whatever its rotation (here with a yaw,
     which the ship model never has: every entry of R is used)."""
-    from ship_landing_env.sim.deck_kinematics import DeckPose
+    from ship_landing_env.deck.kinematics import DeckPose
 
     model, ts, arm = _tilted_moving_deck()
     c, s_ = math.cos(0.5), math.sin(0.5)

@@ -35,6 +35,7 @@ import pytest
 
 import ship_landing_env  # noqa: F401  (registers the ids)
 from ship_landing_env.deck import CompositeSineDeck
+from ship_landing_env.deck.kinematics import DeckKinematics, deck_pose
 from ship_landing_env.envs.criteria import LandingCriteria
 from ship_landing_env.envs.securing import (
     BOUNCE_AIRBORNE_S,
@@ -42,7 +43,6 @@ from ship_landing_env.envs.securing import (
     judge_securing,
     report,
 )
-from ship_landing_env.sim.deck_kinematics import DeckKinematics, deck_pose
 from ship_landing_env.sim.world import PHYSICS_HZ, UavState
 
 LIMITS = LandingCriteria()

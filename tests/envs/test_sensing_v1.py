@@ -26,7 +26,7 @@ import pytest
 
 import ship_landing_env
 from ship_landing_env.deck import CompositeSineDeck
-from ship_landing_env.sim.deck_kinematics import DeckKinematics, deck_pose
+from ship_landing_env.deck.kinematics import DeckKinematics, deck_pose
 from ship_landing_env.sim.sensors import Measurement
 
 SEA = "sea_state_5_paper"

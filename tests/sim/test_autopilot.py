@@ -7,9 +7,9 @@ import math
 
 import pytest
 
+from ship_landing_env.deck.kinematics import deck_pose
 from ship_landing_env.sim.autopilot import AutopilotController, AutopilotGains
 from ship_landing_env.sim.controller import ControllerGains, InnerController
-from ship_landing_env.sim.deck_kinematics import deck_pose
 from ship_landing_env.sim.vehicle import body_drag, load_vehicle_params
 from ship_landing_env.sim.world import World
 

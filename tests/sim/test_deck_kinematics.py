@@ -9,7 +9,7 @@ import pybullet as pb
 import pytest
 
 from ship_landing_env.deck import deck_model
-from ship_landing_env.sim.deck_kinematics import DeckKinematics, deck_pose
+from ship_landing_env.deck.kinematics import DeckKinematics, deck_pose
 from ship_landing_env.sim.vehicle import load_vehicle_params
 from ship_landing_env.sim.world import World
 

@@ -9,7 +9,7 @@ import time
 import numpy as np
 import pytest
 
-from ship_landing_env.rest import pad_height_from_motion, pad_vertical_velocity_from_motion
+from ship_landing_env.deck.rest import pad_height_from_motion, pad_vertical_velocity_from_motion
 from ship_landing_env.sim import estimators as est
 from ship_landing_env.sim.estimators import (
     PadKalmanParams,

@@ -28,6 +28,7 @@ import ship_landing_env  # noqa: F401  (registers the environments)
 from agents.evaluation.provenance import provenance
 from agents.jsontext import json_text
 from scripts._records import write_text
+from ship_landing_env.deck import DEFAULT_SEA, preset_options
 
 
 @dataclass
@@ -61,7 +62,7 @@ def env_kwargs(args: Args) -> dict[str, Any]:
     wind = dict(registered.get("wind") or {"turbulence": 1.0, "airwake": True})
     kwargs: dict[str, Any] = {"episode_seconds": args.seconds + 1.0}
     speed = args.wod_kn
-    if registered.get("sea") in ("irregular", "ship_sea"):
+    if "speed_kn" in preset_options(registered.get("sea", DEFAULT_SEA)):  # the ship's speed
         options = dict(registered.get("sea_options") or {})
         options["speed_kn"] = args.ship_speed_kn
         kwargs["sea_options"] = options

@@ -29,6 +29,7 @@ from agents.cli._args import (
     prepare_output,
     seconds,
 )
+from ship_landing_env.deck.registry import DEFAULT_SEA
 
 __all__ = [
     "DEFAULT_ENV",
@@ -42,7 +43,6 @@ __all__ = [
 
 DEFAULT_ENV = "ShipLanding/TimingIrregular-v2"
 """The newest Timing id: ``evaluate`` flies it unless ``--env`` names others."""
-DEFAULT_SEA = "sea_state_5"
 
 POLICY_HELP = (
     "naive, reactive, forecast, oracle, a shipped SB3 policy or ensemble (ppo_timing, "
@@ -53,6 +53,29 @@ POLICY_HELP = (
     "unpickled: unpickling can run arbitrary code, so load only agents from sources you "
     "trust (as with SB3's load)."
 )
+
+
+def sea_help() -> str:
+    """The ``--sea`` help: the seas of the registry, and which ids fly which by default."""
+    from ship_landing_env.deck.registry import default_env_ids, sea_entries
+
+    entries = sea_entries()
+    kinds = (("the same every episode", False), ("random per episode", True))
+    seas = "; ".join(
+        f"{', '.join(names)} ({kind})"
+        for kind, drawn in kinds
+        if (names := [e.name for e in entries if e.random is drawn])
+    )
+    others = []
+    for e in entries:
+        ids = [i.removeprefix("ShipLanding/") for i in default_env_ids(e.name)]
+        if ids and e.name != DEFAULT_SEA:
+            others.append(f"{e.name} for {', '.join(ids)}")
+    default = "; ".join([DEFAULT_SEA, *others])
+    return (
+        f"the sea (ship-landing list describes them): {seas}. Default: each env id's own "
+        f"sea ({default})"
+    )
 
 
 def add_evaluate_parser(sub: Any, func: Any) -> None:
@@ -73,13 +96,7 @@ def add_evaluate_parser(sub: Any, func: Any) -> None:
         help=f"environment id (default {DEFAULT_ENV}, the newest Timing id); repeat for "
         "several. A saved agent flies only the id it was trained on, so give that id here",
     )
-    sp.add_argument(
-        "--sea",
-        default=None,
-        help="deck model preset: knox, sea_state_5_paper, or sea_state_5, irregular and "
-        "ship_sea (random per episode); default: each env id's own sea (sea_state_5; "
-        "irregular for the Irregular -v1 ids, ship_sea for the Irregular -v2 ids)",
-    )
+    sp.add_argument("--sea", default=None, help=sea_help())
     sp.add_argument(
         "--episodes",
         type=int_in(1, EPISODES_MAX),
@@ -157,9 +174,8 @@ def _resolve_duplicates(args: argparse.Namespace) -> dict[str, Any]:
 def _check_args(args: argparse.Namespace) -> dict[str, Any]:
     """Check everything that needs no env or policy; the env kwargs to use."""
     from agents.evaluation.run import env_kwarg_names
-    from ship_landing_env.deck import preset_names
+    from ship_landing_env.deck import preset_names, unknown_sea_error
     from ship_landing_env.envs.config import keyword_hint
-    from ship_landing_env.validation import did_you_mean
 
     check_int("--episodes", args.episodes, 1, EPISODES_MAX)
     check_int("--workers", args.workers, 1, WORKERS_MAX)
@@ -172,11 +188,7 @@ def _check_args(args: argparse.Namespace) -> dict[str, Any]:
     flag = "--env-kwargs" if "sea" in args.env_kwargs else "--sea"
     kwargs = _resolve_duplicates(args)
     if args.sea is not None and args.sea not in preset_names():
-        hint = did_you_mean(args.sea, preset_names())
-        raise ValueError(
-            f"{flag}: unknown sea {args.sea!r}; {hint + ' ' if hint else ''}"
-            f"allowed: {', '.join(preset_names())}"
-        )
+        raise unknown_sea_error(flag, args.sea)
     for env_id in args.env:
         allowed = env_kwarg_names(env_id)
         unknown = [k for k in kwargs if k not in allowed]

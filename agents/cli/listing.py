@@ -4,6 +4,10 @@ what they give, and the policies with the ids they suit.
 The README's table of ids and spaces is :func:`ids_markdown`'s output
 (``ship-landing list --markdown``); ``tests/docs/test_readme.py`` checks that the two agree,
 so a change to an observation layout shows up as a failing test, not a stale README.
+
+The seas section and the seas table of ``docs/environments.md`` (:func:`seas_markdown`)
+come from the sea registry (:mod:`ship_landing_env.deck.registry`);
+``tests/deck/test_sea_registry.py`` checks the table.
 """
 
 from __future__ import annotations
@@ -113,6 +117,45 @@ def policy_rows() -> list[tuple[str, str]]:
     return out
 
 
+def _short(env_ids: tuple[str, ...]) -> str:
+    return ", ".join(i.removeprefix(ENV_PREFIX) for i in env_ids)
+
+
+def sea_rows() -> list[tuple[str, str, str, str]]:
+    """(name, what it is, its ``sea_options`` keys, the ids it suits) of every
+    registered sea."""
+    from ship_landing_env.deck.registry import default_env_ids, preset_options, sea_entries
+
+    out = []
+    for e in sea_entries():
+        drawn = "random per episode" if e.random else "the same every episode"
+        suits = "suits the " + ", ".join(f"-{v}" for v in e.versions) + " ids"
+        if defaults := default_env_ids(e.name):
+            suits += f"; the sea of {_short(defaults)}"
+        keys = f"sea_options: {', '.join(preset_options(e.name))}"
+        out.append((e.name, f"{e.family}, {drawn}: {e.description}", keys, suits))
+    return out
+
+
+def seas_markdown() -> str:
+    """The table of the seas in ``docs/environments.md``."""
+    from ship_landing_env.deck.registry import default_env_ids, preset_options, sea_entries
+
+    lines = [
+        "| `sea` | family | drawn | `sea_options` keys | suits | the sea of | what it is |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for e in sea_entries():
+        keys = ", ".join(f"`{k}`" for k in preset_options(e.name))
+        suits = ", ".join(f"-{v}" for v in e.versions)
+        drawn = "every reset" if e.random else "once"
+        ids = _short(default_env_ids(e.name)) or "–"
+        lines.append(
+            f"| `{e.name}` | {e.family} | {drawn} | {keys} | {suits} | {ids} | {e.description} |"
+        )
+    return "\n".join(lines)
+
+
 def run_list(args: argparse.Namespace) -> int:
     if args.markdown:
         print(ids_markdown())
@@ -128,6 +171,9 @@ def run_list(args: argparse.Namespace) -> int:
     print("\nPolicies (ship-landing evaluate --policy NAME):")
     for name, suits in policy_rows():
         print(f"  {name:<34} {suits}")
+    print("\nSeas (gym.make(..., sea=NAME, sea_options={...}); ship-landing evaluate --sea NAME):")
+    for name, *lines in sea_rows():
+        print(f"  {name:<18} " + f"\n  {'':<18} ".join(lines))
     return 0
 
 

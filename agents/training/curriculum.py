@@ -33,7 +33,8 @@ from typing import Any
 
 import gymnasium as gym
 
-from ship_landing_env.validation import check_integer, check_number
+from ship_landing_env.deck import random_seas
+from ship_landing_env.validation import check_integer, check_number, join_or
 
 __all__ = ["SeaCurriculum", "StartCurriculum", "curriculum_scale"]
 
@@ -104,10 +105,8 @@ class SeaCurriculum(_Scheduled):
         source = getattr(env.unwrapped, "sea_source", None)
         if source is None or not source.random:
             name = getattr(source, "name", None)
-            raise ValueError(
-                "SeaCurriculum: needs a random sea (sea='sea_state_5' or 'irregular'), "
-                f"got {name!r}"
-            )
+            drawn = join_or([repr(n) for n in random_seas()])
+            raise ValueError(f"SeaCurriculum: needs a random sea (sea={drawn}), got {name!r}")
         check_number("start_scale", start_scale, 0.0, 1.0, lo_open=True)
         super().__init__(env, start_scale, ramp_steps, hold_steps, gate, gate_window)
         self._source: Any = source

@@ -52,6 +52,7 @@ from ship_landing_env.deck.registry import (
     SeaEntry,
     check_preset_options,
     deck_model,
+    default_env_ids,
     preset_names,
     preset_options,
     random_seas,
@@ -59,6 +60,7 @@ from ship_landing_env.deck.registry import (
     sea_entries,
     sea_entry,
     seas_taking,
+    suited_env_ids,
     unknown_sea_error,
     unregister_sea,
 )
@@ -74,6 +76,7 @@ __all__ = [
     "SeaEntry",
     "check_preset_options",
     "deck_model",
+    "default_env_ids",
     "pad_height_from_motion",
     "pad_vertical_velocity_from_motion",
     "preset_names",
@@ -86,6 +89,7 @@ __all__ = [
     "seas_taking",
     "sensor_noise_std",
     "significant_amplitude",
+    "suited_env_ids",
     "unknown_sea_error",
     "unregister_sea",
 ]

@@ -44,13 +44,16 @@ __all__ = [
     "SeaEntry",
     "check_preset_options",
     "deck_model",
+    "default_env_ids",
     "preset_names",
     "preset_options",
     "random_seas",
     "register_sea",
     "sea_entries",
     "sea_entry",
+    "seas_rst",
     "seas_taking",
+    "suited_env_ids",
     "unknown_sea_error",
     "unregister_sea",
 ]
@@ -153,7 +156,9 @@ _SEAS: dict[str, SeaEntry] = {}
 def register_sea(entry: SeaEntry, *, replace: bool = False) -> SeaEntry:
     """Add ``entry`` to the registry (``replace=True`` to replace a sea of that name);
     it is then a ``sea`` of every environment, of :func:`deck_model`, the listings and
-    the messages."""
+    the messages. The registry is the process's: worker processes that are started
+    afresh (``ship-landing evaluate --workers``, ``SubprocVecEnv`` with ``spawn``) know
+    the sea only if the module they import registers it."""
     if not isinstance(entry, SeaEntry):
         raise ValueError(f"entry: expected a SeaEntry, got {entry!r}")
     if entry.name in _SEAS and not replace:
@@ -281,12 +286,31 @@ def deck_model(
     return entry.build(rng, overrides, scale)
 
 
+def suited_env_ids(name: str) -> tuple[str, ...]:
+    """The ``ShipLanding`` ids of the versions sea ``name`` suits, in registration order."""
+    from ship_landing_env import ENV_IDS
+
+    versions = sea_entry(name).versions
+    return tuple(i for i in ENV_IDS if i.rpartition("-")[2] in versions)
+
+
+def default_env_ids(name: str) -> tuple[str, ...]:
+    """The ``ShipLanding`` ids that fly sea ``name`` unless told otherwise (their
+    registered ``sea``, or :data:`DEFAULT_SEA`)."""
+    import gymnasium as gym
+
+    from ship_landing_env import ENV_IDS
+
+    sea_entry(name)
+    return tuple(i for i in ENV_IDS if gym.spec(i).kwargs.get("sea", DEFAULT_SEA) == name)
+
+
 def seas_rst() -> str:
     """The registered seas as reStructuredText bullets, for docstrings."""
     lines = []
     for e in sea_entries():
         drawn = "random per episode" if e.random else "the same every episode"
-        lines.append(f"- ``{e.name!r}`` ({e.family}, {drawn}): {e.description}")
+        lines.append(f'- ``"{e.name}"`` ({e.family}, {drawn}): {e.description}')
     return "\n".join(lines)
 
 
@@ -340,5 +364,5 @@ del _entry
 
 if deck_model.__doc__:  # None under python -OO
     deck_model.__doc__ = deck_model.__doc__.replace(
-        "{names}", ", ".join(f"``{n!r}``" for n in preset_names())
+        "{names}", ", ".join(f'``"{n}"``' for n in preset_names())
     ).replace("{seas}", seas_rst().replace("\n", "\n    "))

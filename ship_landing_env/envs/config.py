@@ -17,7 +17,13 @@ from typing import Any, TypeVar
 import numpy as np
 from numpy.typing import NDArray
 
-from ship_landing_env.deck import SENSOR_NOISE_LEVELS, sensor_noise_std
+from ship_landing_env.deck import (
+    SENSOR_NOISE_LEVELS,
+    preset_names,
+    preset_options,
+    seas_taking,
+    sensor_noise_std,
+)
 from ship_landing_env.deck.rest import RestCriteria
 from ship_landing_env.envs.criteria import LandingCriteria
 from ship_landing_env.validation import (
@@ -232,7 +238,6 @@ def check_commit_action(action: Any) -> bool:
 def _nested_keys(accepted: Sequence[str]) -> dict[str, tuple[str, ...]]:
     """The keys of the dict-valued keyword arguments in ``accepted``: where a key
     given as a keyword of its own belongs."""
-    from ship_landing_env.deck import preset_names, preset_options
     from ship_landing_env.sim.descent import CappedDescentParams
     from ship_landing_env.sim.marine_wind import MarineWindSpec
     from ship_landing_env.sim.wind import WindSpec
@@ -257,9 +262,7 @@ def _nested_keys(accepted: Sequence[str]) -> dict[str, tuple[str, ...]]:
 def _home_text(key: str, home: str) -> str:
     if home != "sea_options":
         return home
-    from ship_landing_env.deck import preset_names, preset_options
-
-    seas = [f'"{p}"' for p in preset_names() if key in preset_options(p)]
+    seas = [f'"{p}"' for p in seas_taking(key)]
     return f"sea_options, for sea={join_or(seas)}"
 
 

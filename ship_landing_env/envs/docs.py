@@ -1,7 +1,9 @@
-"""The shared parts of the environments' docstrings (filled in at import)."""
+"""The shared parts of the environments' docstrings (filled in at import): the
+observation table, the version history and the seas of the sea registry."""
 
 from __future__ import annotations
 
+from ship_landing_env.deck.registry import seas_rst
 from ship_landing_env.obs import ObservationLayout
 
 __all__ = ["V2_VERSION_HISTORY", "VERSION_HISTORY", "fill_docstring"]
@@ -37,12 +39,15 @@ V2_VERSION_HISTORY = (
 
 
 def fill_docstring(cls: type, layout: ObservationLayout, history: str = VERSION_HISTORY) -> None:
-    """Put the observation table of ``layout`` and ``history`` (default
-    :data:`VERSION_HISTORY`) into ``cls``'s docstring (a no-op under ``python -OO``,
-    where it is None)."""
+    """Put the observation table of ``layout``, ``history`` (default
+    :data:`VERSION_HISTORY`) and the registered seas
+    (:func:`~ship_landing_env.deck.registry.seas_rst`, in a nested list) into ``cls``'s
+    docstring (a no-op under ``python -OO``, where it is None)."""
     if not cls.__doc__:
         return
     indent = "\n    "
-    cls.__doc__ = cls.__doc__.replace(
-        "{observation_table}", layout.markdown_table().replace("\n", indent)
-    ).replace("{version_history}", history.replace("\n", indent))
+    cls.__doc__ = (
+        cls.__doc__.replace("{observation_table}", layout.markdown_table().replace("\n", indent))
+        .replace("{version_history}", history.replace("\n", indent))
+        .replace("{seas}", seas_rst().replace("\n", indent + "  "))
+    )

@@ -150,8 +150,11 @@ class LandingEnv(ShipLandingBase):
 
     ``gym.make("ShipLanding/Landing-v0", **kwargs)``:
 
-    - ``sea``: ``"sea_state_5"`` (random per episode, default), ``"sea_state_5_paper"``,
-      ``"knox"``, or a ``CompositeSineDeck``.
+    - ``sea``: the name of a sea of :mod:`ship_landing_env.deck.registry` (default
+      ``"sea_state_5"``) or a ``CompositeSineDeck``:
+
+      {seas}
+
     - ``forecaster``: a name of ``predictors.forecaster_names()``, ``"oracle"``, an
       instance (``dt``, ``window``, ``horizon``, ``predict``) or ``None`` (no forecast block).
     - ``forecast_spread``: ``False`` (default) or ``True``: add the forecast's standard

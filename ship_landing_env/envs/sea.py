@@ -1,9 +1,10 @@
 """Which sea an environment flies over: a fixed deck model, a fixed preset, or a
 random sea drawn from the env's RNG at every reset.
 
-``sea`` names a preset of :func:`ship_landing_env.deck.deck_model` or is a deck
-model instance; ``sea_options`` are forwarded to ``deck_model`` for every draw
-(for example ``{"sea_state": 5, "heading_deg": (150, 180)}`` for ``"irregular"``).
+``sea`` names a sea of the registry (:mod:`ship_landing_env.deck.registry`, whose
+entries say which seas are drawn anew at every reset) or is a deck model instance;
+``sea_options`` are forwarded to ``deck_model`` for every draw (for example
+``{"sea_state": 5, "heading_deg": (150, 180)}`` for ``"irregular"``).
 The options are checked once at construction by a trial build, so a bad key or
 value raises ``ValueError`` at ``gym.make`` time, naming the field; an unknown key
 names the sea, its allowed keys and the seas that take that key.
@@ -16,18 +17,15 @@ from typing import Any
 
 import numpy as np
 
-from ship_landing_env.deck import (
-    CompositeSineDeck,
+from ship_landing_env.deck.models import CompositeSineDeck
+from ship_landing_env.deck.registry import (
     check_preset_options,
     deck_model,
-    preset_names,
+    sea_entry,
+    unknown_sea_error,
 )
-from ship_landing_env.validation import did_you_mean
 
-__all__ = ["RANDOM_SEAS", "SeaSource"]
-
-RANDOM_SEAS: tuple[str, ...] = ("sea_state_5", "irregular", "ship_sea")
-"""Presets drawn anew from the env's RNG at every reset."""
+__all__ = ["SeaSource"]
 
 
 class SeaSource:
@@ -40,22 +38,22 @@ class SeaSource:
             raise ValueError(f"sea_options: expected a dict or None, got {sea_options!r}")
         self.options = dict(sea_options)
         self._fixed: CompositeSineDeck | None = None
+        self.preset: str | None = None
+        """The sea's registered name, or None for a deck model given as it is."""
         if isinstance(sea, CompositeSineDeck):
             if self.options:
                 raise ValueError("sea_options: only a preset name takes options, not a model")
             self.name, self._fixed = sea.name, sea
             return
-        if not isinstance(sea, str) or sea not in preset_names():
-            hint = did_you_mean(sea, preset_names())
-            raise ValueError(
-                f"sea: unknown {sea!r}; {hint + ' ' if hint else ''}"
-                f"allowed: {', '.join(preset_names())} or a CompositeSineDeck"
-            )
-        self.name = sea
+        try:
+            entry = sea_entry(sea)
+        except ValueError:
+            raise unknown_sea_error("sea", sea, noun="", also=" or a CompositeSineDeck") from None
+        self.name = self.preset = sea
         check_preset_options(sea, self.options, "sea_options")
         # a trial build checks the options now (errors name the field)
         trial = deck_model(sea, rng=np.random.default_rng(0), **self.options)
-        if sea not in RANDOM_SEAS:
+        if not entry.random:
             self._fixed = trial
 
     @property

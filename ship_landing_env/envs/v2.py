@@ -36,7 +36,7 @@ import numpy as np
 from gymnasium.utils import EzPickle
 from numpy.typing import NDArray
 
-from ship_landing_env.deck import deck_model
+from ship_landing_env.deck import deck_model, preset_options
 from ship_landing_env.deck.kinematics import DeckKinematics, DeckPose, deck_pose
 from ship_landing_env.envs import config as cfg
 from ship_landing_env.envs.base import DeckState, ShipLandingBase
@@ -115,16 +115,20 @@ class ShipLandingV2(ShipLandingBase):
         self.wing = WingParams()
         if self.touchdown == "flown":
             self.world.set_gear_compliance(*self.gear.contact_params().per_leg())
-        self._ship_sea = self.sea_source.name == "ship_sea"
+        # a sea built for the wind (the ship sea: its wind sea comes from the wind's
+        # direction) is drawn after the episode's wind, with that direction
+        preset = self.sea_source.preset
+        takes_wind = preset is not None and "wind_from_deg" in preset_options(preset)
+        self._wind_sea = preset if takes_wind else None
 
     # --- reset -----------------------------------------------------------------
     def _reset_scene(self, rng: np.random.Generator) -> None:
         spec = self.wind.spec
         true_wind = spec.draw(rng) if spec is not None else (0.0, 0.0)
-        if self._ship_sea:
+        if self._wind_sea is not None:
             wind_from_deg = math.degrees(true_wind[1])
             self.model = model = deck_model(
-                "ship_sea", rng=rng, wind_from_deg=wind_from_deg, **self.sea_source.options
+                self._wind_sea, rng=rng, wind_from_deg=wind_from_deg, **self.sea_source.options
             )
         else:
             self.model = model = self.sea_source.draw(rng)

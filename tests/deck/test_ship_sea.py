@@ -8,8 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from ship_landing_env.deck import CompositeSineDeck, deck_model, preset_names
-from ship_landing_env.envs.sea import RANDOM_SEAS, SeaSource
+from ship_landing_env.deck import CompositeSineDeck, deck_model, preset_names, random_seas
+from ship_landing_env.envs.sea import SeaSource
 from ship_landing_env.seas.raos import load_rao_table
 from ship_landing_env.seas.ship_sea import (
     ShipSeaDeck,
@@ -247,7 +247,7 @@ def test_pad_moves_sideways_by_sway_yaw_and_roll() -> None:
 
 
 def test_preset_registration_and_options() -> None:
-    assert "ship_sea" in preset_names() and "ship_sea" in RANDOM_SEAS
+    assert "ship_sea" in preset_names() and "ship_sea" in random_seas()
     deck = deck_model("ship_sea", rng=1, wind_from_deg=10.0, swell=False)
     assert isinstance(deck, ShipSeaDeck) and deck.sea is deck.ship
     half = deck_model("ship_sea", rng=1, wind_from_deg=10.0, swell=False, amplitude_scale=0.5)

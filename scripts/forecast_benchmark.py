@@ -63,7 +63,7 @@ from scripts._forecast_report import (  # noqa: E402
 from scripts._records import write_text  # noqa: E402
 from scripts._selection import FORECASTER_CODE  # noqa: E402
 from scripts.deck_data import BENCH_SEED0, MRU_NOISE, random_seas  # noqa: E402
-from ship_landing_env.rest import RestCriteria, at_rest, model_at_rest  # noqa: E402
+from ship_landing_env.deck.rest import RestCriteria, at_rest, model_at_rest  # noqa: E402
 
 __all__ = [
     "CHANNELS",

@@ -2,7 +2,7 @@
 
 Copies the working tree (without ``.git``, ``.venv`` and build output) to a
 temporary directory, writes a ``[mutmut]`` section there restricted to
-``ship_landing_env/rest.py`` and ``ship_landing_env/envs/judge.py`` and to the
+``ship_landing_env/deck/rest.py`` and ``ship_landing_env/envs/judge.py`` and to the
 tests that judge them, runs ``mutmut run`` (mutmut ≥ 3, ``pip install mutmut``),
 and prints every surviving mutant's diff. The working tree is never modified.
 
@@ -26,7 +26,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 
-MUTATE = ("ship_landing_env/rest.py", "ship_landing_env/envs/judge.py")
+MUTATE = ("ship_landing_env/deck/rest.py", "ship_landing_env/envs/judge.py")
 TESTS = ("tests/deck/test_rest.py", "tests/envs/test_judge.py")
 COPY = ("agents", "assets", "predictors", "ship_landing_env", "tests", "pyproject.toml")
 
@@ -38,7 +38,7 @@ _RESULT = re.compile(r"^\s*(\S+__mutmut_\d+): (\w+)", re.MULTILINE)
 
 @dataclass
 class Args:
-    """Mutation pass (mutmut) over ship_landing_env/rest.py and ship_landing_env/envs/judge.py."""
+    """Mutation pass (mutmut) over ship_landing_env/deck/rest.py and envs/judge.py."""
 
     keep: bool = False
     """Keep the temporary copy (its path is printed)."""

@@ -12,10 +12,12 @@ from typing import Any
 import numpy as np
 
 from agents.evaluation.run import EvalSpec, episode_seed
+from ship_landing_env.deck.registry import DEFAULT_SEA, seas_taking
 from ship_landing_env.validation import check_integer, check_number
 
 __all__ = [
     "SEA_STATE_FAMILIES",
+    "SINE_ID_CELL_SEA",
     "Cell",
     "Grid",
     "cell_env_kwargs",
@@ -142,9 +144,13 @@ def envelope_episode_seed(seed: int, cell: Cell, episode: int) -> int:
     return episode_seed(cell_seed(seed, cell), episode)
 
 
-SEA_STATE_FAMILIES: tuple[str, ...] = ("irregular", "ship_sea")
-"""Sea presets drawn by NATO sea state (``sea_options={"sea_state": s}``): a cell of an
-id registered with one of them flies that family; any other id flies ``irregular``."""
+SEA_STATE_FAMILIES: tuple[str, ...] = seas_taking("sea_state")
+"""Sea presets drawn by NATO sea state (``sea_options={"sea_state": s}``, read from the
+sea registry): a cell of an id registered with one of them flies that family; any
+other id flies :data:`SINE_ID_CELL_SEA`."""
+SINE_ID_CELL_SEA = "irregular"
+"""The sea the cells of an id registered with a sine sea fly (a sine sea has no sea
+state to sweep)."""
 
 
 def check_wind_supported(env_id: str) -> None:
@@ -171,11 +177,11 @@ def cell_env_kwargs(
 
     registered = gym.spec(env_id).kwargs
     sea_options: dict[str, Any] = {}
-    sea = registered.get("sea", "sea_state_5")
+    sea = registered.get("sea", DEFAULT_SEA)
     if sea in SEA_STATE_FAMILIES:
         sea_options.update(registered.get("sea_options") or {})
     else:  # a sine id: its cells fly the irregular sea of each sea state
-        sea = "irregular"
+        sea = SINE_ID_CELL_SEA
     sea_options["sea_state"] = int(cell.sea_state)
     kwargs: dict[str, Any] = {"sea": sea, "sea_options": sea_options}
     if cell.has_wind:
@@ -190,13 +196,13 @@ def cell_env_kwargs(
 
 def sea_family(env_id: str) -> str:
     """The sea preset an id's cells fly: its registered one when that is drawn by sea
-    state (:data:`SEA_STATE_FAMILIES`), else ``irregular``."""
+    state (:data:`SEA_STATE_FAMILIES`), else :data:`SINE_ID_CELL_SEA`."""
     import gymnasium as gym
 
     import ship_landing_env  # noqa: F401  (registers the environments)
 
-    sea = gym.spec(env_id).kwargs.get("sea", "sea_state_5")
-    return str(sea) if sea in SEA_STATE_FAMILIES else "irregular"
+    sea = gym.spec(env_id).kwargs.get("sea", DEFAULT_SEA)
+    return str(sea) if sea in SEA_STATE_FAMILIES else SINE_ID_CELL_SEA
 
 
 def cell_spec(env_id: str, policy: str, cell: Cell, episode_seconds: float | None) -> EvalSpec:

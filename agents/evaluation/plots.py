@@ -20,7 +20,7 @@ import numpy as np
 from agents.evaluation.run import EpisodeTrace
 from agents.evaluation.scoring import OUTCOMES, PolicySummary
 from agents.figures import save_png
-from ship_landing_env.rest import model_rest_periods
+from ship_landing_env.deck.rest import model_rest_periods
 from ship_landing_env.sim.wind import KNOT_MPS
 
 if TYPE_CHECKING:

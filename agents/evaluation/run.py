@@ -136,8 +136,9 @@ def registered_sea(env_id: str) -> str:
     import gymnasium as gym
 
     import ship_landing_env  # noqa: F401  (registers the environments)
+    from ship_landing_env.deck.registry import DEFAULT_SEA
 
-    return str(gym.spec(env_id).kwargs.get("sea", "sea_state_5"))
+    return str(gym.spec(env_id).kwargs.get("sea", DEFAULT_SEA))
 
 
 def make_eval_env(spec: EvalSpec) -> Any:

@@ -8,10 +8,10 @@ vertical speed is the slope of a natural cubic spline through the forecast pad
 heights; the angles are read along the same spline every 0.05 s, so a rest
 period that starts between two forecast rows is located to within the spline's
 error. The pad height, the normalised rest quantities and the limit test are
-those of the environment's judge (:mod:`ship_landing_env.rest`):
-:func:`~ship_landing_env.rest.pad_height_from_motion`,
-:func:`~ship_landing_env.rest.rest_ratios` and
-:func:`~ship_landing_env.rest.within_rest_limits`.
+those of the environment's judge (:mod:`ship_landing_env.deck.rest`):
+:func:`~ship_landing_env.deck.rest.pad_height_from_motion`,
+:func:`~ship_landing_env.deck.rest.rest_ratios` and
+:func:`~ship_landing_env.deck.rest.within_rest_limits`.
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from functools import lru_cache
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ship_landing_env.rest import (
+from ship_landing_env.deck.rest import (
     RestCriteria,
     pad_height_from_motion,
     rest_ratios,

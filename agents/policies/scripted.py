@@ -59,8 +59,8 @@ from agents.policies.margins import (
     margins_tuning,
 )
 from agents.policies.rest_forecast import RestMargins, forecast_rest_ok
+from ship_landing_env.deck.rest import at_rest, pad_vertical_velocity_from_motion
 from ship_landing_env.obs import unpack_observation
-from ship_landing_env.rest import at_rest, pad_vertical_velocity_from_motion
 
 __all__ = [
     "DEFAULT_MARGINS",

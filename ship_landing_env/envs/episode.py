@@ -7,12 +7,12 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
+from ship_landing_env.deck.kinematics import DeckPose
+from ship_landing_env.deck.rest import RestCriteria
 from ship_landing_env.envs import config as cfg
 from ship_landing_env.envs import securing
 from ship_landing_env.envs.geometry import flight_outcome
 from ship_landing_env.envs.judge import TouchdownRecord, judge_touchdown, touchdown_record
-from ship_landing_env.rest import RestCriteria
-from ship_landing_env.sim.deck_kinematics import DeckPose
 from ship_landing_env.sim.world import ContactEvent, UavState, World
 
 __all__ = ["EpisodeEndMixin"]

@@ -10,7 +10,7 @@ import gymnasium as gym
 import numpy as np
 from numpy.typing import NDArray
 
-from ship_landing_env.sim.deck_kinematics import DeckPose
+from ship_landing_env.deck.kinematics import DeckPose
 from ship_landing_env.sim.world import World, display_available
 
 __all__ = ["RenderMixin", "chase_camera_image", "open_world", "render_frame"]

@@ -9,8 +9,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from ship_landing_env.deck.kinematics import DeckPose, deck_pose
 from ship_landing_env.envs.geometry import attitude_from_rotation, near_ship, transpose_times
-from ship_landing_env.sim.deck_kinematics import DeckPose, deck_pose
 from ship_landing_env.sim.world import UavState
 
 __all__ = ["DeckState", "TruthMixin"]

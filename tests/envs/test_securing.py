@@ -35,14 +35,14 @@ import pytest
 
 import ship_landing_env  # noqa: F401  (registers the ids)
 from ship_landing_env.deck import CompositeSineDeck
-from ship_landing_env.envs.config import LandingCriteria
+from ship_landing_env.deck.kinematics import DeckKinematics, deck_pose
+from ship_landing_env.envs.criteria import LandingCriteria
 from ship_landing_env.envs.securing import (
     BOUNCE_AIRBORNE_S,
     SecuringReport,
     judge_securing,
     report,
 )
-from ship_landing_env.sim.deck_kinematics import DeckKinematics, deck_pose
 from ship_landing_env.sim.world import PHYSICS_HZ, UavState
 
 LIMITS = LandingCriteria()

@@ -1,14 +1,16 @@
 """Validation of the irregular-sea options: every error names the field and
-its allowed range (``ValueError("field: must be …, got …")``)."""
+its allowed range (``ValueError("field: must be …, got …")``). What counts as a
+number is the package's one rule (:mod:`ship_landing_env.validation`); these
+checks only word the allowed range for the sea's options."""
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
 
 from ship_landing_env.seas.spectrum import SEA_STATES
+from ship_landing_env.validation import check_integer, check_number
 
 __all__ = ["check_gamma", "check_int", "check_real", "check_sea_state", "fail", "value_or_range"]
 
@@ -21,12 +23,11 @@ def fail(name: str, allowed: str, value: Any) -> ValueError:
 
 
 def check_real(name: str, value: Any, lo: float, hi: float, allowed: str) -> float:
-    ok = isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(
-        value, (bool, np.bool_)
-    )
-    if not ok or not math.isfinite(float(value)) or not lo <= float(value) <= hi:
-        raise fail(name, allowed, value)
-    return float(value)
+    """A finite number in ``[lo, hi]`` (:func:`check_number`), or the error saying ``allowed``."""
+    try:
+        return check_number(name, value, lo, hi)
+    except ValueError:  # ArgumentTypeError too
+        raise fail(name, allowed, value) from None
 
 
 def value_or_range(
@@ -61,11 +62,10 @@ def check_sea_state(sea_state: Any, hs_m: Any, tp_s: Any) -> int | None:
         if hs_m is None or tp_s is None:
             raise fail("sea_state", allowed + " (None only with both hs_m and tp_s)", None)
         return None
-    if isinstance(sea_state, (bool, np.bool_)) or not isinstance(sea_state, (int, np.integer)):
-        raise fail("sea_state", allowed, sea_state)
-    if int(sea_state) not in SEA_STATES:
-        raise fail("sea_state", allowed, sea_state)
-    return int(sea_state)
+    try:
+        return check_integer("sea_state", sea_state, min(SEA_STATES), max(SEA_STATES))
+    except ValueError:  # ArgumentTypeError too
+        raise fail("sea_state", allowed, sea_state) from None
 
 
 def check_gamma(spectrum: Any, gamma: Any) -> float:
@@ -81,8 +81,5 @@ def check_gamma(spectrum: Any, gamma: Any) -> float:
 
 
 def check_int(name: str, value: Any, lo: int, hi: int) -> int:
-    """An integer (not a bool) in ``[lo, hi]``."""
-    ok = isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_))
-    if not ok or not lo <= int(value) <= hi:
-        raise fail(name, f"an integer in [{lo}, {hi}]", value)
-    return int(value)
+    """An integer in ``lo..hi`` (:func:`check_integer`)."""
+    return check_integer(name, value, lo, hi)

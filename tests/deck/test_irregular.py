@@ -196,7 +196,7 @@ def test_same_seed_same_sea_and_ranges_drawn() -> None:
         ({"sea_state": 9}, "sea_state"),
         ({"sea_state": 1}, "sea_state"),
         ({"sea_state": True}, "sea_state"),
-        ({"sea_state": 5.0}, "sea_state"),
+        ({"sea_state": 5.5}, "sea_state"),  # 5.0 is 5: the package's one rule for integers
         ({"heading_deg": 190.0}, "heading_deg"),
         ({"heading_deg": -5.0}, "heading_deg"),
         ({"heading_deg": (90.0, 10.0)}, "heading_deg"),

@@ -342,9 +342,10 @@ class SB3Policy:
     def set_commit_bias(self, bias: Any) -> None:
         """Shift the commit logit of a :class:`~agents.policies.commit_head.CommitHead`
         model by ``bias`` (a finite number; 0 for any other model)."""
-        if isinstance(bias, bool) or not isinstance(bias, (int, float)) or not np.isfinite(bias):
-            raise ValueError(f"commit_bias: must be a finite number, got {bias!r}")
         from agents.policies.commit_head import CommitHead
+        from ship_landing_env.validation import check_number
+
+        bias = check_number("commit_bias", bias)
 
         head = getattr(self.model.policy, "action_net", None)
         if not isinstance(head, CommitHead):

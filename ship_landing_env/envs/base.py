@@ -159,9 +159,7 @@ class ShipLandingBase(
         self.world.reset_uav(pos, yaw)  # type: ignore[arg-type]
         self._reset_task()
         self._read_truth(self.world.uav_state())
-        self.sensing.start(
-            rng, self.t0, self._truth_tuple(), self.kin, self.observer, model, self._deck_state
-        )
+        self.sensing.start(rng, self.scene, self.kin, self.observer)
         sea = getattr(model, "sea", None)  # irregular seas carry the ship's speed
         ship_speed = KNOT_MPS * float(sea.speed_kn) if sea is not None else 0.0
         self.wind.reset(rng, ship_speed, 0.0, t0=self.t0)
@@ -200,15 +198,13 @@ class ShipLandingBase(
 
     def _sense(self) -> None:
         """Sample the sensors at the current time; the observer gets the ship's data."""
-        self.sensing.sense(self.t0 + self.t, self._truth_tuple(), self._deck_state, self.observer)
+        self.sensing.sense(self.scene, self.observer)
 
     def _controller_command(
         self, vel_cmd: tuple[float, float, float], yaw_rate: float
     ) -> tuple[list[float], float]:
         """Rotor speeds and tilt from the controller, fed what the sensing provides."""
-        vel, pad_vel, acc_z, att, rates = self.sensing.controller_inputs(
-            self.t0 + self.t, self._vel, self.deck.velocity, self.kin, self._att, self._rates
-        )
+        vel, pad_vel, acc_z, att, rates = self.sensing.controller_inputs(self.scene, self.kin)
         return self.controller.command(
             vel_cmd, yaw_rate, vel, pad_vel, acc_z, att, rates, self.world.tilt
         )
@@ -231,9 +227,10 @@ class ShipLandingBase(
         """Body-frame air force on the UAV: drag in still air, or with ``wind`` the
         drag and rotor-inflow thrust change from the velocity relative to the air."""
         if self.wind.spec is None:
-            return body_drag(self._vel_body, self.params)
-        air = self.wind.velocity_at(self.t0 + self.t, self._rel)
-        vel_air = body_air_velocity(self._rotation, self._vel, air)
+            return body_drag(self.scene.vel_body, self.params)
+        sc = self.scene
+        air = self.wind.velocity_at(self.t0 + self.t, sc.rel)
+        vel_air = body_air_velocity(sc.rotation, sc.vel, air)
         return air_force(vel_air, self.world.rotor_speeds, self.world.tilt, self.params)
 
     def _observe(self) -> None:

@@ -13,6 +13,7 @@ from ship_landing_env.envs import config as cfg
 from ship_landing_env.envs import securing
 from ship_landing_env.envs.geometry import flight_outcome
 from ship_landing_env.envs.judge import TouchdownRecord, judge_touchdown, touchdown_record
+from ship_landing_env.envs.truth import Scene
 from ship_landing_env.sim.world import ContactEvent, UavState, World
 
 __all__ = ["EpisodeEndMixin"]
@@ -36,8 +37,7 @@ class EpisodeEndMixin:
     failure_penalty: float
     t0: float
     t: float
-    _rel: tuple[float, ...]
-    _cos_tilt: float
+    scene: Scene
     _secured: securing.SecuringReport | None
     _deck_poses: Callable[..., list[DeckPose]]
     _deck_at: Callable[[float], tuple[Any, DeckPose]]
@@ -56,7 +56,8 @@ class EpisodeEndMixin:
                 self._secured = self._fly_securing()
                 outcome = securing.judge_securing(self._secured, self.limits) or outcome
             return outcome, rec
-        return flight_outcome(self._cos_tilt, self._rel, self.steps >= self.max_steps), None
+        sc = self.scene
+        return flight_outcome(sc.cos_tilt, sc.rel, self.steps >= self.max_steps), None
 
     def _touchdown_record(self, s: UavState, event: ContactEvent) -> TouchdownRecord:
         """The record of the contact ``event`` (``s``: the UAV after it)."""

@@ -296,8 +296,8 @@ class LandingEnv(ShipLandingBase):
     def _shaped_terms(self) -> dict[str, float]:
         if self.reward == "shaped":
             return self._potential_terms()
-        dist = math.sqrt(sum(v * v for v in self._rel))
-        speed = math.sqrt(sum(v * v for v in self._vel_rel))
+        dist = math.sqrt(sum(v * v for v in self.scene.rel))
+        speed = math.sqrt(sum(v * v for v in self.scene.vel_rel))
         return {
             "distance": -self.distance_weight * dist * self.control_dt,
             "speed": -self.speed_weight * speed * self.control_dt,
@@ -340,7 +340,7 @@ class LandingEnv(ShipLandingBase):
     def _potential(self) -> tuple[float, ...]:
         """The parts of Φ (horizontal, height, speed, and with ``rest_weight`` rest) at
         the current truth."""
-        (dx, dy, dz), v = self._rel, self._vel_rel
+        (dx, dy, dz), v = self.scene.rel, self.scene.vel_rel
         wh, wz, wv = self.potential_weights
         height = max(dz - self.params.gear_height_m, 0.0)
         speed = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])

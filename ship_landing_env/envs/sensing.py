@@ -24,6 +24,7 @@ from typing import Any
 
 import numpy as np
 
+from ship_landing_env.envs.truth import Scene
 from ship_landing_env.sim.estimators import (
     PadKalmanParams,
     PadVerticalKalman,
@@ -70,25 +71,21 @@ class TruthSensing:
         """At a reset, after the sea and its phase are drawn."""
         observer.reset(model, t0, rng)
 
-    def start(
-        self, rng: np.random.Generator, t0: float, uav: Truth, kin: Any, observer: Any,
-        model: Any, deck: tuple[float, ...],
-    ) -> None:  # fmt: skip
-        """At a reset, once the UAV is placed (``deck``: the true deck state at ``t0``)."""
-        self.rel, self.vel_rel, self.att, self.rates = uav
-        observer.measure(deck)
+    def start(self, rng: np.random.Generator, scene: Scene, kin: Any, observer: Any) -> None:
+        """At a reset, once the UAV is placed (``scene``: the truth at the start)."""
+        self.rel, self.vel_rel, self.att, self.rates = scene.uav
+        observer.measure(scene.deck_state)
 
-    def sense(self, t: float, uav: Truth, deck: tuple[float, ...], observer: Any) -> None:
+    def sense(self, scene: Scene, observer: Any) -> None:
         """Every control period: the truth now, the MRU sample of the deck."""
-        self.rel, self.vel_rel, self.att, self.rates = uav
-        observer.update(t)
-        observer.measure(deck)
+        self.rel, self.vel_rel, self.att, self.rates = scene.uav
+        observer.update(scene.ship_time)
+        observer.measure(scene.deck_state)
 
-    def controller_inputs(
-        self, t: float, uav_vel: Vec3, pad_vel: Vec3, kin: Any, att: Vec3, rates: Vec3
-    ) -> ControllerInputs:
+    def controller_inputs(self, scene: Scene, kin: Any) -> ControllerInputs:
         """The truth: the UAV's velocity (world frame) and the true pad motion."""
-        return uav_vel, pad_vel, kin.pad_vertical_acceleration(t, self.lever_arm), att, rates
+        acc_z = kin.pad_vertical_acceleration(scene.ship_time, self.lever_arm)
+        return scene.vel, scene.deck.velocity, acc_z, scene.att, scene.rates
 
 
 class SensingPipeline:
@@ -115,25 +112,22 @@ class SensingPipeline:
         """At a reset, after the sea and its phase are drawn: nothing yet (the
         observer starts from the link's first delivery, :meth:`start`)."""
 
-    def start(
-        self, rng: np.random.Generator, t0: float, uav: Truth, kin: Any, observer: Any,
-        model: Any, deck: tuple[float, ...],
-    ) -> None:  # fmt: skip
-        """At a reset, once the UAV is placed: every sensor starts at ``t0`` and the
-        observer from the link's first delivered measurement, with its history."""
-        link = self.reset(rng, t0, uav, kin.state(t0 - self.link_latency_s))
+    def start(self, rng: np.random.Generator, scene: Scene, kin: Any, observer: Any) -> None:
+        """At a reset, once the UAV is placed: every sensor starts at the scene's time
+        and the observer from the link's first delivered measurement, with its history."""
+        t0 = scene.ship_time
+        link = self.reset(rng, t0, scene.uav, kin.state(t0 - self.link_latency_s))
         states = np.asarray(kin.states(observer.history_times(link.stamp_s)))
-        observer.reset(model, link.stamp_s, rng, link, states)
+        observer.reset(kin.model, link.stamp_s, rng, link, states)
 
-    def sense(self, t: float, uav: Truth, deck: tuple[float, ...], observer: Any) -> None:
+    def sense(self, scene: Scene, observer: Any) -> None:
         """Every control period: sample the sensors; the observer gets the link's data."""
-        observer.receive(self.update(t, uav, deck))
+        observer.receive(self.update(scene.ship_time, scene.uav, scene.deck_state))
 
-    def controller_inputs(
-        self, t: float, uav_vel: Vec3, pad_vel: Vec3, kin: Any, att: Vec3, rates: Vec3
-    ) -> ControllerInputs:
+    def controller_inputs(self, scene: Scene, kin: Any) -> ControllerInputs:
         """The estimates: relative velocity, no pad velocity feed-forward, the pad
-        filter's acceleration (the arguments, the truth, are not read)."""
+        filter's acceleration (the scene, the truth, gives only the time)."""
+        t = scene.ship_time
         return self.vel_rel, (0.0, 0.0, 0.0), self.pad_acceleration(t), self.att, self.rates
 
     def reset(

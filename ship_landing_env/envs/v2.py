@@ -148,14 +148,14 @@ class ShipLandingV2(ShipLandingBase):
         self._read_truth(self.world.uav_state())
         sn, obs = self.sensing, self.observer
         before = self.kin.state(self.t0 - sn.link_latency_s)
-        link = sn.reset(rng, self.t0, self._truth_tuple(), before)
+        link = sn.reset(rng, self.t0, self.scene.uav, before)
         obs.reset(model, link.stamp_s, rng, link, self._history_states(link.stamp_s))
         sea = getattr(model, "sea", None)
         ship_speed = KNOT_MPS * float(sea.speed_kn) if sea is not None else 0.0
         if spec is not None:
             self.wind.reset(rng, ship_speed, true_wind, self.t0)
         self.autopilot.reset()
-        self._sensed_at, self._sensed_vel = self.t, self._vel
+        self._sensed_at, self._sensed_vel = self.t, self.scene.vel
 
     def _history_states(self, stamp_s: float) -> NDArray[np.float64]:
         """The true deck states at the observer's history times before ``stamp_s``: the
@@ -180,12 +180,12 @@ class ShipLandingV2(ShipLandingBase):
     # --- sensing and control ---------------------------------------------------------
     def _sense(self) -> None:
         ts, dt = self.t0 + self.t, self.t - self._sensed_at
-        v0, v1 = self._sensed_vel, self._vel
+        v0, v1 = self._sensed_vel, self.scene.vel
         acc = _ZERO
         if dt > 0.0:
             acc = ((v1[0] - v0[0]) / dt, (v1[1] - v0[1]) / dt, (v1[2] - v0[2]) / dt)
         self._sensed_at, self._sensed_vel = self.t, v1
-        link = self.sensing.update(ts, self._truth_tuple(), self._deck_state, acc)
+        link = self.sensing.update(ts, self.scene.uav, self._deck_state, acc)
         self.observer.receive(link)
 
     def _controller_command(
@@ -211,9 +211,11 @@ class ShipLandingV2(ShipLandingBase):
 
     def _air_force(self) -> tuple[float, float, float]:
         air = (
-            _ZERO if self.wind.spec is None else self.wind.velocity_at(self.t0 + self.t, self._rel)
+            _ZERO
+            if self.wind.spec is None
+            else self.wind.velocity_at(self.t0 + self.t, self.scene.rel)
         )
-        vel_air = body_air_velocity(self._rotation, self._vel, air)
+        vel_air = body_air_velocity(self.scene.rotation, self.scene.vel, air)
         return air_force_tiltrotor(
             vel_air, self.world.rotor_speeds, self.world.tilt, self.params, self.wing
         )

@@ -136,7 +136,7 @@ def _start_truth(env: gym.Env) -> tuple[np.ndarray, float]:
     u = env.unwrapped
     state = u.world.uav_state()
     offset = np.asarray(state.position) - np.asarray(u.deck.position)
-    return offset, float(u._att[2])
+    return offset, float(u.scene.att[2])
 
 
 def test_start_scale_shrinks_the_same_start_towards_the_station() -> None:

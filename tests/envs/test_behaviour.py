@@ -117,7 +117,7 @@ def test_landing_descent_ends_in_a_judged_touchdown() -> None:
     u = env.unwrapped
 
     def descend(i: int) -> np.ndarray:
-        x, y, _ = u._rel
+        x, y, _ = u.scene.rel
         return np.array([-0.5 * x, -0.5 * y, -0.4, 0.0], dtype=np.float32)
 
     _, info = run_episode(env, descend)
@@ -132,7 +132,7 @@ def test_hitting_the_hangar_is_a_crash() -> None:
     u = env.unwrapped
 
     def low_and_forward(i: int) -> np.ndarray:  # down to 3 m, then into the hangar wall
-        return np.array([0.0, 0.0, -0.5, 0.0] if u._rel[2] > 3.0 else [0.7, 0.0, 0.0, 0.0])
+        return np.array([0.0, 0.0, -0.5, 0.0] if u.scene.rel[2] > 3.0 else [0.7, 0.0, 0.0, 0.0])
 
     _, info = run_episode(env, low_and_forward)
     assert info["outcome"] == "crash" and info["is_success"] is False
@@ -156,7 +156,7 @@ def test_unpack_observation_and_forecast_dt() -> None:
         obs, *_ = env.step(0)
     o = unpack_observation(obs, u.layout)
     assert o.forecast.shape == (u.forecast_horizon, 3) and u.forecast_dt == 0.5
-    np.testing.assert_allclose(o.pos_rel_pad_m, u._rel, atol=1e-5)
+    np.testing.assert_allclose(o.pos_rel_pad_m, u.scene.rel, atol=1e-5)
     t_rows = u.last_sample_t + u.forecast_dt * (1 + np.arange(u.forecast_horizon))
     np.testing.assert_allclose(o.forecast, u.model.motion(t_rows), atol=1e-5)
     assert o.forecast_age_s == pytest.approx(u.t0 + u.t - u.last_sample_t, abs=1e-4)

@@ -416,12 +416,8 @@ def near_ship(
     (deck axes), on a deck in ``state`` (h, θ, φ and rates)."""
     pose = deck_pose(state, (-5.0, 1.0))
     r = np.reshape(pose.rotation, (3, 3))
-    env = SimpleNamespace(
-        deck=pose,
-        _rel=tuple(r @ np.asarray(rel_pad_frame)),
-        _vel_rel=vel_rel,
-        control_dt=control_dt,
-    )
+    scene = SimpleNamespace(rel=tuple(r @ np.asarray(rel_pad_frame)), vel_rel=vel_rel)
+    env = SimpleNamespace(deck=pose, scene=scene, control_dt=control_dt)
     return bool(ShipLandingBase._near_ship(env))  # type: ignore[arg-type]
 
 

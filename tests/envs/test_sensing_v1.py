@@ -16,6 +16,7 @@ observation know is measured, not the simulator's truth.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from pathlib import Path
 from typing import Any
@@ -105,11 +106,10 @@ def _perturb_truth(u: Any) -> None:
         (s.position[0] + 3.0, s.position[1] - 2.0, s.position[2] + 1.5), 0.7, (1.0, -2.0, 0.5)
     )
     w.tilt, w.rotor_speeds = tilt, speeds
-    u._rel = (3.0, -2.0, 9.0)
-    u._vel = (1.0, -2.0, 0.5)
-    u._vel_rel = (0.8, -2.1, -0.7)
-    u._att = (0.2, -0.15, 0.7)
-    u._rates = (0.3, -0.4, 0.2)
+    u.scene = dataclasses.replace(
+        u.scene, rel=(3.0, -2.0, 9.0), vel=(1.0, -2.0, 0.5), vel_rel=(0.8, -2.1, -0.7),
+        att=(0.2, -0.15, 0.7), rates=(0.3, -0.4, 0.2),
+    )  # fmt: skip
     rough = CompositeSineDeck(
         np.array([[2.0, 0.9, 0.3]]), np.array([[0.05, 0.7, 1.0]]), np.array([[0.08, 0.6, 0.2]])
     )
@@ -175,7 +175,7 @@ def test_observation_is_measured_and_the_deck_is_one_stream(latency_s: float) ->
         obs, _, term, trunc, _ = env.step(np.zeros(4, dtype=np.float32))
         assert not (term or trunc)
         rel, vel = u.true_relative_state()
-        truth = np.array([*rel, *vel, *u._att, *u._rates], dtype=np.float32)
+        truth = np.array([*rel, *vel, *u.scene.att, *u.scene.rates], dtype=np.float32)
         assert np.all(obs[:12] != truth), "entries 0–11 must carry the sensors' noise"
         worst = np.maximum(worst, np.abs(obs[:12] - truth))
         packet = delivered[-1]
@@ -206,7 +206,7 @@ def test_with_ideal_sensing_entries_0_to_11_are_the_truth() -> None:
     for _ in range(10):
         obs, *_ = env.step(np.zeros(4, dtype=np.float32))
         rel, vel = u.true_relative_state()
-        truth = np.array([*rel, *vel, *u._att, *u._rates], dtype=np.float32)
+        truth = np.array([*rel, *vel, *u.scene.att, *u.scene.rates], dtype=np.float32)
         assert np.array_equal(obs[:12], truth)
     env.close()
 

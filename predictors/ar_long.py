@@ -29,7 +29,7 @@ the solve (LU, ``O(p³)``) and the recursion.
 Refit interval: a 300-s fit barely changes in a few samples, so with
 ``refit_every = k`` a batch-1 call refits only on every k-th of such successive
 windows and in between forecasts from the new window with the newest fit (chosen
-on validation seas by ``python -m scripts.refresh_validation``: every k up to 32
+on validation seas by ``python -m scripts.studies.refresh_validation``: every k up to 32
 scored within 0.2 % of k = 1). A fit is kept as its k-step forecast weights and
 its spread, so a call between refits is one product of the newest ``p`` samples
 with those weights.
@@ -348,8 +348,8 @@ def load_ar_long(
     refit_every: int | None = None,
 ) -> LongAutoRegressive:
     """The validated long-history AR (``assets/forecaster/ar_long.json``, written by
-    ``python -m scripts.forecast_validation``; its ``refit_every`` by
-    ``python -m scripts.refresh_validation``); keywords override the file's choices."""
+    ``python -m scripts.studies.forecast_validation``; its ``refit_every`` by
+    ``python -m scripts.studies.refresh_validation``); keywords override the file's choices."""
     over = {
         "dt": dt,
         "window": window,

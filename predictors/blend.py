@@ -19,7 +19,7 @@ calibration factor that depends on the same inputs as the gate:
 
 On sine seas ``ar_long``'s own spread is too wide, so one constant factor cannot
 calibrate both families; the fit leaves ``a₀`` and ``a₂`` free (``a₁ = 0``). ``g``,
-``ρ`` and ``a`` are fitted by ``python -m scripts.train_blend_forecaster`` on
+``ρ`` and ``a`` are fitted by ``python -m scripts.studies.train_blend_forecaster`` on
 irregular and sine seas that neither member was trained or tuned on; the gate's
 form (which of ``g₁``, ``g₂`` are free) is chosen there on validation seas.
 The shipped blend (``load_forecaster("lstm_ar_blend")``) mixes ``lstm_sea_long``
@@ -314,7 +314,7 @@ def member_hashes(files: dict[str, list[str]]) -> dict[str, str]:
 def load_lstm_ar_blend(path: str | os.PathLike[str] | None = None) -> BlendForecaster:
     """The shipped blend of ``lstm_sea_long`` and ``ar_long``
     (``assets/forecaster/lstm_ar_blend.json``, written by
-    ``python -m scripts.train_blend_forecaster``); ``path=`` loads another fit.
+    ``python -m scripts.studies.train_blend_forecaster``); ``path=`` loads another fit.
 
     Raises ``ValueError`` when the shipped member files differ from those the
     blend was fitted with (their sha256 is in the file): refit the blend then."""
@@ -330,7 +330,7 @@ def load_lstm_ar_blend(path: str | os.PathLike[str] | None = None) -> BlendForec
     if changed:
         raise ValueError(
             f"path: {p} was fitted with other member files ({', '.join(changed)} changed); "
-            "refit it with python -m scripts.train_blend_forecaster"
+            "refit it with python -m scripts.studies.train_blend_forecaster"
         )
     first, second = (load_member(name) for name in members)
     return BlendForecaster(

@@ -325,7 +325,7 @@ def load_kalman(
     path: Any = None,
 ) -> HarmonicKalman:
     """The validated harmonic Kalman predictor (``assets/forecaster/kalman.json``,
-    written by ``python -m scripts.forecast_validation``); keywords override the
+    written by ``python -m scripts.studies.forecast_validation``); keywords override the
     file's choices."""
     over = {
         "dt": dt,

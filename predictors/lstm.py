@@ -430,7 +430,7 @@ def load_lstm(path: str | Path | None = None) -> LSTMForecaster:
 def load_lstm_sea(path: str | Path | None = None) -> LSTMForecaster:
     """Load the LSTM trained for real seas (sine and irregular seas of sea states 3–7,
     the data link's noise, a calibrated Gaussian spread head); ``path=`` loads another
-    export. Trained by ``python -m scripts.train_sea_forecaster``."""
+    export. Trained by ``python -m scripts.studies.train_sea_forecaster``."""
     if path is not None and not isinstance(path, (str, os.PathLike)):
         raise ArgumentTypeError(f"path: expected a file path or None, got {describe(path)}")
     return LSTMForecaster.from_file(lstm_sea_path() if path is None else path)
@@ -442,13 +442,13 @@ def load_lstm_sea_long(
     """Load the LSTM for real seas that also reads a long history: a spectral summary of
     the last ``context`` rows sets its initial state (``config.context``), and it
     declares that long ``window``; ``path=`` loads another export. Trained by
-    ``python -m scripts.train_sea_forecaster --context N``.
+    ``python -m scripts.studies.train_sea_forecaster --context N``.
 
     ``context_every``: at batch 1, the summary is recomputed on every n-th history
     when each is the last one moved on by one sample (the env's calls), and reused in
     between. None takes the validated choice from the export's sidecar (its
     ``.json`` beside the ``.npz``: ``assets/forecaster/lstm_sea_long.json`` for the
-    shipped model, written by ``python -m scripts.refresh_validation``), and 1 when
+    shipped model, written by ``python -m scripts.studies.refresh_validation``), and 1 when
     the sidecar has none."""
     if path is not None and not isinstance(path, (str, os.PathLike)):
         raise ArgumentTypeError(f"path: expected a file path or None, got {describe(path)}")

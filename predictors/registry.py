@@ -228,10 +228,10 @@ horizon 20) into the torch-free runtime; ``path=`` loads another export.
 ``"ar"``, ``"persistence"`` and ``"linear"`` take ``dt``, ``window``,
 ``horizon`` (and ``order``, ``ridge`` for AR). ``"ar"`` defaults to order
 :data:`DEFAULT_AR_ORDER` = 12, the best order at most leads and channels of
-``scripts/forecast_benchmark.py`` on noisy sea-state-5 windows; the class's own
+``scripts/studies/forecast_benchmark.py`` on noisy sea-state-5 windows; the class's own
 default, 8 = 2K for four noise-free sines, is the paper's one-step case.
 The forecasters for irregular seas read a long history; their settings were
-chosen on irregular validation seas by ``python -m scripts.forecast_validation``,
+chosen on irregular validation seas by ``python -m scripts.studies.forecast_validation``,
 and their shipped files in ``assets/forecaster`` are overridden by keywords
 (``path=`` loads another file; each builder's docstring lists its keywords).
 

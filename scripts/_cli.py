@@ -1,6 +1,6 @@
 """The scripts' one argument style, and the parser tests share with them.
 
-Every script in ``scripts/`` reads the same way (CleanRL's): one
+Every script in ``scripts/`` and ``scripts/studies/`` reads the same way (CleanRL's): one
 ``@dataclass class Args`` with a docstring under each field, ``main(args: Args)``
 that tests call with tiny budgets, and, at the end::
 
@@ -10,7 +10,8 @@ that tests call with tiny budgets, and, at the end::
 tyro turns ``field_name`` into ``--field-name``, a bool into
 ``--field-name/--no-field-name``, a ``tuple[int, ...]`` into ``--field-name 1 2``,
 and shows each field's docstring in ``--help``. Run a script from the repository
-root as ``python -m scripts.NAME --help``.
+root as ``python -m scripts.NAME --help``, a study as ``python -m scripts.studies.NAME
+--help``.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""What ``scripts/forecast_benchmark.py`` makes of its results: the irregular suite's
+"""What ``scripts/studies/forecast_benchmark.py`` makes of its results: the irregular suite's
 targets (:func:`real_sea_targets`, which forecaster wins where) and both suites'
 Markdown (:func:`to_markdown` for the sine suite, :func:`irregular_markdown`).
 Everything here reads a results dict only.
@@ -34,7 +34,7 @@ def to_markdown(res: dict[str, Any]) -> str:
         f"{a['n_seas']} seas × {a['series_s']:g} s, dt = {a['dt']} s, window = {a['window']} "
         f"({a['window'] * a['dt']:g} s), {res['windows']} forecast windows, sensor noise "
         f"{'MRU (heave 5 cm, pitch/roll 0.02°)' if a['noise'] else 'off'}; scored against "
-        "the noise-free truth. Command: `python -m scripts.forecast_benchmark`"
+        "the noise-free truth. Command: `python -m scripts.studies.forecast_benchmark`"
         + (f" (commit `{res['commit']}`)." if "commit" in res else "."),
         "",
         "NRMSE (RMSE / channel std) per channel, heave / pitch / roll:",
@@ -222,7 +222,7 @@ def irregular_markdown(res: dict[str, Any]) -> str:
             if res["uncommitted_changes_in_forecaster_code"]
             else ""
         )
-        + ". Command: `python -m scripts.forecast_benchmark --suite irregular`.",
+        + ". Command: `python -m scripts.studies.forecast_benchmark --suite irregular`.",
         "",
         f"## Sea state {head['sea_state']} ({head['n_seas']} seas, seeds {head['seeds'][0]}…"
         f"{head['seeds'][1]}, {head['windows']} origins)",

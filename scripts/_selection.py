@@ -1,5 +1,5 @@
-"""What the forecaster validation studies (``scripts.forecast_validation`` and
-``scripts.refresh_validation``) share: the rule that picks a setting, and the commit label
+"""What the forecaster validation studies (``scripts.studies.forecast_validation`` and
+``scripts.studies.refresh_validation``) share: the rule that picks a setting, and the commit label
 of the code their results depend on."""
 
 from __future__ import annotations
@@ -11,13 +11,13 @@ from agents.evaluation.provenance import commit_label
 FORECASTER_CODE = (
     "predictors",
     "assets/forecaster",
-    "scripts/forecast_benchmark.py",
+    "scripts/studies/forecast_benchmark.py",
     "scripts/_forecast_report.py",
-    "scripts/forecast_validation.py",
-    "scripts/irregular_benchmark.py",
-    "scripts/irregular_data.py",
-    "scripts/train_linear_forecaster.py",
-    "scripts/deck_data.py",
+    "scripts/studies/forecast_validation.py",
+    "scripts/studies/irregular_benchmark.py",
+    "scripts/studies/irregular_data.py",
+    "scripts/studies/train_linear_forecaster.py",
+    "scripts/studies/deck_data.py",
 )
 """The tracked files a result depends on; uncommitted edits to them are flagged."""
 

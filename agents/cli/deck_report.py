@@ -144,7 +144,7 @@ def sea_state_table(
     progress: bool = True,
 ) -> str:
     """Markdown table of irregular sea states at the flight-deck pad beside the
-    sine presets (:mod:`ship_landing_env.seas.stats`; ``scripts/deck_statistics.py``
+    sine presets (:mod:`ship_landing_env.seas.stats`; ``scripts/studies/deck_statistics.py``
     writes the same table to ``docs/deck_statistics.md``)."""
     from ship_landing_env.seas.stats import format_stats_table, preset_stats, sea_state_stats
 

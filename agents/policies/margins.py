@@ -61,7 +61,7 @@ V1_TIMING_MARGINS: dict[str, RestMargins] = {
 pad at the flight deck 55 m aft of G, touchdown flown through the securing time).
 Chosen on Timing-v1 only (tuning seed 77, 100 episodes per setting; grid scale
 0.8/0.9/0.98 × lead = lag 0.15/0.3/0.5 s with vz_scale = scale, then vz_scale
-0.6/0.7 at scale 0.9/0.98, lead = lag 0.3 s; ``python -m scripts.tune_margins``,
+0.6/0.7 at scale 0.9/0.98, lead = lag 0.3 s; ``python -m scripts.studies.tune_margins``,
 ``docs/eval/v1/tuning.md``), never on seed 2026 and never on irregular seas.
 ``forecast``: 88 % on the tuning seas (8 outside a rest period, 4 timeouts);
 every landing of the grid's best (scale 0.8, lead = lag 0.3 s: 85 %) outside a
@@ -103,7 +103,7 @@ observation carries the forecast's spread (envs built with ``forecast_spread=Tru
 the deck must be at rest along the mean forecast and along mean ± ``spread_z``
 standard deviations. Chosen for Timing-v1 and TimingIrregular-v1 together (most
 successes summed over both, tuning seed 77, 100 episodes per setting and env,
-forecaster ``lstm_sea_long``; ``python -m scripts.tune_margins ... --spread-zs``,
+forecaster ``lstm_sea_long``; ``python -m scripts.studies.tune_margins ... --spread-zs``,
 ``results/forecasters/closed_loop/tuning_spread_seed77.json``), never on seed 2026:
 scale 0.9/1.0 × vz_scale 0.7/0.85 × spread_z 0/0.25/0.5/1, lead = lag 0.3 s, then
 spread_z 1.5. On the irregular seas every (scale, vz_scale) pair landed more with

@@ -127,7 +127,7 @@ def _warn_if_untuned(rule: str, facts: EnvFacts) -> None:
         f"{rule} rule on {facts.env_id}: its margins were tuned for forecaster {tuned!r} on "
         f"the -v{tuned_version} ids, not {' nor '.join(not_for)}; untuned margins may wait "
         "too long (timeouts) or too little (landings outside a rest period): "
-        "python -m scripts.tune_margins tunes them, and ScriptedPolicy takes margins=",
+        "python -m scripts.studies.tune_margins tunes them, and ScriptedPolicy takes margins=",
         UntunedMarginsWarning,
         stacklevel=3,
     )

@@ -20,7 +20,7 @@ actor is refitted on everything gathered so far.
 
 The rule's commits are rare: on Landing-v1 it allows landing in under 3 % of
 the cloning samples (``bc_commit_fraction`` in the result), so an unweighted
-least-squares fit is mostly a fit of the hold (``scripts/commit_agreement.py``
+least-squares fit is mostly a fit of the hold (``scripts/studies/commit_agreement.py``
 counts where a clone's commits and the rule's differ). ``commit_weight`` weighs
 the actor's loss on the samples where the rule allows landing
 (:meth:`ScriptedPolicy.decide` is 1) by that factor.

@@ -1,2 +1,2 @@
 """The frigate's hydrodynamic table (``frigate_raos.npz`` / ``.json``), computed
-offline by ``scripts/compute_raos.py``."""
+offline by ``scripts/studies/compute_raos.py``."""

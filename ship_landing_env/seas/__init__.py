@@ -3,7 +3,7 @@
 ``deck_model("irregular", sea_state=5, heading_deg=..., speed_kn=..., rng=...)``
 (in :mod:`ship_landing_env.deck`) builds an :class:`IrregularSeaDeck` through
 :func:`irregular_deck`. Only numpy is needed at run time: the ship's
-hydrodynamics come from a table computed offline by ``scripts/compute_raos.py``.
+hydrodynamics come from a table computed offline by ``scripts/studies/compute_raos.py``.
 """
 
 from __future__ import annotations

@@ -3,7 +3,7 @@
 ``assets/ship/frigate_raos.npz`` holds, on a grid of wave frequencies ω and
 headings μ (0 following … 180° head seas, port/starboard symmetric), the
 zero-speed hydrodynamics of a Knox-like frigate computed offline by
-``scripts/compute_raos.py`` (capytaine 3.0, linear potential flow): the mass and
+``scripts/studies/compute_raos.py`` (capytaine 3.0, linear potential flow): the mass and
 hydrostatic matrices, the added mass A(ω) and radiation damping B(ω), the wave
 excitation F(ω, μ) per metre of wave amplitude, a linear viscous roll damping,
 and the zero-speed RAOs. ``assets/ship/frigate_raos.json`` documents the hull,

@@ -1,4 +1,4 @@
-"""scripts/envelope_scaling.py on a tiny budget: one local worker, calm sea state 4
+"""scripts/studies/envelope_scaling.py on a tiny budget: one local worker, calm sea state 4
 (``forecast`` lands within seconds), its JSON and Markdown record."""
 
 from __future__ import annotations
@@ -7,7 +7,7 @@ import json
 from pathlib import Path
 
 from scripts._cli import parse
-from scripts.envelope_scaling import Args, main
+from scripts.studies.envelope_scaling import Args, main
 
 
 def test_envelope_scaling_tiny(tmp_path: Path) -> None:

@@ -48,7 +48,7 @@ def test_a_forecaster_the_margins_were_not_tuned_for_is_named_once() -> None:
         "forecast rule on ShipLanding/Landing-v0: its margins were tuned for forecaster "
         "'lstm' on the -v0 ids, not for 'lstm_ar_blend'; untuned margins may wait too long "
         "(timeouts) or too little (landings outside a rest period): python -m "
-        "scripts.tune_margins tunes them, and ScriptedPolicy takes margins="
+        "scripts.studies.tune_margins tunes them, and ScriptedPolicy takes margins="
     ]
     # once per (rule, forecaster, env version)
     assert _warnings("ShipLanding/Landing-v0", forecaster="lstm_ar_blend") == []

@@ -216,9 +216,9 @@ def test_with_ideal_sensing_entries_0_to_11_are_the_truth() -> None:
 TRUTH_READERS = ("true_relative_state", "uav_state(")
 """The env's noise-free relative state, and the world's rigid-body truth."""
 ALLOWED_TRUTH_USES: dict[str, tuple[str, ...]] = {
-    "scripts/wind_figures.py": ("uav_state(",),  # a figure of station keeping in wind
+    "scripts/studies/wind_figures.py": ("uav_state(",),  # a figure of station keeping in wind
     # measures the hold's true vertical velocity error; the env flies on its sensors
-    "scripts/hold_station.py": ("true_relative_state",),
+    "scripts/studies/hold_station.py": ("true_relative_state",),
 }
 """``path -> names``: documented plot/evaluation uses in ``scripts/``."""
 

@@ -313,7 +313,7 @@ def test_linear_spread_is_calibrated_after_fitting(tmp_path: Path) -> None:
     f = LinearDirect(ne.solve(1e-9), DT, window, HORIZON, std_coef=np.ones((HORIZON, 3)))
     raw = _coverage(f, x_cal)
     assert raw.shape == (2, HORIZON)
-    # calibrate std_coef as scripts/train_linear_forecaster does, then test on other data
+    # calibrate std_coef as scripts/studies/train_linear_forecaster does, then test on other data
     series = np.stack([x_cal, 0.02 * x_cal, 0.05 * x_cal], axis=1)
     starts = np.arange(window, len(x_cal) - HORIZON, 3)
     hist = series[starts[:, None] - window + np.arange(window)]

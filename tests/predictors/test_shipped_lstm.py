@@ -16,6 +16,7 @@ def test_shipped_weights_are_small_and_described() -> None:
     path = default_lstm_path()
     assert path.stat().st_size < 2_000_000
     meta = json.loads(path.with_suffix(".json").read_text())
+    # the command as it was run (the script is scripts/studies/train_forecaster.py now)
     assert meta["command"].startswith("python -m scripts.train_forecaster")
     assert meta["model"]["dt"] == 0.5 and meta["model"]["window"] == 40
     assert meta["train_seconds"] < 15 * 60
@@ -69,6 +70,7 @@ def test_lstm_sea_is_described_and_has_a_spread_head(name: str, history_s: float
     path = assets.asset_path("forecaster", f"{name}.npz")
     assert path.stat().st_size < 2_000_000
     meta = json.loads(path.with_suffix(".json").read_text())
+    # as it was run (scripts/studies/train_sea_forecaster.py now)
     assert meta["command"].startswith("python -m scripts.train_sea_forecaster")
     assert meta["train_seconds"] < 30 * 60
     f = load_forecaster(name)
@@ -88,7 +90,7 @@ def test_lstm_sea_beats_persistence_and_is_calibrated_on_a_held_out_irregular_se
     far better than persistence at 2 and 5 s, and its 90 % interval must hold roughly 90 %
     of the truth (the first release's LSTM fails the first part: it is worse than
     persistence on irregular seas)."""
-    from scripts.irregular_data import irregular_sea, measure
+    from scripts.studies.irregular_data import irregular_sea, measure
 
     f = load_forecaster(name)
     model = irregular_sea(777_123, 5)

@@ -1,4 +1,4 @@
-"""scripts/benchmark.py and scripts/landing_gif.py run with tiny budgets."""
+"""scripts/benchmark.py and scripts/studies/landing_gif.py run with tiny budgets."""
 
 from __future__ import annotations
 
@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 from scripts import benchmark as bench
-from scripts import landing_gif as gif
 from scripts import reference_benchmark as ref
+from scripts.studies import landing_gif as gif
 
 ROOT = Path(__file__).resolve().parents[2]
 

@@ -23,13 +23,22 @@ from scripts._cli import parse
 
 ROOT = Path(__file__).resolve().parents[2]
 SCRIPTS = sorted(
-    p.stem
-    for p in (ROOT / "scripts").glob("*.py")
+    ".".join(p.relative_to(ROOT).with_suffix("").parts)
+    for p in [*(ROOT / "scripts").glob("*.py"), *(ROOT / "scripts" / "studies").glob("*.py")]
     if not p.stem.startswith("_") and 'if __name__ == "__main__":' in p.read_text()
 )
-# `python -m scripts.NAME ...` (the one documented way) or `python scripts/NAME.py ...`,
-# up to the end of the line, a closing backtick or a shell comment.
-COMMAND = re.compile(r"python (?:-m scripts\.(\w+)|scripts/(\w+)\.py)([^`#\n]*)")
+"""The modules with a command line: ``scripts.NAME`` and ``scripts.studies.NAME``."""
+# `python -m scripts.name ...` (the one documented way; a study is scripts.studies.name)
+# or `python scripts/name.py ...`, up to the end of the line, a closing backtick or a
+# shell comment; not a placeholder (`scripts.NAME`, `scripts.studies.<name>`).
+COMMAND = re.compile(
+    r"python (?:-m (scripts(?:\.studies)?\.[a-z0-9_]+)(?![\w<]|\.[\w<])"
+    r"|(scripts(?:/studies)?/[a-z0-9_]+)\.py)([^`#\n]*)"
+)
+
+
+def _path(module: str) -> Path:
+    return ROOT.joinpath(*module.split(".")).with_suffix(".py")
 
 
 def _class_args(tree: ast.Module) -> ast.ClassDef:
@@ -45,12 +54,17 @@ def _docstring(node: ast.stmt | None) -> str | None:
 
 
 def test_scripts_are_found() -> None:
-    assert {"benchmark", "train_agent", "train_forecaster", "reference_benchmark"} <= set(SCRIPTS)
+    assert {
+        "scripts.benchmark",
+        "scripts.train_agent",
+        "scripts.reference_benchmark",
+        "scripts.studies.train_forecaster",
+    } <= set(SCRIPTS)
 
 
 @pytest.mark.parametrize("name", SCRIPTS)
 def test_script_reads_the_one_way(name: str) -> None:
-    tree = ast.parse((ROOT / "scripts" / f"{name}.py").read_text())
+    tree = ast.parse(_path(name).read_text())
     cls = _class_args(tree)
     assert any(isinstance(d, ast.Name) and d.id == "dataclass" for d in cls.decorator_list)
     assert _docstring(cls.body[0]), "Args needs a class docstring (the --help description)"
@@ -74,7 +88,7 @@ def test_script_reads_the_one_way(name: str) -> None:
 def test_help_lists_every_field_with_its_docstring(
     name: str, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    args_cls = importlib.import_module(f"scripts.{name}").Args
+    args_cls = importlib.import_module(name).Args
     with pytest.raises(SystemExit) as exc:
         parse(args_cls, ["--help"])
     assert exc.value.code == 0
@@ -96,9 +110,17 @@ def test_train_agent_runs_as_a_module_and_by_path() -> None:
 
 
 def _commands(text: str) -> list[tuple[str, list[str]]]:
-    """(script, argv) of every script command in a text."""
+    """(module, argv) of every script command in a text."""
     text = text.replace("\\\n", " ")  # shell line continuations
-    return [(a or b, shlex.split(rest)) for a, b, rest in COMMAND.findall(text)]
+    return [(a or b.replace("/", "."), shlex.split(rest)) for a, b, rest in COMMAND.findall(text)]
+
+
+def _as_run(module: str) -> str:
+    """The script a shipped asset's recorded command ran: the command is kept as it was
+    run, so a study recorded before it moved to ``scripts/studies/`` reads
+    ``scripts.NAME`` there (README.md and docs/ name it by its module now)."""
+    moved = "scripts.studies." + module.rpartition(".")[2]
+    return moved if module not in SCRIPTS and moved in SCRIPTS else module
 
 
 def _recorded(path: Path) -> str:
@@ -109,25 +131,44 @@ def _recorded(path: Path) -> str:
     return path.read_text()
 
 
+PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]
 DOCUMENTED = [
     (str(path.relative_to(ROOT)), script, argv)
-    for path in [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]
-    + sorted((ROOT / "assets").glob("*/*.json"))
+    for path in PAGES
+    for script, argv in _commands(_recorded(path))
+] + [
+    (str(path.relative_to(ROOT)), _as_run(script), argv)
+    for path in sorted((ROOT / "assets").glob("*/*.json"))
     for script, argv in _commands(_recorded(path))
 ]
 
 
 def test_documented_commands_are_found() -> None:
     found = {(where, script) for where, script, _ in DOCUMENTED}
-    assert ("README.md", "train_agent") in found and ("README.md", "benchmark") in found
-    assert ("assets/policies/ppo_timing.json", "train_agent") in found
+    assert ("README.md", "scripts.train_agent") in found
+    assert ("README.md", "scripts.benchmark") in found
+    assert ("README.md", "scripts.studies.hold_station") in found
+    assert ("assets/policies/ppo_timing.json", "scripts.train_agent") in found
+    # recorded as scripts.train_sea_forecaster, before the move
+    assert ("assets/forecaster/lstm_sea.json", "scripts.studies.train_sea_forecaster") in found
+
+
+def test_pages_name_each_script_where_it_is() -> None:
+    """README.md and docs/ name a study ``scripts.studies.NAME``."""
+    stale = sorted(
+        f"{path.relative_to(ROOT)}: {script}"
+        for path in PAGES
+        for script, _ in _commands(_recorded(path))
+        if script not in SCRIPTS
+    )
+    assert not stale, f"commands of scripts that are not there: {stale}"
 
 
 @pytest.mark.parametrize(("where", "script", "argv"), DOCUMENTED)
 def test_documented_command_parses(where: str, script: str, argv: list[str]) -> None:
-    args_cls = importlib.import_module(f"scripts.{script}").Args
+    args_cls = importlib.import_module(script).Args
     args = parse(args_cls, argv)
-    if script == "train_agent" and argv:
+    if script == "scripts.train_agent" and argv:
         from scripts.train_agent import _argv_of
 
         assert parse(args_cls, _argv_of(args)) == args
@@ -140,6 +181,6 @@ def test_shipped_policy_commands_keep_their_values() -> None:
         meta = json.loads((ROOT / "assets" / "policies" / f"{name}.json").read_text())
         ((script, argv),) = _commands(meta["command"])
         args = parse(Args, argv)
-        assert script == "train_agent" and args.seed == meta["seed"]
+        assert script == "scripts.train_agent" and args.seed == meta["seed"]
         assert args.progress is False and args.verbose == 1 and args.features == "touchdown"
         assert (args.n_steps, args.batch_size, args.learning_rate) == (1024, 256, 1e-5)

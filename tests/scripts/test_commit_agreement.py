@@ -1,4 +1,4 @@
-"""scripts/commit_agreement.py: where an agent's commits agree with the rule's."""
+"""scripts/studies/commit_agreement.py: where an agent's commits agree with the rule's."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from scripts.commit_agreement import Args, main
+from scripts.studies.commit_agreement import Args, main
 
 
 def test_the_rule_agrees_with_itself_and_the_counts_add_up(tmp_path: Path) -> None:

@@ -1,4 +1,4 @@
-"""scripts/envelope_shol.py: the fall-off curves count what the cells hold, and a cell's
+"""scripts/studies/envelope_shol.py: the fall-off curves count what the cells hold, and a cell's
 wind over the deck is its true wind plus the ship's drawn speed."""
 
 from __future__ import annotations
@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from scripts import envelope_shol
+from scripts.studies import envelope_shol
 
 ENV = "ShipLanding/TimingIrregular-v2"
 

@@ -5,7 +5,7 @@ from pathlib import Path
 
 import pytest
 
-from scripts import forecast_closed_loop
+from scripts.studies import forecast_closed_loop
 
 
 def test_closed_loop_runs_evaluate_per_forecaster_and_reuses_runs(tmp_path: Path) -> None:
@@ -73,9 +73,9 @@ def test_extra_env_kwargs_are_checked_and_named_in_the_command() -> None:
     assert forecast_closed_loop.extra_env_kwargs(args) == {"wind": None}
     cmd = forecast_closed_loop.command_line(asdict(args))
     assert cmd == (
-        "python -m scripts.forecast_closed_loop --envs ShipLanding/TimingIrregular-v1 "
+        "python -m scripts.studies.forecast_closed_loop --envs ShipLanding/TimingIrregular-v1 "
         "--tables --env-kwargs '{\"wind\": null}'"
     )
     assert forecast_closed_loop.command_line(asdict(forecast_closed_loop.Args())) == (
-        "python -m scripts.forecast_closed_loop"
+        "python -m scripts.studies.forecast_closed_loop"
     )

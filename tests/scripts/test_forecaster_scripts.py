@@ -12,9 +12,9 @@ pytest.importorskip("torch")
 from assets import asset_path  # noqa: E402
 from predictors.lstm import load_lstm  # noqa: E402
 from predictors.lstm_train import load_checkpoint  # noqa: E402
-from scripts import forecast_benchmark, reproduce_paper, train_forecaster  # noqa: E402
 from scripts._cli import parse  # noqa: E402
-from scripts.deck_data import BENCH_SEED0, TRAIN_SEED0, VAL_SEED0  # noqa: E402
+from scripts.studies import forecast_benchmark, reproduce_paper, train_forecaster  # noqa: E402
+from scripts.studies.deck_data import BENCH_SEED0, TRAIN_SEED0, VAL_SEED0  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -120,7 +120,7 @@ def test_parse_args_from_dataclass() -> None:
 
 
 def test_irregular_seed_ranges_are_disjoint() -> None:
-    from scripts.irregular_data import sea_seeds
+    from scripts.studies.irregular_data import sea_seeds
 
     seen: set[int] = set()
     for split in ("train", "val", "bench"):
@@ -136,7 +136,7 @@ def test_irregular_seed_ranges_are_disjoint() -> None:
 
 def test_train_linear_forecaster_tiny(tmp_path: Path) -> None:
     from predictors.linear_direct import load_linear_direct
-    from scripts import train_linear_forecaster
+    from scripts.studies import train_linear_forecaster
 
     meta = train_linear_forecaster.main(
         train_linear_forecaster.Args(
@@ -155,7 +155,7 @@ def test_train_linear_forecaster_tiny(tmp_path: Path) -> None:
 
 def test_forecast_validation_tiny(tmp_path: Path) -> None:
     from predictors import load_forecaster
-    from scripts import forecast_validation
+    from scripts.studies import forecast_validation
 
     args = forecast_validation.Args(
         n_seas=2,
@@ -203,7 +203,7 @@ def test_refresh_validation_scores_each_interval_in_order(tmp_path: Path) -> Non
     import shutil
 
     from predictors import load_forecaster
-    from scripts import refresh_validation
+    from scripts.studies import refresh_validation
 
     src = json.loads(asset_path("forecaster", "ar_long.json").read_text())
     src["config"] |= {"window": 80, "order": 12}
@@ -330,7 +330,7 @@ def test_forecast_benchmark_irregular_tiny(tmp_path: Path) -> None:
 
 
 def test_pad_rest_prediction_uses_the_lever_arm() -> None:
-    from scripts.irregular_benchmark import rest_predicted_pad
+    from scripts.studies.irregular_benchmark import rest_predicted_pad
 
     hist = np.zeros((2, 4, 3))
     fc = np.zeros((2, 20, 3))
@@ -349,7 +349,7 @@ def test_parse_suite_flags() -> None:
 
 def test_train_sea_forecaster_tiny(tmp_path: Path) -> None:
     from predictors.lstm import load_lstm_sea
-    from scripts import train_sea_forecaster
+    from scripts.studies import train_sea_forecaster
 
     args = train_sea_forecaster.Args(
         out_dir=str(tmp_path), name="tiny", sea_states=(4, 6), n_irregular=3, n_sine=3, n_val=2,
@@ -372,7 +372,7 @@ def test_train_sea_forecaster_tiny(tmp_path: Path) -> None:
 
 def test_train_sea_forecaster_with_a_long_context(tmp_path: Path) -> None:
     from predictors.lstm import load_lstm_sea_long
-    from scripts import train_sea_forecaster
+    from scripts.studies import train_sea_forecaster
 
     args = train_sea_forecaster.Args(
         out_dir=str(tmp_path), name="ctx", sea_states=(5,), n_irregular=3, n_sine=3, n_val=2,

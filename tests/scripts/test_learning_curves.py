@@ -1,4 +1,4 @@
-"""scripts/learning_curves.py: curves of several runs into one figure, JSON and CSV."""
+"""scripts/studies/learning_curves.py: curves of several runs into one figure, JSON and CSV."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from scripts.learning_curves import Args, main
+from scripts.studies.learning_curves import Args, main
 
 
 def _run(root: Path, seed: int, rates: list[float], curve_seed: int = 10_000) -> Path:

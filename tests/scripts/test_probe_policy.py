@@ -1,4 +1,4 @@
-"""scripts/probe_policy.py: a rule held between decisions, an agent's commit bias."""
+"""scripts/studies/probe_policy.py: a rule held between decisions, an agent's commit bias."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ import pytest
 
 from agents.evaluation.run import EvalSpec, episode_seed, make_eval_env, run_episode
 from agents.policies.registry import make_policy
-from scripts import probe_policy as probe
+from scripts.studies import probe_policy as probe
 
 
 class Counting:

@@ -1,4 +1,4 @@
-"""scripts/touchdown_timing.py: where touchdowns fall relative to the rest periods."""
+"""scripts/studies/touchdown_timing.py: where touchdowns fall relative to the rest periods."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import gymnasium as gym
 import pytest
 
 import ship_landing_env  # noqa: F401
-from scripts.touchdown_timing import Args, main, nearest_rest_offset
+from scripts.studies.touchdown_timing import Args, main, nearest_rest_offset
 
 
 def test_the_nearest_rest_shift_is_the_smallest_one_at_rest() -> None:

@@ -1,4 +1,4 @@
-"""``python -m scripts.train_blend_forecaster``: the gate fit and a tiny end-to-end run."""
+"""``python -m scripts.studies.train_blend_forecaster``: the gate fit and a tiny end-to-end run."""
 
 from __future__ import annotations
 
@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from predictors.blend import load_lstm_ar_blend
-from scripts import train_blend_forecaster as tb
-from scripts.irregular_data import sea_seeds
+from scripts.studies import train_blend_forecaster as tb
+from scripts.studies.irregular_data import sea_seeds
 
 
 def _synthetic(weight: float, n: int = 4000, seed: int = 0) -> tb.Forecasts:

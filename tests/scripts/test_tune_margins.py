@@ -1,4 +1,4 @@
-"""scripts/tune_margins.py: the grid, its env kwargs and the seas it flies."""
+"""scripts/studies/tune_margins.py: the grid, its env kwargs and the seas it flies."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from scripts import tune_margins
+from scripts.studies import tune_margins
 
 
 def test_grid_crosses_spread_z_and_carries_env_kwargs() -> None:

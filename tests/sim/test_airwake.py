@@ -143,14 +143,14 @@ def test_params_are_checked() -> None:
 
 
 def test_wind_figures_script_runs(tmp_path) -> None:
-    """``python -m scripts.wind_figures`` with a tiny budget writes its three figures."""
+    """``python -m scripts.studies.wind_figures`` with a tiny budget writes its three figures."""
     import sys
     from pathlib import Path
 
     root = str(Path(__file__).resolve().parents[2])
     if root not in sys.path:
         sys.path.insert(0, root)
-    from scripts import wind_figures
+    from scripts.studies import wind_figures
 
     args = wind_figures.Args(wind_kn=(0.0, 35.0), seconds=1.0, grid_m=3.0, psd_samples=4096)
     args.out_dir = tmp_path

@@ -12,7 +12,7 @@ deck motion (the env's own sea model, as its judge reads it) gives:
 A policy that lands outside rest periods mostly a little *after* them is late;
 one whose offsets scatter both ways is guessing. Example::
 
-    python -m scripts.touchdown_timing --policy e2e_scratch_landing_v1 \\
+    python -m scripts.studies.touchdown_timing --policy e2e_scratch_landing_v1 \\
         --episodes 60 --seed 20000 --out results/rl/probes/touchdown_timing/e2e_scratch.jsonl
 """
 

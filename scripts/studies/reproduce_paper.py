@@ -1,6 +1,6 @@
 """Reproduce the paper's experiment end to end (Yu et al., composite LSTM, Figs. 2-7).
 
-    python -m scripts.reproduce_paper   # docs/paper/*.png, results.md; results/paper/results.json
+    python -m scripts.studies.reproduce_paper   # docs/paper/*.png, results.md, results/paper/
 
 Protocol (the paper's): a Knox-class series of 2000 samples (noise-free, as in
 the paper), first 70 % train, last 30 % test; one composite LSTM predicts the
@@ -30,7 +30,7 @@ from predictors import AutoRegressive, Forecaster, LinearExtrapolation, Persiste
 from scripts._records import results_twin
 from ship_landing_env.deck import deck_model
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 CHANNELS = ("heave", "pitch", "roll")
 UNITS = ("m", "deg", "deg")
 _TO_REPORT = np.array([1.0, 180.0 / math.pi, 180.0 / math.pi])  # SI → report units
@@ -136,7 +136,7 @@ def main(args: Args) -> dict[str, Any]:
     data.mkdir(parents=True, exist_ok=True)
     (data / "results.json").write_text(json_text(results))
     if args.figures:
-        from scripts.paper_figures import write_figures
+        from scripts.studies.paper_figures import write_figures
 
         write_figures(out, times, knox, ss5, n_train, w, sets, preds)
     print(to_markdown(results))
@@ -152,7 +152,7 @@ def to_markdown(res: dict[str, Any]) -> str:
         f"{a['window']} ({a['window'] * a['dt']:g} s), noise-free series as in the paper; "
         f"LSTM hidden {a['hidden']}, trained {res['epochs']} epochs on the first "
         f"{a['train_fraction']:.0%} of the Knox series. Units: heave m, pitch and roll deg. "
-        "Command: `python -m scripts.reproduce_paper`.",
+        "Command: `python -m scripts.studies.reproduce_paper`.",
         "",
     ]
     for set_name, rows in res["sets"].items():

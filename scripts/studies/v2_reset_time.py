@@ -1,7 +1,7 @@
 """Median ``env.reset()`` time (ms) of the ``-v2`` Irregular ids over seeded resets
 after warm-up, optionally under cProfile. Example::
 
-    OMP_NUM_THREADS=1 python -m scripts.v2_reset_time --resets 200
+    OMP_NUM_THREADS=1 python -m scripts.studies.v2_reset_time --resets 200
 """
 
 from __future__ import annotations

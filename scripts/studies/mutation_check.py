@@ -10,8 +10,8 @@ Exit status: 0 when every mutant is killed (or listed in :data:`EQUIVALENT` with
 the reason it cannot change behaviour), 1 otherwise. Results are in
 ``docs/mutation.md``.
 
-    python -m scripts.mutation_check            # 1-4 minutes on 2 cores
-    python -m scripts.mutation_check --keep     # keep the copy (mutmut browse there)
+    python -m scripts.studies.mutation_check            # 1-4 minutes on 2 cores
+    python -m scripts.studies.mutation_check --keep     # keep the copy (mutmut browse there)
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 MUTATE = ("ship_landing_env/deck/rest.py", "ship_landing_env/envs/judge.py")
 TESTS = ("tests/deck/test_rest.py", "tests/envs/test_judge.py")

@@ -12,7 +12,7 @@ failed touchdowns (every outcome but success and timeout), then to the shorter
 median time to land. ``docs/eval/v1/tuning.md`` records the grid run for the
 ``-v1`` tables of ``agents/policies/margins.py``.
 
-Run from the repository root: ``python -m scripts.tune_margins`` (writes the
+Run from the repository root: ``python -m scripts.studies.tune_margins`` (writes the
 JSON after every finished setting; a rerun reuses the finished settings of the
 same seed and episode count, and keeps the other settings already in the file,
 so a refinement grid adds to the main one); ``--help`` lists the options.
@@ -31,7 +31,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 

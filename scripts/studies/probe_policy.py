@@ -15,9 +15,9 @@ seeds, ``agents.evaluation.run``):
 decision it is asked for a command, which is then held, so the result is what a
 perfect copy of the rule lands at that rate.
 
-    python -m scripts.probe_policy --env-id ShipLanding/Landing-v1 --rates 2 5 30 \
+    python -m scripts.studies.probe_policy --env-id ShipLanding/Landing-v1 --rates 2 5 30 \
         --episodes 100 --seed 10000 --out results/rl/probes/held_rule/landing_v1.json
-    python -m scripts.probe_policy --policy runs/ch10 --commit-biases 0 1 2 \
+    python -m scripts.studies.probe_policy --policy runs/ch10 --commit-biases 0 1 2 \
         --episodes 100 --seed 20000 --out results/rl/probes/commit_bias/ch10.json
 """
 

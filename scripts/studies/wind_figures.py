@@ -8,7 +8,7 @@ wind a UAV hovering over the pad feels) and ``docs/wind/station_keeping.png`` (t
 holding 4 m above a still pad with the env's controller, the air force of
 :func:`ship_landing_env.sim.wind.air_force` applied as the env would apply it).
 
-Run: ``python -m scripts.wind_figures``; ``--help`` lists the options.
+Run: ``python -m scripts.studies.wind_figures``; ``--help`` lists the options.
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 

@@ -1,14 +1,14 @@
 """Fit a global linear direct forecaster (the Wiener-style linear reference) by least squares.
 
-    python -m scripts.train_linear_forecaster                       # linear_ss5: the LSTM's data
-    python -m scripts.train_linear_forecaster --family irregular --window 120   # linear_irregular
+    python -m scripts.studies.train_linear_forecaster   # linear_ss5: the LSTM's data
+    python -m scripts.studies.train_linear_forecaster --family irregular --window 120  # irregular
 
 ``--family sine`` fits on exactly the shipped LSTM's training data
-(:mod:`scripts.train_forecaster`): random Table-1 sea-state-5 sine seas, seeds
+(:mod:`scripts.studies.train_forecaster`): random Table-1 sea-state-5 sine seas, seeds
 ``TRAIN_SEED0 + i``, 90-s series at dt 0.5 s, MRU-class noise on the inputs,
 noise-free targets, window 40, horizon 20; the spread is calibrated on the
 LSTM's validation seas (``VAL_SEED0 + i``). ``--family irregular`` fits on
-irregular seas of ``sea_state`` (seeds of :mod:`scripts.irregular_data`'s
+irregular seas of ``sea_state`` (seeds of :mod:`scripts.studies.irregular_data`'s
 fitting range) with the data link's noise and calibrates on its validation range.
 
 The fit takes the noise as its variance (:class:`predictors.linear_direct.NormalEquations`),
@@ -35,7 +35,7 @@ import tyro  # noqa: E402
 from numpy.typing import NDArray  # noqa: E402
 
 from predictors.linear_direct import LinearDirect, NormalEquations, save_linear_direct  # noqa: E402
-from scripts.deck_data import (
+from scripts.studies.deck_data import (
     MRU_NOISE,
     TRAIN_SEED0,
     VAL_SEED0,
@@ -43,9 +43,9 @@ from scripts.deck_data import (
     random_seas,
     sample_series,
 )  # noqa: E402
-from scripts.irregular_data import link_noise_std, sea_seeds, sea_series  # noqa: E402
+from scripts.studies.irregular_data import link_noise_std, sea_seeds, sea_series  # noqa: E402
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 _DEFAULTS = {
     "sine": {"name": "linear_ss5", "n_train_seas": 8000, "n_val_seas": 400, "series_s": 90.0},
     "irregular": {
@@ -139,9 +139,9 @@ def main(args: Args) -> dict[str, Any]:
     val = _validation(model, args)
     model.std_coef = val.pop("std_coef")
     command = (
-        "python -m scripts.train_linear_forecaster " + shlex.join(sys.argv[1:])
+        "python -m scripts.studies.train_linear_forecaster " + shlex.join(sys.argv[1:])
         if Path(sys.argv[0]).stem == "train_linear_forecaster"
-        else f"python -m scripts.train_linear_forecaster --family {args.family} "
+        else f"python -m scripts.studies.train_linear_forecaster --family {args.family} "
         f"--window {args.window}"
     )
     meta = {

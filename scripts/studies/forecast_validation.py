@@ -1,15 +1,15 @@
 """Choose each forecaster's history length and settings on validation seas; calibrate spreads.
 
-    python -m scripts.forecast_validation     # ≈ 20 min on one core; writes the choices and docs
+    python -m scripts.studies.forecast_validation   # ≈ 20 min on one core; writes choices, docs
 
 Every choice of this pass is made here, on irregular sea-state-5 **validation**
-seas (seeds ``IRR_VAL_SEED0 + 50_000 + i``, :mod:`scripts.irregular_data`), never
-on the reporting seas of ``python -m scripts.forecast_benchmark --suite irregular``:
+seas (seeds ``IRR_VAL_SEED0 + 50_000 + i``, :mod:`scripts.studies.irregular_data`), never
+on the reporting seas of ``python -m scripts.studies.forecast_benchmark --suite irregular``:
 
 * ``ar_long``: history length (10–300 s) and AR order;
 * ``kalman``: history length, number of modes and damping;
 * ``linear_irregular``: history length of a global linear direct predictor fitted
-  on the irregular fitting seas (then written by :mod:`scripts.train_linear_forecaster`);
+  on the irregular fitting seas (then written by :mod:`scripts.studies.train_linear_forecaster`);
 * the spread factors (``std_scale``, per lead and channel) of ``ar_long`` and
   ``kalman``: ``sqrt(mean(z²))`` of their raw z-scores, so that z has unit variance.
 
@@ -18,7 +18,7 @@ landing decision uses). Rule: among the settings within ``tolerance`` (1 %) of
 the family's best, the cheapest (shortest history, then fewest parameters).
 Every forecaster is scored on the same origins (300 s of history available).
 
-With ``write_assets`` it then runs :mod:`scripts.refresh_validation` on the same
+With ``write_assets`` it then runs :mod:`scripts.studies.refresh_validation` on the same
 seas, which adds ``ar_long``'s refit interval to ``ar_long.json`` and chooses
 ``lstm_sea_long``'s context interval.
 
@@ -50,13 +50,13 @@ from predictors.ar_long import LongAutoRegressive  # noqa: E402
 from predictors.kalman import HarmonicKalman  # noqa: E402
 from predictors.linear_direct import LinearDirect, NormalEquations  # noqa: E402
 from predictors.lstm import load_lstm  # noqa: E402
-from scripts import train_linear_forecaster  # noqa: E402
 from scripts._selection import choose  # noqa: E402
 from scripts._selection import forecaster_commit as _commit  # noqa: E402
-from scripts.irregular_benchmark import PerSeaLimit, evaluate, make_set, mean_score  # noqa: E402
-from scripts.irregular_data import link_noise_std, sea_seeds, sea_series  # noqa: E402
+from scripts.studies import train_linear_forecaster  # noqa: E402
+from scripts.studies.irregular_benchmark import PerSeaLimit, evaluate, make_set, mean_score  # noqa: E402
+from scripts.studies.irregular_data import link_noise_std, sea_seeds, sea_series  # noqa: E402
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 LEADS_S = (0.5, 1.0, 2.0, 5.0, 8.0)
 
 
@@ -117,7 +117,7 @@ class Args:
     out_png: str = str(REPO / "docs" / "forecasters" / "history_length.png")
     """history-length figure ("" to skip)"""
     refit_everys: tuple[int, ...] = (1, 2, 4, 8, 16, 32)
-    """ar_long refit intervals then tried by scripts.refresh_validation (with write_assets)"""
+    """ar_long refit intervals then tried by scripts.studies.refresh_validation (write_assets)"""
     context_everys: tuple[int, ...] = (1, 2, 4, 8, 16, 32)
     """lstm_sea_long context intervals tried in the same study (empty to skip)"""
     refresh_out_md: str = str(REPO / "docs" / "forecasters" / "refresh.md")
@@ -237,7 +237,7 @@ def main(args: Args) -> dict[str, Any]:
 
     commit = _commit()
     provenance = {
-        "chosen_by": "python -m scripts.forecast_validation",
+        "chosen_by": "python -m scripts.studies.forecast_validation",
         "commit": commit,
         "val_sea_seeds": res["seeds"],
         "sea_state": args.sea_state,
@@ -298,7 +298,7 @@ def main(args: Args) -> dict[str, Any]:
                 stride=2,
             )
         )
-        from scripts import refresh_validation
+        from scripts.studies import refresh_validation
 
         refresh_validation.main(
             refresh_validation.Args(
@@ -384,7 +384,7 @@ def to_markdown(res: dict[str, Any]) -> str:
         "available, data-link noise on the inputs, scored against the noise-free truth. "
         f"Criterion: mean NRMSE over channels at {', '.join(a['criterion_leads'])} s. "
         f"Rule: the cheapest setting within {a['tolerance']:.0%} of the family's best. "
-        f"Commit `{res['commit']}`; command: `python -m scripts.forecast_validation`.",
+        f"Commit `{res['commit']}`; command: `python -m scripts.studies.forecast_validation`.",
         "",
         "## Chosen",
         "",

@@ -8,7 +8,7 @@ index i use :func:`agents.evaluation.run.episode_seed` of the validation seed, a
 ``ship-landing evaluate --seed 313`` does, so a variant's row is what ``evaluate``
 would print for it. Example::
 
-    python -m scripts.v2_validation --variant roll_5 roll_8 roll_none --episodes 60 \\
+    python -m scripts.studies.v2_validation --variant roll_5 roll_8 roll_none --episodes 60 \\
         --json results/eval/v2/validation/roll_limit.json
 """
 

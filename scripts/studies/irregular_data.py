@@ -1,6 +1,6 @@
 """Irregular-sea deck-motion series for fitting, validating and benchmarking forecasters.
 
-The irregular counterpart of :mod:`scripts.deck_data` (a module of the forecaster
+The irregular counterpart of :mod:`scripts.studies.deck_data` (a module of the forecaster
 scripts, with no command line of its own). A sea is
 ``deck_model("irregular", sea_state=s, rng=seed)``: JONSWAP waves × the frigate's
 RAOs, heading uniform in 0–180° and speed uniform in 0–20 kn (the defaults of
@@ -9,7 +9,7 @@ them). Channels are [heave, pitch, roll] at the ship's centre of gravity, which
 is what the data link delivers; the pad is at ``FLIGHT_DECK_LEVER_ARM``.
 
 Seed ranges (disjoint from each other and from the sine seas' ranges of
-:mod:`scripts.deck_data`, which use ``SEED0 + i`` with ``i < 10_000``):
+:mod:`scripts.studies.deck_data`, which use ``SEED0 + i`` with ``i < 10_000``):
 
 * fitting seas: ``IRR_TRAIN_SEED0 + 10_000·sea_state + i``;
 * validation seas (every choice of order, window and damping is made on these):
@@ -31,7 +31,7 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import NDArray
 
-from scripts.deck_data import BENCH_SEED0, TRAIN_SEED0, VAL_SEED0
+from scripts.studies.deck_data import BENCH_SEED0, TRAIN_SEED0, VAL_SEED0
 from ship_landing_env.deck import deck_model
 from ship_landing_env.seas import IrregularSeaDeck
 from ship_landing_env.sim.sensors import ShipLinkParams

@@ -10,7 +10,7 @@ line (``--reference-rule forecast``).
 
 Example (from the repository root)::
 
-    python -m scripts.learning_curves --runs runs/e2e_s0 runs/e2e_s1 runs/e2e_s2 \\
+    python -m scripts.studies.learning_curves --runs runs/e2e_s0 runs/e2e_s1 runs/e2e_s2 \\
         --out docs/rl/learning_curves_landing_v1 --reference-rule forecast
 """
 

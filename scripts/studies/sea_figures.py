@@ -6,7 +6,7 @@ heave, pitch and roll RAOs of ``assets/ship/frigate_raos.npz`` for five
 headings, and two minutes of deck motion at the flight-deck pad for sea states
 3, 5 and 7 (bow-quartering seas at 12 kn) with the rest periods shaded.
 
-Run: ``python -m scripts.sea_figures``; ``--help`` lists the options.
+Run: ``python -m scripts.studies.sea_figures``; ``--help`` lists the options.
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 

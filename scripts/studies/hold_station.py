@@ -9,7 +9,8 @@ Per hold it records the RMS of the TRUE vertical velocity relative to the pad
 first ``settle_s``, the largest height error and whether the UAV touched the
 ship (any episode end before the time is up). Example::
 
-    python -m scripts.hold_station --holds 100 --seed 313 --json results/eval/v2/hold_station.json
+    python -m scripts.studies.hold_station --holds 100 --seed 313 \\
+        --json results/eval/v2/hold_station.json
 """
 
 from __future__ import annotations

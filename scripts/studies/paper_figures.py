@@ -1,6 +1,6 @@
 """Figures of the paper reproduction (Figs. 2-7 of Yu et al.), written as PNGs.
 
-A module of ``scripts.reproduce_paper`` (``python -m scripts.reproduce_paper``
+A module of ``scripts.studies.reproduce_paper`` (``python -m scripts.studies.reproduce_paper``
 writes them), with no command line of its own."""
 
 from __future__ import annotations

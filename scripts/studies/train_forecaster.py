@@ -1,6 +1,6 @@
 """Train the landing forecaster: the multi-horizon composite LSTM on random sea-state-5 seas.
 
-    python -m scripts.train_forecaster    # the shipped weights: 450 epochs, ≈ 12 min on 2 cores
+    python -m scripts.studies.train_forecaster  # the shipped weights: 450 epochs, ≈ 12 min, 2 cores
 
 Data: ``n_train_seas`` random Table-1 seas (seeds ``TRAIN_SEED0 + i``) and
 ``n_val_seas`` validation seas (seeds ``VAL_SEED0 + i``; split by sea
@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 import tyro
 
-from scripts.deck_data import (
+from scripts.studies.deck_data import (
     MRU_NOISE,
     TRAIN_SEED0,
     VAL_SEED0,
@@ -32,7 +32,7 @@ from scripts.deck_data import (
     sample_series,
 )
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 
 
 @dataclass
@@ -138,9 +138,9 @@ def main(args: Args) -> dict[str, Any]:
     val_nrmse = _val_nrmse(export, data, args)
     meta = {
         "description": "multi-horizon composite LSTM, random sea_state_5 seas, MRU noise on inputs",
-        "command": "python -m scripts.train_forecaster " + shlex.join(sys.argv[1:])
+        "command": "python -m scripts.studies.train_forecaster " + shlex.join(sys.argv[1:])
         if Path(sys.argv[0]).stem == "train_forecaster"
-        else "python -m scripts.train_forecaster",
+        else "python -m scripts.studies.train_forecaster",
         "args": asdict(args) | {"out_dir": str(Path(args.out_dir).name)},
         "model": info["config"],
         "normalisation": {"mean": info["mean"].tolist(), "std": info["std"].tolist()},

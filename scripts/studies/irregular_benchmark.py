@@ -1,10 +1,10 @@
 """Scoring forecasters on irregular seas: the engine of the irregular benchmark
-(:mod:`scripts.forecast_benchmark`, ``--suite irregular``) and of the validation
-study (:mod:`scripts.forecast_validation`). A module of the forecaster scripts,
+(:mod:`scripts.studies.forecast_benchmark`, ``--suite irregular``) and of the validation
+study (:mod:`scripts.studies.forecast_validation`). A module of the forecaster scripts,
 with no command line of its own.
 
 One :class:`SeaSet` per sea state and split: seeded irregular seas
-(:mod:`scripts.irregular_data`), each sampled every ``dt`` with the data link's
+(:mod:`scripts.studies.irregular_data`), each sampled every ``dt`` with the data link's
 noise, and forecast origins every ``stride`` samples after ``max_window`` rows,
 so every forecaster (whatever its own window) is scored on the same origins.
 Forecasts are scored against the **noise-free** truth:
@@ -32,8 +32,14 @@ from numpy.typing import NDArray
 from tqdm.auto import tqdm
 
 from predictors.linear_direct import LinearDirect, NormalEquations
-from scripts.deck_data import BENCH_SEED0, TRAIN_SEED0, VAL_SEED0, random_seas, sample_series
-from scripts.irregular_data import link_noise_std, measure, sea_seeds, sea_series
+from scripts.studies.deck_data import (
+    BENCH_SEED0,
+    TRAIN_SEED0,
+    VAL_SEED0,
+    random_seas,
+    sample_series,
+)
+from scripts.studies.irregular_data import link_noise_std, measure, sea_seeds, sea_series
 from ship_landing_env import FLIGHT_DECK_LEVER_ARM
 from ship_landing_env.deck import CompositeSineDeck
 from ship_landing_env.deck.rest import RestCriteria, at_rest, model_at_rest, pad_height_from_motion
@@ -76,7 +82,7 @@ SINE = "sine"
 
 
 def sine_seeds(split: str, n: int) -> list[int]:
-    """Seeds of ``n`` sine seas of one split: :mod:`scripts.deck_data`'s ranges."""
+    """Seeds of ``n`` sine seas of one split: :mod:`scripts.studies.deck_data`'s ranges."""
     base = {"train": TRAIN_SEED0, "val": VAL_SEED0, "bench": BENCH_SEED0}
     if split not in base:
         raise ValueError(f"split: expected 'train', 'val' or 'bench', got {split!r}")

@@ -1,7 +1,7 @@
 """Multi-horizon forecaster benchmark on held-out random sea-state-5 seas.
 
-    python -m scripts.forecast_benchmark          # the sine suite
-    python -m scripts.forecast_benchmark --suite irregular   # the irregular suite
+    python -m scripts.studies.forecast_benchmark          # the sine suite
+    python -m scripts.studies.forecast_benchmark --suite irregular   # the irregular suite
 
 Each writes its table to ``docs/`` and its record to ``results/``:
 ``forecast_benchmark.{md,json}`` and ``forecast_benchmark_irregular.{md,json}``.
@@ -62,7 +62,7 @@ from scripts._forecast_report import (  # noqa: E402
 )
 from scripts._records import write_text  # noqa: E402
 from scripts._selection import FORECASTER_CODE  # noqa: E402
-from scripts.deck_data import BENCH_SEED0, MRU_NOISE, random_seas  # noqa: E402
+from scripts.studies.deck_data import BENCH_SEED0, MRU_NOISE, random_seas  # noqa: E402
 from ship_landing_env.deck.rest import RestCriteria, at_rest, model_at_rest  # noqa: E402
 
 __all__ = [
@@ -83,7 +83,7 @@ __all__ = [
     "wins_markdown",
 ]
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 CHANNELS = ("heave", "pitch", "roll")
 
 
@@ -335,7 +335,7 @@ _WEIGHT_FILES = {
     "lstm_sea_long": ("lstm_sea_long.npz",),
     "lstm_ar_blend": ("lstm_ar_blend.json",),
 }
-_CODE = (*FORECASTER_CODE, "scripts/train_sea_forecaster.py")
+_CODE = (*FORECASTER_CODE, "scripts/studies/train_sea_forecaster.py")
 """The tracked files a result depends on (the validation studies' and the sea LSTM's
 training script); uncommitted edits to them are flagged."""
 
@@ -345,7 +345,7 @@ def irregular_main(args: Args) -> dict[str, Any]:
 
     Seas: for each of ``sea_states``, ``irr_n_seas`` irregular seas (random
     heading 0–180° and speed 0–20 kn, JONSWAP × the frigate's RAOs) of the
-    ``split`` seed range of :mod:`scripts.irregular_data` (``"bench"``: the
+    ``split`` seed range of :mod:`scripts.studies.irregular_data` (``"bench"``: the
     reporting seeds, disjoint from the fitting and validation seeds every
     choice was made on). Inputs carry the data link's noise (MRU: heave
     max(5 cm, 5 %), angles 0.02°); forecasts are scored against the noise-free
@@ -353,14 +353,14 @@ def irregular_main(args: Args) -> dict[str, Any]:
     Channels are [heave, pitch, roll] at the centre of gravity (what the link
     sends); ``pad`` is the pad height at ``FLIGHT_DECK_LEVER_ARM`` computed from
     them, and the rest question is asked at the pad
-    (:mod:`scripts.irregular_benchmark`). The per-sea linear limit rows are fitted
+    (:mod:`scripts.studies.irregular_benchmark`). The per-sea linear limit rows are fitted
     on a long record of the very sea they are scored on: unattainable in practice.
 
     Records the commit, whether the forecaster code or assets differ from it,
     and the sha256 of every weight or choice file used.
     """
     from predictors import load_forecaster
-    from scripts.irregular_benchmark import PerSeaLimit, evaluate, make_set
+    from scripts.studies.irregular_benchmark import PerSeaLimit, evaluate, make_set
 
     if args.split not in ("bench", "val"):
         raise ValueError(f"split: expected 'bench' or 'val', got {args.split!r}")

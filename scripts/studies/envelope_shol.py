@@ -24,7 +24,7 @@ doi:10.2514/1.C031525) are published as figures, not numbers, and are not redraw
 
 Run (after the envelope)::
 
-    python -m scripts.envelope_shol --envelope results/envelope/v2/envelope.json \\
+    python -m scripts.studies.envelope_shol --envelope results/envelope/v2/envelope.json \\
         --out docs/envelope/v2
 
 which draws the figures into ``docs/envelope/v2`` and writes ``shol.json`` (every number
@@ -43,7 +43,7 @@ from typing import Any
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 

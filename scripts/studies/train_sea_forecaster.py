@@ -1,16 +1,17 @@
 """Train the LSTM for real seas: sine and irregular seas of sea states 3–7, with a spread head.
 
-    python -m scripts.train_sea_forecaster    # the shipped lstm_sea: ≈ 20 min on one core
-    python -m scripts.train_sea_forecaster --window 40 --chunk 4 --name try20 --out-dir /tmp/x
+    python -m scripts.studies.train_sea_forecaster    # the shipped lstm_sea: ≈ 20 min on one core
+    python -m scripts.studies.train_sea_forecaster --window 40 --chunk 4 --name try20 \\
+        --out-dir /tmp/x
 
-The first release's ``lstm`` (``scripts.train_forecaster``, the paper's model) saw
+The first release's ``lstm`` (``scripts.studies.train_forecaster``, the paper's model) saw
 only 20 s of the paper's sine seas. This one is the same composite LSTM
 (per-window RMS scaling, a linear highway beside the recurrent head) trained on
 what the ``-v1`` ids produce:
 
 * **seas:** irregular seas (JONSWAP × the frigate's RAOs, heading 0–180°, speed
   0–20 kn) of every sea state in ``sea_states``, ``n_irregular`` fitting seas per
-  state (seeds of ``scripts.irregular_data``'s ``"train"`` range), plus
+  state (seeds of ``scripts.studies.irregular_data``'s ``"train"`` range), plus
   ``n_sine`` random Table-1 sine seas (seeds ``TRAIN_SEED0 + i``);
 * **sensor:** the data link's MRU noise, fresh every batch (heave
   ``max(5 cm, 5 % of |h|)``, pitch and roll 0.02°). The link's 0.1 s latency
@@ -23,7 +24,7 @@ what the ``-v1`` ids produce:
 
 Validation (early stopping and calibration) uses the ``"val"`` seeds of every sea
 state and ``VAL_SEED0 + i`` sine seas, never the reporting seas of
-``scripts.forecast_benchmark``. The history length (``window`` × ``dt``) is chosen
+``scripts.studies.forecast_benchmark``. The history length (``window`` × ``dt``) is chosen
 on validation seas from candidates trained by this script with equal budgets
 (``docs/forecasters/lstm_sea_history/``, where the commands are).
 
@@ -43,8 +44,8 @@ from typing import Any
 import numpy as np
 import tyro
 
-from scripts.deck_data import TRAIN_SEED0, VAL_SEED0, random_seas, sample_series
-from scripts.irregular_data import (
+from scripts.studies.deck_data import TRAIN_SEED0, VAL_SEED0, random_seas, sample_series
+from scripts.studies.irregular_data import (
     LINK_HEAVE_FRACTION,
     LINK_NOISE,
     link_noise_std,
@@ -52,7 +53,7 @@ from scripts.irregular_data import (
     sea_series,
 )
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 
 
 @dataclass
@@ -206,9 +207,9 @@ def main(args: Args) -> dict[str, Any]:
             "composite LSTM with a Gaussian spread head, trained on irregular seas of sea "
             f"states {list(args.sea_states)} and Table-1 sine seas, data-link MRU noise on inputs"
         ),
-        "command": "python -m scripts.train_sea_forecaster " + shlex.join(sys.argv[1:])
+        "command": "python -m scripts.studies.train_sea_forecaster " + shlex.join(sys.argv[1:])
         if Path(sys.argv[0]).stem == "train_sea_forecaster"
-        else "python -m scripts.train_sea_forecaster",
+        else "python -m scripts.studies.train_sea_forecaster",
         "args": asdict(args) | {"out_dir": str(Path(args.out_dir).name)},
         "model": info["config"],
         "history_s": max(args.window, args.context) * args.dt,

@@ -13,7 +13,7 @@ rule's own commits in that episode: ``extra_commits_near_rule`` counts those wit
 ``near_s`` seconds of one (the boundary learnt a little off in time), the rest
 came at states the rule did not accept anywhere near. Example::
 
-    python -m scripts.commit_agreement --policy e2e_bc_landing_v1 --episodes 20 \\
+    python -m scripts.studies.commit_agreement --policy e2e_bc_landing_v1 --episodes 20 \\
         --seed 20000 --out results/rl/probes/commit_agreement/e2e_bc_landing_v1.json
 """
 

@@ -1,7 +1,7 @@
 """Choose how often the long-history forecasters refresh their slow part, on
 validation seas, called as the env calls them.
 
-    python -m scripts.refresh_validation    # ≈ 15 min on one core; writes both choices
+    python -m scripts.studies.refresh_validation    # ≈ 15 min on one core; writes both choices
 
 The env forecasts once per sample, each time with the last window moved on by one
 sample. Two forecasters spend most of a call on what a 300-s window barely changes
@@ -17,7 +17,7 @@ in a few samples:
   highways and the heads still read the newest rows at every call.
 
 ``k`` trades a little accuracy for ``1/k`` of that part's cost. This study makes the
-choice with :mod:`scripts.forecast_validation`'s seas, criterion and rule:
+choice with :mod:`scripts.studies.forecast_validation`'s seas, criterion and rule:
 irregular sea-state-5 **validation** seas (never the reporting seas), the mean
 NRMSE over channels at 2, 5 and 8 s, and the cheapest setting (the largest k) within
 ``tolerance`` (1 %) of the family's best. Unlike that study, which forecasts a batch
@@ -27,7 +27,7 @@ summary is as old as it would be in the env. The per-call wall time is recorded 
 (indicative: it depends on the machine and its load).
 
 Outputs: ``refit_every`` in ``assets/forecaster/ar_long.json``'s config (everything
-else in it is left as :mod:`scripts.forecast_validation` wrote it),
+else in it is left as :mod:`scripts.studies.forecast_validation` wrote it),
 ``context_every`` in ``assets/forecaster/lstm_sea_long.json`` (the export's
 sidecar; the weights file is not touched), and the table in
 ``docs/forecasters/refresh.md`` with its record in ``results/forecasters/refresh.json``.
@@ -56,9 +56,9 @@ from predictors.ar_long import load_ar_long  # noqa: E402
 from predictors.lstm import load_lstm_sea_long  # noqa: E402
 from scripts._selection import choose  # noqa: E402
 from scripts._selection import forecaster_commit as _commit  # noqa: E402
-from scripts.irregular_benchmark import evaluate, make_set, mean_score  # noqa: E402
+from scripts.studies.irregular_benchmark import evaluate, make_set, mean_score  # noqa: E402
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 LEADS_S = (0.5, 1.0, 2.0, 5.0, 8.0)
 
 
@@ -71,7 +71,7 @@ class Args:
     """Choose the refresh intervals of ar_long and lstm_sea_long on validation seas."""
 
     n_seas: int = 50
-    """validation seas (the seeds of scripts.forecast_validation)"""
+    """validation seas (the seeds of scripts.studies.forecast_validation)"""
     sea_state: int = 5
     """sea state of the validation seas"""
     series_s: float = 900.0
@@ -101,7 +101,7 @@ class Args:
 class InOrder:
     """A forecaster called the env's way: one window at a time, in the given order.
 
-    :func:`~scripts.irregular_benchmark.evaluate` passes one sea's windows as a
+    :func:`~scripts.studies.irregular_benchmark.evaluate` passes one sea's windows as a
     batch; this runs them one by one (consecutive origins, so each window is the
     last one moved on by one sample) and stacks the results. ``for_sea`` gives a
     fresh copy for each sea, so no state crosses seas. ``clock`` (shared by the
@@ -196,7 +196,7 @@ def main(args: Args) -> dict[str, Any]:
             choice = json.loads(Path(args.choice_file).read_text())
             choice["config"]["refit_every"] = picked["ar_long"]
             choice |= {
-                "refit_every_chosen_by": "python -m scripts.refresh_validation",
+                "refit_every_chosen_by": "python -m scripts.studies.refresh_validation",
                 "refit_every_commit": commit,
             }
             Path(args.choice_file).write_text(json_text(choice))
@@ -205,7 +205,7 @@ def main(args: Args) -> dict[str, Any]:
             meta = json.loads(sidecar.read_text()) if sidecar.is_file() else {}
             meta["context_every"] = picked["lstm_sea_long"]
             meta |= {
-                "context_every_chosen_by": "python -m scripts.refresh_validation",
+                "context_every_chosen_by": "python -m scripts.studies.refresh_validation",
                 "context_every_commit": commit,
             }
             sidecar.write_text(json_text(meta))
@@ -226,7 +226,7 @@ def to_markdown(res: dict[str, Any]) -> str:
     lines = [
         "# How often `ar_long` refits and `lstm_sea_long` re-reads its context",
         "",
-        f"`python -m scripts.refresh_validation` at commit `{res['commit']}`, "
+        f"`python -m scripts.studies.refresh_validation` at commit `{res['commit']}`, "
         f"{res['seconds']:.0f} s. {a['n_seas']} irregular sea-state-{a['sea_state']} "
         f"validation seas (seeds {res['val_sea_seeds'][0]}–{res['val_sea_seeds'][1]}), "
         f"{res['origins_per_sea']} consecutive origins each, every one scored; each "

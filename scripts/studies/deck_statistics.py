@@ -8,7 +8,7 @@ single amplitudes (2σ), mean zero-up-crossing periods, time at rest, rest
 periods of 3 s or more per minute, and the share of 300-s episodes with no
 usable rest period (:mod:`ship_landing_env.seas.stats`).
 
-Run: ``python -m scripts.deck_statistics`` (a few minutes on 2 cores);
+Run: ``python -m scripts.studies.deck_statistics`` (a few minutes on 2 cores);
 ``--help`` lists the options.
 """
 
@@ -19,7 +19,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
@@ -74,7 +74,7 @@ def main(args: Args) -> list[DeckStats]:
             "",
             table,
             "",
-            f"Command: `python -m scripts.deck_statistics {flags}` "
+            f"Command: `python -m scripts.studies.deck_statistics {flags}` "
             f"({time.perf_counter() - start:.0f} s on this machine).",
             "",
         ]

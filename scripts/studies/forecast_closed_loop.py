@@ -1,6 +1,6 @@
 """Closed loop: the ``forecast`` rule flown with each forecaster, beside the oracle.
 
-    python -m scripts.forecast_closed_loop
+    python -m scripts.studies.forecast_closed_loop
 
 writes the table to ``docs/forecasters/closed_loop.md`` and its record to
 ``results/forecasters/closed_loop.json``.
@@ -11,7 +11,7 @@ i of seed S is the same sea for every forecaster), plus ``--policy oracle`` once
 env; each run writes its own results JSON (with its provenance: commit, weight
 hashes, arguments) under ``runs_dir``, and this script collects them into one
 table. The rule's margins are the env id's frozen ones (tuned on seed 77 with the
-env's default forecaster, ``python -m scripts.tune_margins``), except where
+env's default forecaster, ``python -m scripts.studies.tune_margins``), except where
 :data:`agents.policies.scripted.FORECASTER_MARGINS` has margins tuned (also on
 seed 77) for that forecaster on that id; the table marks those cells †.
 
@@ -46,7 +46,7 @@ import tyro
 from agents.jsontext import json_text
 from scripts._cli import argv_of
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 SPREAD_SUFFIX = "+spread"
 """Row and file-name suffix of a forecaster flown with its spread in the observation."""
 
@@ -226,7 +226,10 @@ def command_line(a: dict[str, Any]) -> str:
     }
     args = Args(**given)
     return " ".join(
-        ["python -m scripts.forecast_closed_loop", *map(shlex.quote, map(_rel, argv_of(args)))]
+        [
+            "python -m scripts.studies.forecast_closed_loop",
+            *map(shlex.quote, map(_rel, argv_of(args))),
+        ]
     )
 
 

@@ -12,7 +12,7 @@ Writes the figures into ``--out`` (default ``docs/ship/v2``) and the numbers int
   direction off the bow, with and without swell, and v1's roll over all headings;
 * ``sea_v2.json``: every number plotted, with the seeds and options.
 
-Run: ``python -m scripts.sea_v2_figures --out docs/ship/v2`` (well under a minute).
+Run: ``python -m scripts.studies.sea_v2_figures --out docs/ship/v2`` (well under a minute).
 """
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 import tyro
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 

@@ -1,8 +1,9 @@
 """Fit the gated blend of ``lstm_sea_long`` and ``ar_long`` (``predictors.blend``).
 
-    python -m scripts.train_blend_forecaster     # ≈ 2 min on one core; writes the blend and docs
+    python -m scripts.studies.train_blend_forecaster   # ≈ 2 min on one core; the blend and docs
 
-Seas, none of them a reporting sea of ``python -m scripts.forecast_benchmark --suite irregular``:
+Seas, none of them a reporting sea of
+``python -m scripts.studies.forecast_benchmark --suite irregular``:
 
 * **fitting seas**: irregular seas of sea states 3–7 and Table-1 sine seas from the
   *training* seed ranges, at index ``fit_offset`` (2000) and on, past every seed any
@@ -62,11 +63,11 @@ from predictors.blend import (  # noqa: E402
     member_hashes,
 )
 from scripts._records import write_text  # noqa: E402
-from scripts.deck_data import TRAIN_SEED0, random_seas, sample_series  # noqa: E402
-from scripts.irregular_benchmark import SINE, SeaSet, make_set  # noqa: E402
-from scripts.irregular_data import measure, sea_seeds, sea_series  # noqa: E402
+from scripts.studies.deck_data import TRAIN_SEED0, random_seas, sample_series  # noqa: E402
+from scripts.studies.irregular_benchmark import SINE, SeaSet, make_set  # noqa: E402
+from scripts.studies.irregular_data import measure, sea_seeds, sea_series  # noqa: E402
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 FORMS: dict[str, tuple[bool, bool, bool]] = {
     "constant": (True, False, False),
     "spread_ratio": (True, True, False),
@@ -347,7 +348,7 @@ def main(args: Args) -> dict[str, Any]:
         "fit_seeds": {f.label: [f.seeds[0], f.seeds[-1]] for f in fit},
         "val_seeds": {f.label: [f.seeds[0], f.seeds[-1]] for f in val},
         "validation_criterion": round(tried[chosen]["criterion"], 5),
-        "chosen_by": "python -m scripts.train_blend_forecaster",
+        "chosen_by": "python -m scripts.studies.train_blend_forecaster",
         "rule": f"fewest gate inputs within {args.tolerance:g} of the best validation criterion",
         "commit": commit_label(("predictors", "scripts")),
     }
@@ -380,7 +381,7 @@ def to_markdown(report: dict[str, Any]) -> str:
         f"{a['fit_offset']}); validation seas: {a['val_seas']} per set; sea states "
         f"{', '.join(map(str, a['sea_states']))} and the sine seas; {a['history_s']:g} s of "
         f"history, origins every {a['stride']} samples. Command: "
-        "`python -m scripts.train_blend_forecaster` "
+        "`python -m scripts.studies.train_blend_forecaster` "
         f"({report['seconds']:.0f} s).",
         "",
         "Criterion per set: the blend's NRMSE over `ar_long`'s, averaged over channels and "

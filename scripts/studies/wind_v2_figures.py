@@ -10,7 +10,7 @@ Writes ``sigmas.png`` to ``--out`` and ``sigmas.json`` (the curves, the settings
 to ``--data-out`` (by default ``--out``'s twin under ``results/``);
 a simulated 30-Hz record at 30 kn checks ``sigmas_at`` and is stored in the JSON too.
 
-Run: ``python -m scripts.wind_v2_figures --out docs/wind/v2``; ``--help`` lists the options.
+Run: ``python -m scripts.studies.wind_v2_figures --out docs/wind/v2``; ``--help`` lists the options.
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
@@ -200,9 +200,9 @@ def main(args: Args) -> dict[str, Any]:
     data = curves(args)
     if args.check_seconds > 0.0:
         data["check"] = check(args)
-    paths = ("ship_landing_env/sim", "scripts/wind_v2_figures.py")
+    paths = ("ship_landing_env/sim", "scripts/studies/wind_v2_figures.py")
     settings = {k: _label(v) if isinstance(v, Path) else v for k, v in asdict(args).items()}
-    data = {"commit": commit_label(paths), "command": "python -m scripts.wind_v2_figures",
+    data = {"commit": commit_label(paths), "command": "python -m scripts.studies.wind_v2_figures",
             "settings": settings, "deck_height_m": DECK_M, **data}  # fmt: skip
     figure(data, args, args.out / "sigmas.png")
     record = (results_twin(args.out) if args.data_out is None else args.data_out) / "sigmas.json"

@@ -24,7 +24,7 @@ without ``--address`` starts):
 The machine this ran on was shared with other jobs: every step records the load
 average before and after. Run from the repository root::
 
-    OMP_NUM_THREADS=1 python -m scripts.envelope_scaling
+    OMP_NUM_THREADS=1 python -m scripts.studies.envelope_scaling
 
 which writes ``results/envelope/scaling.json`` and ``docs/envelope/scaling.md``
 (about 5 minutes on 2 shared cores); ``--help`` lists the options.
@@ -49,7 +49,7 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")  # as scripts/test.sh: one BLAS thread per process
 os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
@@ -391,7 +391,7 @@ def main(args: Args) -> dict[str, Any]:
     started = time.strftime("%Y-%m-%d %H:%M", time.gmtime())
     doc: dict[str, Any] = {
         "kind": "ship-landing envelope scaling",
-        "command": " ".join(["python -m scripts.envelope_scaling", *sys.argv[1:]]),
+        "command": " ".join(["python -m scripts.studies.envelope_scaling", *sys.argv[1:]]),
         "commit": commit,
         "dirty": dirty,
         "started_utc": started,

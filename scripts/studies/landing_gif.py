@@ -8,7 +8,8 @@ pad's vertical speed is the difference of consecutive forecast pad heights,
 ``ship_landing_env.deck.rest.pad_height_from_motion``). The demo uses the oracle
 forecaster, the evaluation upper bound.
 
-Run from the repository root: ``python -m scripts.landing_gif`` (``--help`` lists the options).
+Run from the repository root: ``python -m scripts.studies.landing_gif`` (``--help`` lists
+the options).
 """
 
 from __future__ import annotations
@@ -26,7 +27,7 @@ import ship_landing_env  # noqa: F401  (registers the ids)
 from ship_landing_env.deck.rest import at_rest, pad_height_from_motion
 from ship_landing_env.obs import unpack_observation
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 @dataclass

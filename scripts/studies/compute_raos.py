@@ -11,7 +11,7 @@ damping choices, grids, capytaine version).
 capytaine is needed here only: ``pip install capytaine==3.0.0`` (the
 ``seakeeping`` extra). The environment never imports it.
 
-Run: ``python -m scripts.compute_raos`` (about 25 s of CPU on 2 cores);
+Run: ``python -m scripts.studies.compute_raos`` (about 25 s of CPU on 2 cores);
 ``--help`` lists the options.
 
 Notes on the modelling choices
@@ -44,7 +44,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
@@ -290,7 +290,8 @@ def main(args: Args) -> dict[str, Any]:
     )
     meta = {
         "description": "Knox-like frigate (Wigley hull) hydrodynamics by capytaine; "
-        "zero speed, deep water, dofs about the centre of gravity; see scripts/compute_raos.py",
+        "zero speed, deep water, dofs about the centre of gravity; "
+        "see scripts/studies/compute_raos.py",
         "capytaine_version": cpt.__version__,
         "hull": {
             "form": "Wigley: y = ±B/2 (1 − (2x/L)²)(1 − (z/T)²)",

@@ -2,8 +2,9 @@
 behind it, neither training logs: the files git tracks in ``docs/`` stay under 3 MB and
 include no result record (they go to ``results/``), neither folder holds a training
 artefact (TensorBoard event file, model archive, pickle, torch checkpoint) and
-``results/`` holds text only, and every relative link of a page in ``docs/`` or of
-``README.md`` points to a tracked file or folder (into ``results/`` too)."""
+``results/`` holds text only, and every relative link of a page in ``docs/``, of
+``README.md`` or of ``scripts/README.md`` points to a tracked file or folder (into
+``results/`` too)."""
 
 from __future__ import annotations
 
@@ -127,7 +128,9 @@ def test_relative_links_of_docs_and_readme_resolve() -> None:
     pages = [p for p in docs_files() if p.endswith(".md")]
     assert "docs/README.md" in pages, "docs/README.md (the index of docs/) is missing"
     broken = {
-        page: bad for page in ["README.md", *pages] if (bad := broken_links(ROOT, page, files))
+        page: bad
+        for page in ["README.md", "scripts/README.md", *pages]
+        if (bad := broken_links(ROOT, page, files))
     }
     assert not broken, f"links to files that do not exist: {broken}"
 

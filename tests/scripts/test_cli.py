@@ -131,7 +131,7 @@ def _recorded(path: Path) -> str:
     return path.read_text()
 
 
-PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]
+PAGES = [ROOT / "README.md", ROOT / "scripts" / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]
 DOCUMENTED = [
     (str(path.relative_to(ROOT)), script, argv)
     for path in PAGES
@@ -154,7 +154,7 @@ def test_documented_commands_are_found() -> None:
 
 
 def test_pages_name_each_script_where_it_is() -> None:
-    """README.md and docs/ name a study ``scripts.studies.NAME``."""
+    """README.md, scripts/README.md and docs/ name a study ``scripts.studies.NAME``."""
     stale = sorted(
         f"{path.relative_to(ROOT)}: {script}"
         for path in PAGES

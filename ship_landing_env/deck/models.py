@@ -33,6 +33,15 @@ __all__ = [
 CHANNELS: tuple[str, str, str] = ("heave", "pitch", "roll")
 """Channel order of every deck array: heave (m), pitch (rad), roll (rad)."""
 
+MAX_COMPONENTS = 6000
+"""Most sines per channel (the largest generator, :func:`~ship_landing_env.seas.ship_sea_deck`,
+builds up to 6,000); more is refused, since each one costs memory and time every step."""
+
+MAX_AMPLITUDE: dict[str, float] = {"heave": 20.0, "pitch": 0.8, "roll": 0.8}
+"""Largest amplitude of one sine (heave m; pitch, roll rad, 46°): far above any ship's
+deck motion (sea state 5: heave 1.2–1.7 m, pitch 1.5–2.5°, roll 3–7°), low enough that the
+pad stays where a UAV can fly to it."""
+
 
 def significant_amplitude(amplitudes: ArrayLike) -> float:
     """Significant single amplitude ``2σ`` of a sum of sines, ``σ² = Σ aᵢ²/2``."""
@@ -59,10 +68,20 @@ def _as_components(name: str, comps: Any) -> NDArray[np.float64]:
         )
     if arr.shape[0] == 0:
         raise ValueError(f"{name}: component list must not be empty (allowed: 1 or more)")
+    if arr.shape[0] > MAX_COMPONENTS:
+        raise ValueError(
+            f"{name}: {arr.shape[0]} components; allowed: 1 to {MAX_COMPONENTS} per channel"
+        )
     if not np.all(np.isfinite(arr)):
         raise ValueError(f"{name}: amplitudes, frequencies and phases must be finite")
     if np.any(arr[:, 0] < 0):
         raise ValueError(f"{name}: amplitude must be >= 0, got {arr[:, 0].min()}")
+    top = MAX_AMPLITUDE.get(name)
+    if top is not None and np.any(arr[:, 0] > top):
+        unit = "m" if name == "heave" else "rad"
+        raise ValueError(
+            f"{name}: amplitude {arr[:, 0].max():g} {unit} out of range; allowed: 0 to {top} {unit}"
+        )
     if np.any(arr[:, 1] <= 0):
         raise ValueError(f"{name}: angular frequency must be > 0 rad/s, got {arr[:, 1].min()}")
     arr.setflags(write=False)

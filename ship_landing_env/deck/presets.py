@@ -70,11 +70,11 @@ def sea_state_5_deck(
     rng: np.random.Generator | int | None = None, n_components: Any = 4, **channels: Any
 ) -> CompositeSineDeck:
     """A random Table-1 sea drawn with ``rng`` (an int seeds a new generator, None
-    draws fresh entropy): per channel ``n_components`` (int ≥ 1, default 4) sines,
+    draws fresh entropy): per channel ``n_components`` (an integer in 1..2000, default 4) sines,
     periods uniform in the Table-1 range, amplitudes scaled to a significant amplitude
     drawn uniformly inside the range, phases uniform. A channel given in ``channels``
     replaces the drawn one (after the draw: the other channels are the same)."""
-    n = check_integer("n_components", n_components, 1)
+    n = check_integer("n_components", n_components, 1, 2000)
     gen = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
     chans: dict[str, Any] = _random_sea_state_5(gen, int(n))
     chans.update(channels)

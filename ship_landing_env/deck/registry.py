@@ -268,7 +268,7 @@ def deck_model(
     unscaled draw): calmer or rougher versions of the same seas, for training
     curricula. The sine seas take ``heave``/``pitch``/``roll``, a channel's components
     (list of (amplitude, angular frequency, phase)), and ``sea_state_5`` also
-    ``n_components`` (int ≥ 1, default 4), the sines per channel.
+    ``n_components`` (an integer in 1..2000, default 4), the sines per channel.
 
     ``"irregular"`` is :func:`ship_landing_env.seas.irregular_deck` (options ``sea_state``
     2–8, ``heading_deg`` and ``speed_kn`` as a value, a ``(lo, hi)`` range or None to

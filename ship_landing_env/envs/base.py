@@ -57,6 +57,8 @@ class ShipLandingBase(
     _timing = False
     _inits_not_called: tuple[type, ...] = ()
     """Bases whose ``__init__`` a subclass skips: their keywords are not accepted."""
+    RESET_OPTIONS: tuple[str, ...] = ()
+    """The keys ``reset(options=...)`` takes on this id; any other raises."""
 
     def __init__(
         self,
@@ -137,7 +139,8 @@ class ShipLandingBase(
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[NDArray[np.float32], dict[str, Any]]:
-        super().reset(seed=seed)
+        cfg.check_reset_options(options, self.RESET_OPTIONS)
+        super().reset(seed=cfg.check_seed(seed))
         self._reset_scene(self.np_random)
         self._observe()
         self._ready = True

@@ -204,18 +204,51 @@ def check_forecast(forecast: Any, horizon: int, name: str) -> NDArray[np.float64
 
 
 def check_landing_action(action: Any) -> list[float]:
-    """A Landing-v0 action as 4 floats: numbers of shape ``(4,)`` (list, tuple or array).
+    """A Landing-v0 action as 4 floats: floating-point numbers of shape ``(4,)`` (list,
+    tuple or array), as ``Box(-1, 1, (4,), float32)`` holds.
 
     NaN entries stay NaN (the env maps them to 0 before clipping); any other
-    shape, or entries that are not numbers (strings, None), raise."""
+    shape, or entries that are not floating point (bools, integers, strings, None), raise:
+    a bool or integer array is not in the Box (Gymnasium's ``Box.contains`` says the same),
+    and ``True`` read as full authority is a silent mistake."""
     try:
         a = np.asarray(action)
     except (TypeError, ValueError):  # e.g. ragged nested lists
         a = np.asarray(None)
-    if a.shape != (4,) or a.dtype.kind not in "biuf":
-        err = ValueError if a.dtype.kind in "biuf" else ArgumentTypeError
-        raise err(f"action: must be 4 numbers, Box(-1, 1, (4,)), got {describe(action)}")
+    if a.shape != (4,) or a.dtype.kind != "f":
+        err = ValueError if a.dtype.kind in "iuf" else ArgumentTypeError
+        raise err(
+            f"action: must be 4 floating-point numbers, Box(-1, 1, (4,)), got {describe(action)}"
+        )
     return np.asarray(a, dtype=np.float64).tolist()
+
+
+def check_reset_options(options: Any, allowed: Sequence[str]) -> dict[str, Any]:
+    """``reset(options=...)``: None or a dict whose keys are in ``allowed`` (the id's
+    documented keys); anything else raises, naming the key and the allowed ones."""
+    if options is None:
+        return {}
+    if not isinstance(options, Mapping):
+        raise ArgumentTypeError(
+            f"options: must be None or a dict with keys {list(allowed)}, got {describe(options)}"
+        )
+    for key in options:
+        if key not in allowed:
+            raise ValueError(
+                f"options: unknown key {key!r}; allowed: "
+                + (", ".join(repr(k) for k in allowed) if allowed else "none on this id")
+            )
+    return dict(options)
+
+
+def check_seed(seed: Any) -> int | None:
+    """``reset(seed=...)``: None or a non-negative integer, not a bool (``seed=True`` would
+    be episode 1's seed, silently)."""
+    if seed is None:
+        return None
+    if isinstance(seed, (bool, np.bool_)):
+        raise ArgumentTypeError(f"seed: must be None or an integer >= 0, got {describe(seed)}")
+    return seed  # type: ignore[no-any-return]  # Gymnasium checks the rest
 
 
 def check_commit_action(action: Any) -> bool:

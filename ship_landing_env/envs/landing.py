@@ -267,10 +267,12 @@ class LandingEnv(ShipLandingBase):
         self._potential_parts: tuple[float, ...] = (0.0,) * (4 if self.rest_weight else 3)
         self._start_scale = 1.0
 
+    RESET_OPTIONS = ("start_scale",)
+
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[Any, dict[str, Any]]:
-        scale = (options or {}).get("start_scale", 1.0)
+        scale = cfg.check_reset_options(options, self.RESET_OPTIONS).get("start_scale", 1.0)
         self._start_scale = cfg.check_range("options['start_scale']", scale, 0.0, 1.0, False)
         obs, info = super().reset(seed=seed, options=options)
         self._potential_parts = self._potential()

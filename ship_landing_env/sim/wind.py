@@ -115,6 +115,10 @@ class WindSpec:
         return 0.1 * (TURBULENCE_W20_KN[t] * KNOT_MPS if isinstance(t, str) else t * true_speed_mps)
 
 
+EDGEWISE_RATIO_MAX = 1e100
+"""Edgewise speed over v_h beyond which :func:`inflow_thrust_ratio` returns its limit."""
+
+
 def inflow_thrust_ratio(
     climb_mps: float, edgewise_mps: float, induced_hover_mps: float, blade_k: float = ROTOR_BLADE_K
 ) -> float:
@@ -123,14 +127,20 @@ def inflow_thrust_ratio(
     Glauert's inflow C_T = 2λ_i √(μ² + (λ_c + λ_i)²) (Leishman, *Principles of Helicopter
     Aerodynamics*, 2006, ch. 2–3), over their hover values: ``f = 1 + (k/2)(1 − x − y) =
     y √(m² + (x + y)²)``, x = V_c/v_h, m = V_e/v_h, y = v_i/v_h. The vortex-ring state is
-    not modelled: x is clamped to ≥ −0.5."""
+    not modelled: x is clamped to ≥ −0.5. Past m = 1e100 (stopping rotors, whose v_h → 0
+    while the air still moves) the inflow y ≈ c/m is below round-off of c and f = c is
+    returned exactly, where m² would overflow."""
     if induced_hover_mps <= 0.0:
         return 1.0
     x, h = climb_mps / induced_hover_mps, 0.5 * blade_k
-    x, m2 = x if x > -0.5 else -0.5, (edgewise_mps / induced_hover_mps) ** 2
+    m = abs(edgewise_mps) / induced_hover_mps
+    x = x if x > -0.5 else -0.5
     c = 1.0 + h * (1.0 - x)
     if c <= 0.0:  # climbing faster than the blades' pitch speed: no thrust
         return 0.0
+    if m > EDGEWISE_RATIO_MAX:
+        return c
+    m2 = (edgewise_mps / induced_hover_mps) ** 2
     y = c / (math.sqrt(m2 + (x + 1.0) ** 2) + h)  # Newton on y√(m² + (x+y)²) + hy = c:
     for _ in range(3):  # three steps from here are within 1e-6 of f (tested)
         root = math.sqrt(m2 + (x + y) ** 2)

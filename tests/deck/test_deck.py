@@ -117,15 +117,15 @@ def test_overrides_replace_a_channel():
     ("kwargs", "field"),
     [
         (
-            {"heave": [(-1.0, 0.5, 0.0)], "pitch": [(1, 1, 0)], "roll": [(1, 1, 0)]},
+            {"heave": [(-1.0, 0.5, 0.0)], "pitch": [(0.1, 1, 0)], "roll": [(0.1, 1, 0)]},
             "heave: amplitude",
         ),
         (
-            {"heave": [(1.0, -0.5, 0.0)], "pitch": [(1, 1, 0)], "roll": [(1, 1, 0)]},
+            {"heave": [(1.0, -0.5, 0.0)], "pitch": [(0.1, 1, 0)], "roll": [(0.1, 1, 0)]},
             "heave: angular frequency",
         ),
-        ({"heave": [(1.0, 0.5, 0.0)], "pitch": [], "roll": [(1, 1, 0)]}, "pitch"),
-        ({"heave": [(1.0, 0.5, 0.0)], "pitch": [(1, 1, 0)], "roll": [(np.nan, 1, 0)]}, "roll"),
+        ({"heave": [(1.0, 0.5, 0.0)], "pitch": [], "roll": [(0.1, 1, 0)]}, "pitch"),
+        ({"heave": [(1.0, 0.5, 0.0)], "pitch": [(0.1, 1, 0)], "roll": [(np.nan, 1, 0)]}, "roll"),
     ],
 )
 def test_bad_components_raise(kwargs, field):

@@ -4,6 +4,7 @@ call time, instead of being accepted silently or failing late and obscurely."""
 from __future__ import annotations
 
 import math
+import re
 from typing import Any
 
 import gymnasium as gym
@@ -243,10 +244,60 @@ def test_0d_arrays_and_numpy_scalars_are_fine_as_scalars() -> None:
 
 
 def test_n_components_is_an_integer() -> None:
-    for bad in (True, "4", 2.5, 0, np.array([4])):
-        with pytest.raises(ValueError, match="n_components: must be an integer >= 1"):
+    for bad in (True, "4", 2.5, 0, np.array([4]), 2001, 10**6):
+        with pytest.raises(ValueError, match=r"n_components: must be an integer in 1\.\.2000"):
             deck_model("sea_state_5", rng=0, n_components=bad)
     assert deck_model("sea_state_5", rng=0, n_components=np.int64(3)).n_components == (3, 3, 3)
+
+
+def test_sine_seas_are_bounded_at_make() -> None:
+    # before: n_components=10**6 took 30 s and 5.2 GB at reset; a 1e9-m sine ended
+    # every episode at its first step
+    with pytest.raises(ValueError, match=r"n_components: must be an integer in 1\.\.2000"):
+        make(TIMING, sea_options={"n_components": 10**6})
+    for ch, amp, unit, top in (("heave", 1e9, "m", 20.0), ("roll", 2.0, "rad", 0.8)):
+        with pytest.raises(ValueError, match=rf"{ch}: amplitude .* {unit} out of range; "):
+            make(TIMING, sea_options={ch: [[amp, 0.5, 0.0]]})
+        make(TIMING, sea_options={ch: [[top, 0.5, 0.0]]}).close()  # the bound itself
+    too_many = np.tile([[0.001, 0.5, 0.0]], (6001, 1))
+    with pytest.raises(ValueError, match=r"pitch: 6001 components; allowed: 1 to 6000"):
+        make(TIMING, sea_options={"pitch": too_many})
+
+
+@pytest.mark.parametrize(
+    "env_id", [LANDING, TIMING, "ShipLanding/Timing-v1", "ShipLanding/Landing-v2"]
+)
+def test_one_reset_contract_on_every_id(env_id: str) -> None:
+    env = make(env_id)
+    keys = ["start_scale"] if env_id.split("/")[1].startswith("Landing") else []
+    with pytest.raises(
+        TypeError, match=re.escape(f"options: must be None or a dict with keys {keys}")
+    ):
+        env.reset(seed=0, options="str")  # before: AttributeError on Landing, ignored on Timing
+    with pytest.raises(ValueError, match="options: unknown key 'bogus'; allowed: "):
+        env.reset(seed=0, options={"bogus": 1})
+    if not keys:  # before: every Timing id ignored every option
+        with pytest.raises(ValueError, match="'start_scale'; allowed: none on this id"):
+            env.reset(seed=0, options={"start_scale": 0.5})
+    for bad in (True, np.bool_(False)):  # before: seed=True was seed 1
+        with pytest.raises(TypeError, match=r"seed: must be None or an integer >= 0, got"):
+            env.reset(seed=bad)
+    a, _ = env.reset(seed=1, options={})
+    b, _ = env.reset(seed=1, options=None)
+    np.testing.assert_array_equal(a, b)
+    env.close()
+
+
+@pytest.mark.parametrize(
+    "bad", [np.ones(4, dtype=bool), [True, False, True, False], np.zeros(4, np.int64), [0, 1, 0, 0]]
+)
+def test_landing_actions_must_be_floating_point(bad: Any) -> None:
+    env = make()
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="action: must be 4 floating-point numbers"):
+        env.step(bad)  # before: True was read as full authority
+    env.step([0.0, 0.5, 0.0, 0.0])  # Python floats are fine
+    env.close()
 
 
 # --- render_mode -------------------------------------------------------------------------
@@ -333,7 +384,9 @@ def test_timing_commit_as_numpy_0d_array_commits() -> None:
 def test_landing_actions_must_have_shape_4(bad: Any, match: str) -> None:
     env = make()
     env.reset(seed=0)
-    with pytest.raises(ValueError, match=r"action: must be 4 numbers, Box\(-1, 1, \(4,\)\)"):
+    with pytest.raises(
+        ValueError, match=r"action: must be 4 floating-point numbers, Box\(-1, 1, \(4,\)\)"
+    ):
         env.step(bad)
     with pytest.raises(ValueError, match=match):
         env.step(bad)

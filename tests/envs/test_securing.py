@@ -220,6 +220,7 @@ def fly(
     rest_criteria: dict[str, float] | None = None,
     seed: int = 0,
     max_steps: int = 90,
+    wind: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     """Place the UAV at ``offset`` from the pad (pad frame) with world ``velocity``
     and (roll, pitch) ``attitude_deg``, hold ``action`` until the episode ends.
@@ -237,6 +238,7 @@ def fly(
         landing_criteria=landing_criteria,
         rest_criteria=rest_criteria,
         episode_seconds=max_steps / 30.0,
+        **({} if wind is None else {"wind": wind}),
     )
     env.reset(seed=seed)
     u: Any = env.unwrapped
@@ -312,6 +314,23 @@ def test_securing_time_advances_the_clock_and_the_last_observation_is_after_it()
     assert out["outcome"] == "success"
     assert out["t"] == pytest.approx(out["touchdown"]["time_s"] + 0.5, abs=1e-9)
     assert len(out["contact_log"]) == PHYSICS_HZ // 2
+
+
+@pytest.mark.parametrize("env_id", ["ShipLanding/Landing-v1", "ShipLanding/Landing-v2"])
+def test_the_longest_securing_time_in_wind_is_flown_without_overflow(env_id: str) -> None:
+    # before the fix: OverflowError about 17.8 s after the motors were cut, whenever
+    # `wind` was set, since the stopping rotors' induced velocity tends to 0
+    for wind in ({"speed_kn": 0.0}, {"speed_kn": 15.0}):
+        out = fly(
+            (0.0, 0.0, 1.0),
+            (0.0, 0.0, 0.0),
+            GENTLE,
+            env_id=env_id,
+            rest_criteria={"securing_time_s": 60.0},
+            wind=wind,
+        )
+        assert out["outcome"] == "success" and out["t"] > 60.0
+        assert np.all(np.isfinite(out["obs"]))
 
 
 def test_v0_still_ends_at_first_contact() -> None:

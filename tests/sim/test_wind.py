@@ -269,6 +269,21 @@ def test_thrust_changes_with_inflow_as_momentum_theory_says() -> None:
     assert inflow_thrust_ratio(3.0, 0.0, 1.0) == 0.0  # beyond the blades' pitch speed
 
 
+def test_stopping_rotors_in_moving_air_give_the_limit_not_an_overflow(params) -> None:
+    # v_h of rotors decaying after the motors are cut: 1e-160 m/s about 18 s later;
+    # before the fix (edgewise / v_h) ** 2 raised OverflowError
+    k = ROTOR_BLADE_K
+    for v_h in (1e-120, 1e-160, 1e-300, 5e-324):
+        assert inflow_thrust_ratio(0.0, 5.0, v_h) == 1.0 + 0.5 * k  # f -> 1 + (k/2)(1 - x)
+        assert inflow_thrust_ratio(-5.0, 5.0, v_h) == 1.0 + 0.5 * k * 1.5  # x clamped at -0.5
+        assert inflow_thrust_ratio(5.0, 5.0, v_h) == 0.0  # climbing: no thrust
+    # the limit joins the formula: just below the switch the same value to round-off
+    near = inflow_thrust_ratio(0.0, 5.0, 5.0 / 1e99)
+    assert near == pytest.approx(1.0 + 0.5 * k, rel=1e-12)
+    tiny = [1e-60] * 4  # rotor speeds 1e-60 rad/s in a 10 m/s crosswind
+    assert all(math.isfinite(v) for v in air_force((0.0, 10.0, 0.0), tiny, 0.0, params))
+
+
 def test_thrust_change_acts_along_the_nacelle_axis(params) -> None:
     w, tilt = params.hover_rotor_speed_radps, 0.4
     axis = (math.sin(tilt), 0.0, math.cos(tilt))

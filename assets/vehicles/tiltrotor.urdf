@@ -5,9 +5,10 @@
      Nacelles fl, fr, rl, rr tilt about body y (tilt 0 = thrust up, positive =
      thrust forward, range and servo dynamics in the YAML). The tilt is actuator
      state integrated by ship_landing_env/sim/vehicle.py, so the nacelle mounts are
-     fixed joints here: the simulator loads this file with URDF_MERGE_FIXED_LINKS
-     into ONE rigid body (nacelle inertia, under 6 % of the mass, is lumped into the
-     airframe) and the renderer draws the rotor pods at their current tilt.
+     fixed joints here: merged with URDF_MERGE_FIXED_LINKS into ONE rigid body (nacelle
+     inertia, under 6 % of the mass, is lumped into the airframe), which the simulator
+     loads as tiltrotor_merged.urdf (that body, already merged: tested), and the
+     renderer draws the rotor pods at their current tilt. Edit both together.
      Contact geometry: four landing-gear spheres at z = -0.36 m (bottom -0.39 m);
      fuselage and wing boxes. -->
 <robot name="tiltrotor">

@@ -80,10 +80,10 @@ class World:
         c.setTimeStep(1.0 / PHYSICS_HZ)
         c.setGravity(0.0, 0.0, -9.81)
         c.setPhysicsEngineParameter(numSolverIterations=10, deterministicOverlappingPairs=1)
-        with silenced_fds((1,)):  # the URDF merger prints every merged link
-            self.uav = c.loadURDF(
-                str(asset_path("vehicles", "tiltrotor.urdf")), flags=pb.URDF_MERGE_FIXED_LINKS
-            )
+        # tiltrotor.urdf's links already merged into one body, as URDF_MERGE_FIXED_LINKS
+        # merges them (the same inertial frame and collision shapes: tested), since
+        # PyBullet keeps about 90 KB per load of a file it has to merge
+        self.uav = c.loadURDF(str(asset_path("vehicles", "tiltrotor_merged.urdf")))
         c.changeDynamics(
             self.uav,
             -1,

@@ -13,6 +13,7 @@ import json
 import math
 import os
 import re
+import tempfile
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any, NoReturn
@@ -26,6 +27,7 @@ __all__ = [
     "check_env_id",
     "check_int",
     "check_output",
+    "check_plot_folder",
     "int_in",
     "json_object",
     "plain_text",
@@ -144,37 +146,101 @@ def json_object(text: str) -> dict[str, Any]:
     return value
 
 
+def _probe(flag: str, folder: Path, target: Path) -> None:
+    """Write and remove a temporary file in ``folder``, the way the output will be
+    written (a temporary file beside it, then a rename): ``ValueError`` naming
+    ``flag`` and ``target`` if the folder refuses it. ``os.access`` alone misses a
+    read-only mount, ``/proc`` and a process running as root."""
+    try:
+        fd, probe = tempfile.mkstemp(prefix=".ship-landing-probe-", suffix=".tmp", dir=folder)
+    except OSError as err:
+        raise ValueError(
+            f"{flag}: cannot write {target}: cannot create a file in {folder} "
+            f"({err.strerror or err})"
+        ) from None
+    os.close(fd)
+    try:
+        os.unlink(probe)
+    except OSError:  # pragma: no cover - created but not removable: leave it
+        pass
+
+
 def check_output(flag: str, value: str | None, folder: bool = False) -> None:
-    """Check, without creating anything, that ``value`` can be written: as a file
-    (or with ``folder``, as a folder), creating missing parent folders. Raises
-    ``ValueError`` naming ``flag``; ``None`` or ``""`` (no output) passes."""
+    """Check, without leaving anything behind, that ``value`` can be written: as a
+    file (or with ``folder``, as a folder), creating missing parent folders. An
+    existing target must be a regular file (with ``folder``: a folder): a symbolic
+    link, a FIFO, a device node or a socket is never replaced. The folder that
+    will hold the file is probed by writing and removing a temporary file in it.
+    Raises ``ValueError`` naming ``flag``; ``None`` or ``""`` (no output) passes."""
+    from agents.jsontext import special_kind
+
     if not value:
         return
     path = Path(value)
     kind = "folder" if folder else "file"
-    if path.exists():
-        if path.is_dir() != folder:
-            what = "a folder" if path.is_dir() else "a file"
-            raise ValueError(f"{flag}: {path} is {what}; give a {kind} path")
+    if os.path.lexists(path):
+        special = special_kind(path)
+        if folder:
+            if not path.is_dir():
+                what = "a file" if special is None else special
+                raise ValueError(f"{flag}: {path} is {what}; give a {kind} path")
+            _probe(flag, path, path)
+            check_plot_folder(flag, path)
+            return
+        if special == "a symbolic link":
+            raise ValueError(
+                f"{flag}: {path} is a symbolic link; only a regular file is replaced, give "
+                "the path of a regular file"
+            )
+        if special == "a folder":
+            raise ValueError(f"{flag}: {path} is a folder; give a file path")
+        if special is not None:
+            raise ValueError(
+                f"{flag}: {path} is {special}; only a regular file is replaced, give the path "
+                "of a regular file"
+            )
         if not os.access(path, os.W_OK):
             raise ValueError(f"{flag}: {path} is not writable")
+        _probe(flag, path.parent, path)
         return
     ancestor = path.parent
-    while not ancestor.exists() and ancestor != ancestor.parent:
+    while not os.path.lexists(ancestor) and ancestor != ancestor.parent:
         ancestor = ancestor.parent
     if not ancestor.is_dir():
         raise ValueError(f"{flag}: cannot create {path}: {ancestor} is a file, not a folder")
     if not os.access(ancestor, os.W_OK | os.X_OK):
         raise ValueError(f"{flag}: cannot create {path}: {ancestor} is not writable")
+    _probe(flag, ancestor, path)
+
+
+def check_plot_folder(flag: str, folder: Path | str) -> None:
+    """``ValueError`` naming ``flag`` if a ``.png`` in ``folder`` is not a regular
+    file (a symbolic link, a FIFO, ...): the plots replace PNGs of their own names
+    there, and only regular files are replaced."""
+    from agents.jsontext import special_kind
+
+    path = Path(folder)
+    if not path.is_dir():
+        return
+    for entry in sorted(path.iterdir()):
+        special = special_kind(entry)
+        if entry.suffix.lower() == ".png" and special is not None:
+            raise ValueError(
+                f"{flag}: {entry} is {special}; the plots replace only regular files, remove "
+                "it or give another folder"
+            )
 
 
 def prepare_output(flag: str, value: str | None, folder: bool = False) -> None:
-    """Create the folders that ``value`` needs (itself too with ``folder``);
-    ``ValueError`` naming ``flag`` if that fails."""
+    """Create the folders that ``value`` needs (itself too with ``folder``) and
+    probe the one that will hold the output (:func:`check_output`); ``ValueError``
+    naming ``flag`` if that fails."""
     if not value:
         return
     path = Path(value)
+    where = path if folder else path.parent
     try:
-        (path if folder else path.parent).mkdir(parents=True, exist_ok=True)
+        where.mkdir(parents=True, exist_ok=True)
     except OSError as err:
         raise ValueError(f"{flag}: cannot create {path}: {err.strerror or err}") from None
+    check_output(flag, value, folder)

@@ -29,6 +29,7 @@ from agents.cli._args import (
     prepare_output,
     seconds,
 )
+from agents.jsontext import write_text_replacing
 
 __all__ = ["DEFAULT_ENV", "add_envelope_parser", "run_envelope_command"]
 
@@ -298,7 +299,7 @@ def _report(args: argparse.Namespace, cfg: Any, envelope: Any, backend: Any) -> 
         f"({rate:.2f} episodes/s)"
     )
     if args.markdown:
-        _write("--markdown", lambda: Path(args.markdown).write_text(table + note + "\n"))
+        _write("--markdown", lambda: write_text_replacing(args.markdown, table + note + "\n"))
     if args.json:
         path = _write("--json", lambda: envelope.write_json(args.json))
         print(f"json written: {path}" + ("" if envelope.complete else ' ("complete": false)'))

@@ -29,6 +29,7 @@ from agents.cli._args import (
     prepare_output,
     seconds,
 )
+from agents.jsontext import write_text_replacing
 from ship_landing_env.deck.registry import DEFAULT_SEA
 
 __all__ = [
@@ -385,7 +386,7 @@ def run_evaluate(args: argparse.Namespace) -> int:
     if args.markdown:
         _write(
             "--markdown",
-            lambda: Path(args.markdown).write_text(table + "\n\n" + seas + note + "\n"),
+            lambda: write_text_replacing(args.markdown, table + "\n\n" + seas + note + "\n"),
         )
     if args.json:
         path = write_flight_json(args, flight)

@@ -31,7 +31,6 @@ per job, so an interrupted run keeps every finished episode.
 from __future__ import annotations
 
 import json
-import os
 import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -56,7 +55,7 @@ from agents.evaluation.plots import boundary_edges, plot_files, plot_overview, p
 from agents.evaluation.provenance import provenance
 from agents.evaluation.run import EvalSpec, EvaluationInterrupted, run_specs
 from agents.evaluation.scoring import EpisodeResult, summarize
-from agents.jsontext import json_text
+from agents.jsontext import json_text, write_text_replacing
 
 __all__ = [
     "DEFAULT_THRESHOLD",
@@ -184,16 +183,9 @@ class Envelope:
         }
 
     def write_json(self, path: Path | str) -> Path:
-        """Write :meth:`to_json` (to a temporary name, then renamed)."""
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-        try:
-            tmp.write_text(json_text(self.to_json()))
-            os.replace(tmp, path)
-        finally:
-            tmp.unlink(missing_ok=True)
-        return path
+        """Write :meth:`to_json` (to a temporary name, then renamed; only a regular
+        file is replaced: :func:`agents.jsontext.write_text_replacing`)."""
+        return write_text_replacing(path, json_text(self.to_json()))
 
     def table_rows(self) -> list[dict[str, Any]]:
         """Per sea state and policy: cells scored, cells accepted (rate ≥ threshold),

@@ -8,7 +8,6 @@ the printed table and in ``--json`` come from one function (:func:`summarize`).
 from __future__ import annotations
 
 import math
-import os
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -16,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from agents.jsontext import json_text
+from agents.jsontext import json_text, write_text_replacing
 
 # Every ``info["outcome"]`` the environments report (envs.judge.OUTCOMES); re-exported here.
 from ship_landing_env.envs.judge import OUTCOMES
@@ -258,9 +257,9 @@ def write_json(
 
     ``complete`` is false when the run was interrupted: each result then counts
     only the episodes that finished (``episodes`` says how many). The file is
-    written to a temporary name first and renamed, so it is never half-written."""
+    written to a temporary name first and renamed, so it is never half-written; only a
+    regular file is replaced (:func:`agents.jsontext.write_text_replacing`)."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     doc = {
         "complete": bool(complete),
         "results": [s.to_json() for s in summaries],
@@ -273,10 +272,4 @@ def write_json(
             {"policy": s.policy, "env": s.env, "records": [r.record() for r in res]}
             for s, res in zip(summaries, episodes)
         ]
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    try:
-        tmp.write_text(json_text(doc))
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
-    return path
+    return write_text_replacing(path, json_text(doc))

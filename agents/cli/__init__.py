@@ -204,7 +204,8 @@ def _build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``ship-landing``: 0 on success, 2 on a bad argument (one line on
-    stderr naming the flag), 130 when interrupted by Ctrl-C."""
+    stderr naming the flag), 130 when interrupted by Ctrl-C, 143 by SIGTERM
+    (handled as Ctrl-C: partial results are written), 1 when an episode failed."""
     from agents.cli._args import UsageError
     from agents.cli._warnings import one_line_notes, quiet_version_note
 
@@ -213,17 +214,31 @@ def main(argv: Sequence[str] | None = None) -> int:
     except UsageError as exc:
         print(f"ship-landing: error: {exc}", file=sys.stderr)
         return 2
+    from agents.evaluation.run import (
+        SIGINT_STATUS,
+        SIGTERM_STATUS,
+        EvaluationFailed,
+        Terminated,
+        sigterm_interrupts,
+    )
+
     try:
-        with warnings.catch_warnings():
+        with warnings.catch_warnings(), sigterm_interrupts():
             quiet_version_note()
             one_line_notes()
             return int(args.func(args))
     except (ValueError, FileNotFoundError) as exc:
         print(f"ship-landing: error: {exc}", file=sys.stderr)
         return 2
+    except EvaluationFailed as exc:
+        print(f"ship-landing: error: {exc.message}", file=sys.stderr)
+        return 1
+    except Terminated:
+        print("ship-landing: terminated by SIGTERM", file=sys.stderr)
+        return SIGTERM_STATUS
     except KeyboardInterrupt:
         print("ship-landing: interrupted", file=sys.stderr)
-        return 130
+        return SIGINT_STATUS
 
 
 if __name__ == "__main__":

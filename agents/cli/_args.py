@@ -28,6 +28,7 @@ __all__ = [
     "check_int",
     "check_output",
     "check_plot_folder",
+    "check_unique",
     "int_in",
     "json_object",
     "plain_text",
@@ -83,6 +84,16 @@ def check_int(flag: str, value: Any, lo: int, hi: int | None = None) -> int:
     from ship_landing_env.validation import check_integer
 
     return check_integer(flag, value, lo, hi)
+
+
+def check_unique(flag: str, values: Any, what: str = "value") -> None:
+    """``ValueError`` naming ``flag`` and the value given more than once (a repeated
+    ``--policy`` would run the same episodes twice)."""
+    seen: set[Any] = set()
+    for v in values or ():
+        if v in seen:
+            raise ValueError(f"{flag}: each {what} once; {v!r} is given twice")
+        seen.add(v)
 
 
 def check_env_id(flag: str, env_id: Any) -> str:

@@ -85,8 +85,9 @@ def _namespace(
 
 def demo_evaluate(args: argparse.Namespace) -> int:
     """Fly the groups of :data:`DEMO_GROUPS` (a group with 0 episodes is left
-    out) and print one table per env; 130 if Ctrl-C cut a group short."""
-    from agents.cli.evaluate import fly, write_flight_json
+    out) and print one table per env; 130 if Ctrl-C cut a group short (143:
+    SIGTERM, 1: a failed episode)."""
+    from agents.cli.evaluate import fly, stop_words, write_flight_json
     from agents.evaluation.scoring import format_legend, format_seas, format_table
     from agents.policies.registry import policy_entries
 
@@ -123,12 +124,15 @@ def demo_evaluate(args: argparse.Namespace) -> int:
         total, wall = total + flight.done, wall + flight.wall_s
         written.append((env_ids[0], write_flight_json(ns, flight)))
         if not flight.complete:
+            title, verb = stop_words(flight)
             print(
-                f"\nInterrupted: {flight.done} of {n * len(flight.specs)} episodes of this "
+                f"\n{title}: {flight.done} of {n * len(flight.specs)} episodes of this "
                 'group finished (written with "complete": false); the groups after it did not run.'
             )
-            print(f"ship-landing: interrupted after {total} episodes", file=sys.stderr)
-            return 130
+            if flight.failure is not None:
+                print(f"ship-landing: error: {flight.failure}", file=sys.stderr)
+            print(f"ship-landing: {verb} after {total} episodes", file=sys.stderr)
+            return flight.exit_status or 130
     if not summaries:
         return 0
     print(f"\n{format_legend(summaries)}")

@@ -7,7 +7,9 @@ a ``wind`` keyword when wind axes are given), the policies (each is built on the
 first cell), the backend (Ray installed; a given ``--address`` reachable) and the
 output paths. Ctrl-C stops the workers; the cells finished so far are printed and
 written to ``--json`` with ``"complete": false``, and the command exits with
-status 130. ``--resume`` then runs only the cell-policy pairs not yet in the JSON.
+status 130 (143 after SIGTERM; 1 after a failed episode, which the error names).
+``--resume`` then runs only the cell-policy pairs not yet in the JSON; a resume
+file is checked field by field (:func:`agents.evaluation.envelope.load_previous`).
 """
 
 from __future__ import annotations
@@ -20,16 +22,19 @@ from pathlib import Path
 from typing import Any
 
 from agents.cli._args import (
+    EPISODE_SECONDS_MAX,
     EPISODES_MAX,
     WORKERS_MAX,
     check_env_id,
     check_int,
     check_output,
+    check_unique,
     int_in,
     prepare_output,
     seconds,
 )
 from agents.jsontext import write_text_replacing
+from ship_landing_env.validation import check_number
 
 __all__ = ["DEFAULT_ENV", "add_envelope_parser", "run_envelope_command"]
 
@@ -81,7 +86,8 @@ def add_envelope_parser(sub: Any, func: Any) -> None:
         "× true wind speeds × wind directions (the same seas in a cell for every policy), then "
         "print the sea-state × policy table and draw one polar diagram per policy and sea "
         'state. Ctrl-C keeps the finished cells (written with "complete": false) and exits '
-        "with status 130; --resume skips the cells already in --json.",
+        "with status 130 (SIGTERM: 143; a failed episode: 1, naming it); --resume skips the "
+        "cells already in --json.",
     )
     sp.add_argument("--policy", action="append", required=True, help=policy_help())
     sp.add_argument("--env", default=DEFAULT_ENV, help=f"environment id (default {DEFAULT_ENV})")
@@ -164,9 +170,14 @@ def _config(args: argparse.Namespace) -> Any:
     """The envelope's configuration; ``ValueError`` naming the flag for anything bad."""
     from agents.evaluation.envelope import EnvelopeConfig, Grid, check_wind_supported
 
-    check_int("--episodes", args.episodes, 1, EPISODES_MAX)
-    check_int("--workers", args.workers, 1, WORKERS_MAX)
-    check_int("--seed", args.seed, 0)
+    args.episodes = check_int("--episodes", args.episodes, 1, EPISODES_MAX)
+    args.workers = check_int("--workers", args.workers, 1, WORKERS_MAX)
+    args.seed = check_int("--seed", args.seed, 0)
+    if args.episode_seconds is not None:
+        args.episode_seconds = check_number(
+            "--episode-seconds", args.episode_seconds, 0.0, EPISODE_SECONDS_MAX, lo_open=True
+        )
+    check_unique("--policy", args.policy, "policy")
     check_env_id("--env", args.env)
     for flag, given in (
         ("--wind-speeds-kn", args.wind_speeds_kn),
@@ -187,7 +198,7 @@ def _config(args: argparse.Namespace) -> Any:
         grid=grid,
         episodes=args.episodes,
         seed=args.seed,
-        threshold=float(args.threshold),
+        threshold=check_number("--threshold", args.threshold, 0.0, 1.0, lo_open=True),
         episode_seconds=args.episode_seconds,
     )
     if args.resume and not args.json:
@@ -239,10 +250,11 @@ def _write(flag: str, write: Any) -> Any:
 
 
 def run_envelope_command(args: argparse.Namespace) -> int:
-    """Run the envelope described by ``args``; 0, or 130 when Ctrl-C cut it short."""
+    """Run the envelope described by ``args``; 0, or 130 when Ctrl-C cut it short,
+    143 for SIGTERM, 1 when an episode failed (what finished is written)."""
     from agents.evaluation.backends import make_backend
     from agents.evaluation.envelope import load_previous, run_envelope
-    from agents.evaluation.run import EvaluationInterrupted
+    from agents.evaluation.run import EvaluationFailed, EvaluationInterrupted
 
     cfg = _config(args)
     backend = make_backend(args.backend, args.address, args.workers)
@@ -276,13 +288,30 @@ def run_envelope_command(args: argparse.Namespace) -> int:
             )
         finally:
             backend.close()
+        status, failure = 0, None
     except EvaluationInterrupted as stop:
-        envelope = stop.partial
-    return _report(args, cfg, envelope, backend)
+        envelope, status, failure = stop.partial, stop.exit_status, None
+    except EvaluationFailed as failed:
+        envelope, status, failure = failed.partial, 1, failed.message
+    return _report(args, cfg, envelope, backend, status, failure)
 
 
-def _report(args: argparse.Namespace, cfg: Any, envelope: Any, backend: Any) -> int:
+def _report(
+    args: argparse.Namespace,
+    cfg: Any,
+    envelope: Any,
+    backend: Any,
+    status: int = 0,
+    failure: str | None = None,
+) -> int:
     from agents.evaluation.envelope import plot_files
+
+    if failure is not None:
+        title, verb = "Stopped by a failed episode", "stopped by a failed episode"
+    elif status == 143:
+        title, verb = "Terminated (SIGTERM)", "terminated by SIGTERM"
+    else:
+        title, verb = "Interrupted", "interrupted"
 
     table = envelope.format_table()
     run = envelope.episodes_run
@@ -290,7 +319,7 @@ def _report(args: argparse.Namespace, cfg: Any, envelope: Any, backend: Any) -> 
     note = (
         ""
         if envelope.complete
-        else f"\n\nInterrupted after {run} episodes: the table counts only the finished "
+        else f"\n\n{title} after {run} episodes: the table counts only the finished "
         "cells; rerun with --resume to run the others."
     )
     print(table + note)
@@ -307,8 +336,10 @@ def _report(args: argparse.Namespace, cfg: Any, envelope: Any, backend: Any) -> 
         files = _write("--plot", lambda: plot_files(envelope, Path(args.plot)))
         print(f"plots written: {args.plot}/ ({len(files)} files, overview: {files[-1]})")
     elif args.plot:
-        print("plots skipped: the run was interrupted")
+        print(f"plots skipped: the run was {verb}")
+    if failure is not None:
+        print(f"ship-landing: error: {failure}", file=sys.stderr)
     if not envelope.complete:
-        print(f"ship-landing: interrupted after {run} episodes", file=sys.stderr)
-        return 130
+        print(f"ship-landing: {verb} after {run} episodes", file=sys.stderr)
+        return status or 130
     return 0

@@ -5,7 +5,10 @@ numbers, the env ids and sea, the ``--env-kwargs`` keys (against the env
 constructor's signature), the policies (each is loaded once) and the output
 paths. Ctrl-C stops the workers at once; the episodes finished so far are
 printed and written to ``--json`` / ``--markdown`` with ``"complete": false``,
-and the command exits with status 130.
+and the command exits with status 130; SIGTERM does the same with status 143.
+An episode that fails (an exception in a worker, a worker that dies, a lost Ray
+node) stops the run the same way: what finished is written, the error names the
+policy, the episode and its seed, and the status is 1.
 """
 
 from __future__ import annotations
@@ -19,11 +22,13 @@ from pathlib import Path
 from typing import Any
 
 from agents.cli._args import (
+    EPISODE_SECONDS_MAX,
     EPISODES_MAX,
     WORKERS_MAX,
     check_env_id,
     check_int,
     check_output,
+    check_unique,
     int_in,
     json_object,
     prepare_output,
@@ -31,6 +36,7 @@ from agents.cli._args import (
 )
 from agents.jsontext import write_text_replacing
 from ship_landing_env.deck.registry import DEFAULT_SEA
+from ship_landing_env.validation import check_number
 
 __all__ = [
     "DEFAULT_ENV",
@@ -113,7 +119,7 @@ def add_evaluate_parser(sub: Any, func: Any) -> None:
         description="Run N seeded episodes per policy (episode i of seed S faces the same sea "
         "for every policy) in worker processes and print one comparison table. Ctrl-C stops "
         'the run, keeps the finished episodes (written with "complete": false) and exits '
-        "with status 130.",
+        "with status 130 (SIGTERM: 143; a failed episode: 1, naming it).",
     )
     sp.add_argument("--policy", action="append", required=True, help=policy_help())
     sp.add_argument(
@@ -203,10 +209,16 @@ def _check_args(args: argparse.Namespace) -> dict[str, Any]:
     from ship_landing_env.deck import preset_names, unknown_sea_error
     from ship_landing_env.envs.config import keyword_hint
 
-    check_int("--episodes", args.episodes, 1, EPISODES_MAX)
-    check_int("--workers", args.workers, 1, WORKERS_MAX)
-    check_int("--seed", args.seed, 0)
-    check_int("--plot-episodes", args.plot_episodes, 0, EPISODES_MAX)
+    args.episodes = check_int("--episodes", args.episodes, 1, EPISODES_MAX)
+    args.workers = check_int("--workers", args.workers, 1, WORKERS_MAX)
+    args.seed = check_int("--seed", args.seed, 0)
+    args.plot_episodes = check_int("--plot-episodes", args.plot_episodes, 0, EPISODES_MAX)
+    if args.episode_seconds is not None:
+        args.episode_seconds = check_number(
+            "--episode-seconds", args.episode_seconds, 0.0, EPISODE_SECONDS_MAX, lo_open=True
+        )
+    check_unique("--policy", args.policy, "policy")
+    check_unique("--env", args.env, "env id")
     if not isinstance(args.env_kwargs, dict):
         raise ValueError("--env-kwargs: must be a JSON object")
     for env_id in args.env:
@@ -275,6 +287,10 @@ class Flight:
     summaries: list[Any]
     complete: bool
     wall_s: float
+    exit_status: int = 0
+    """0, 130 after Ctrl-C, 143 after SIGTERM, 1 after a failed episode."""
+    failure: str | None = None
+    """What failed (one line naming the policy, episode and seed), or None."""
 
     @property
     def done(self) -> int:
@@ -284,10 +300,15 @@ class Flight:
 
 def fly(args: argparse.Namespace) -> Flight:
     """Check ``args`` (an ``evaluate`` namespace), create the output folders and
-    run the episodes; Ctrl-C ends the run early with ``complete`` false."""
+    run the episodes; Ctrl-C, SIGTERM or a failed episode end the run early with
+    ``complete`` false (and the :attr:`Flight.exit_status` to return)."""
     from agents.cli._warnings import quiet_version_note
     from agents.evaluation.backends import make_backend
-    from agents.evaluation.run import EvaluationInterrupted, evaluate_policy_episodes
+    from agents.evaluation.run import (
+        EvaluationFailed,
+        EvaluationInterrupted,
+        evaluate_policy_episodes,
+    )
     from agents.evaluation.scoring import summarize
 
     kwargs = _check_args(args)
@@ -311,16 +332,28 @@ def fly(args: argparse.Namespace) -> Flight:
             backend=backend,
             worker_setup=quiet_version_note,
         )
-        complete = True
+        complete, status, failure = True, 0, None
     except EvaluationInterrupted as stop:
-        runs, complete = stop.partial, False
+        runs, complete, status, failure = stop.partial, False, stop.exit_status, None
+    except EvaluationFailed as failed:
+        runs, complete, status, failure = failed.partial, False, 1, failed.message
     finally:
         backend.close()
     wall = time.time() - t0
     summaries = [
         summarize(res, s.policy, s.env_id, s.sea, args.seed) for s, (res, _) in zip(specs, runs)
     ]
-    return Flight(specs, runs, summaries, complete, wall)
+    return Flight(specs, runs, summaries, complete, wall, status, failure)
+
+
+def stop_words(flight: Flight) -> tuple[str, str]:
+    """How the run ended, for the notes: (``"Interrupted"``, ``"interrupted"``),
+    the SIGTERM or the failure equivalents."""
+    if flight.failure is not None:
+        return "Stopped by a failed episode", "stopped by a failed episode"
+    if flight.exit_status == 143:
+        return "Terminated (SIGTERM)", "terminated by SIGTERM"
+    return "Interrupted", "interrupted"
 
 
 def write_flight_json(args: argparse.Namespace, flight: Flight) -> Path:
@@ -355,8 +388,9 @@ def write_flight_json(args: argparse.Namespace, flight: Flight) -> Path:
 def run_evaluate(args: argparse.Namespace) -> int:
     """Run the evaluation described by ``args``; print the table; write outputs.
 
-    Returns 0, or 130 when Ctrl-C cut the run short (the finished episodes are
-    still printed and written, marked ``"complete": false``)."""
+    Returns 0, or 130 when Ctrl-C cut the run short, 143 for SIGTERM, 1 when an
+    episode failed (the finished episodes are still printed and written, marked
+    ``"complete": false``)."""
     from agents.evaluation.scoring import format_seas, format_table
 
     args.env = args.env or [DEFAULT_ENV]
@@ -365,10 +399,11 @@ def run_evaluate(args: argparse.Namespace) -> int:
     table = format_table(summaries)
     seas = format_seas(summaries)
     done = flight.done
+    title, verb = stop_words(flight)
     note = (
         ""
         if complete
-        else f"\n\nInterrupted: {done} of {args.episodes * len(specs)} episodes finished; "
+        else f"\n\n{title}: {done} of {args.episodes * len(specs)} episodes finished; "
         "each row counts only its finished episodes."
     )
     print(table)
@@ -394,10 +429,12 @@ def run_evaluate(args: argparse.Namespace) -> int:
     if args.plot and complete:
         _write_plots(Path(args.plot), specs, runs, summaries)
     elif args.plot:
-        print("plots skipped: the run was interrupted")
+        print(f"plots skipped: the run was {verb}")
+    if flight.failure is not None:
+        print(f"ship-landing: error: {flight.failure}", file=sys.stderr)
     if not complete:
-        print(f"ship-landing: interrupted after {done} episodes", file=sys.stderr)
-        return 130
+        print(f"ship-landing: {verb} after {done} episodes", file=sys.stderr)
+        return flight.exit_status or 130
     return 0
 
 

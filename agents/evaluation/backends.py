@@ -8,7 +8,11 @@ which jobs finish: the same seeds give identical episodes on both backends.
 
 * :class:`LocalBackend` (``--backend local``, the default): one worker runs the
   jobs in this process; more run them in ``spawn``-ed processes that ignore
-  SIGINT, and Ctrl-C ends them at once (:mod:`agents.evaluation.run`).
+  SIGINT, and Ctrl-C (or SIGTERM) ends them at once (:mod:`agents.evaluation.run`).
+  A worker also ends by itself within a second when the parent dies without
+  stopping it (SIGKILL): a thread waits on the parent's death pipe and polls
+  ``os.getppid()`` (:func:`_exit_with_parent`), and the resource tracker, which
+  only the parent and the workers hold open, then ends too.
 * :class:`RayBackend` (``--backend ray [--address ADDR]``): every job is a Ray
   task of one CPU. Without an address a private local Ray instance of
   ``--workers`` CPUs is started (and stopped afterwards); with ``--address auto``
@@ -17,6 +21,13 @@ which jobs finish: the same seeds give identical episodes on both backends.
   ``ship_landing_env`` themselves to register its ids (Gymnasium's registry does
   not travel with a task), so every node needs this package installed. Ctrl-C
   cancels the submitted tasks.
+
+Both backends hold at most a few jobs per worker in flight and take the next job
+from ``jobs`` only when one finishes, so ``jobs`` may be a lazy sequence and the
+memory does not grow with the number of jobs. A job that raises is reported as
+:class:`JobFailed` (the job's key and arguments, and the error in one line); a
+worker process that died, or a lost Ray node (:class:`BackendLost`), end the run
+the same way, after the outstanding jobs are stopped.
 
 Ray is optional: it is imported only by :class:`RayBackend`, and a missing Ray
 is reported as a one-line error naming the ``[ray]`` extra.
@@ -31,9 +42,11 @@ import multiprocessing as mp
 import os
 import signal
 import socket
+import threading
 import time
-from collections.abc import Callable, Hashable, Iterator, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from collections.abc import Callable, Hashable, Iterable, Iterator
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Protocol
 
 __all__ = [
@@ -42,6 +55,8 @@ __all__ = [
     "BACKEND_HELP",
     "RAY_EXTRA_HINT",
     "Backend",
+    "BackendLost",
+    "JobFailed",
     "LocalBackend",
     "RayBackend",
     "check_ray_address",
@@ -62,6 +77,38 @@ RAY_EXTRA_HINT = "install the [ray] extra: pip install 'ship-landing-env[ray]'"
 
 Job = tuple[Hashable, tuple[Any, ...]]
 Take = Callable[[Any, Any], None]
+
+IN_FLIGHT_PER_WORKER = 4
+"""Jobs submitted ahead per worker (local processes): enough to keep every worker
+busy while the parent takes results, few enough that memory stays flat."""
+
+
+def _one_line(err: BaseException) -> str:
+    """``Type: message``, first line of the message only."""
+    text = str(err).strip().splitlines()
+    return f"{type(err).__name__}: {text[0]}" if text else type(err).__name__
+
+
+class JobFailed(Exception):
+    """A job raised, or the worker running it died: ``key`` and ``args`` of the
+    job, ``detail`` the error in one line (the original is the ``__cause__``)."""
+
+    def __init__(
+        self,
+        key: Hashable,
+        args: tuple[Any, ...],
+        detail: str,
+        in_flight: list[tuple[Any, ...]] | None = None,
+    ) -> None:
+        super().__init__(detail)
+        self.key, self.args_, self.detail = key, args, detail
+        self.in_flight = in_flight
+        """For a worker process that died: the arguments of every job then in
+        flight (which one it ran is not known); None otherwise."""
+
+
+class BackendLost(Exception):
+    """The backend itself failed (a Ray node died); the message is one line."""
 
 
 # --- the worker processes -----------------------------------------------------------
@@ -85,25 +132,58 @@ def _quiet_parent_warnings() -> None:
     warnings.simplefilter("ignore", UntunedMarginsWarning)
 
 
+PARENT_POLL_S = 0.5
+"""How often a worker checks that its parent is alive (s)."""
+
+
+def _exit_with_parent(poll_s: float = PARENT_POLL_S) -> None:
+    """In a worker process: end it (``os._exit``) as soon as its parent is gone.
+    A daemon thread waits on the parent's death pipe that ``spawn`` hands every
+    child (readable once the parent has died, however it died), and every
+    ``poll_s`` also compares ``os.getppid()`` with the parent's pid (where there
+    is no such pipe). Without it a worker blocked on the job queue outlives a
+    parent killed by SIGKILL, and keeps the resource tracker alive with it."""
+    parent = mp.parent_process()
+    pid = parent.pid if parent is not None and parent.pid else os.getppid()
+
+    def watch() -> None:
+        while True:
+            if parent is not None:
+                parent.join(poll_s)  # returns early when the parent dies
+                gone = not parent.is_alive()
+            else:  # pragma: no cover - not started by multiprocessing
+                time.sleep(poll_s)
+                gone = False
+            if gone or os.getppid() != pid:
+                os._exit(1)
+
+    threading.Thread(target=watch, name="exit-with-parent", daemon=True).start()
+
+
 def _pool_worker_init() -> None:
     """Initializer of the worker processes: one thread each, SIGINT ignored (the
-    parent stops the workers; see :func:`_sigint_blocked`), no repeated warnings."""
+    parent stops the workers; see :func:`_sigint_blocked`), SIGTERM at its default
+    (the parent's way to end them), an exit when the parent dies, no repeated
+    warnings."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
     if hasattr(signal, "pthread_sigmask"):
-        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT, signal.SIGTERM})
+    _exit_with_parent()
     worker_init()
     _quiet_parent_warnings()
 
 
 @contextlib.contextmanager
 def _sigint_blocked() -> Iterator[None]:
-    """Block SIGINT in this thread while the pool spawns its workers: they inherit
-    the mask, so a Ctrl-C cannot hit them before :func:`_pool_worker_init`
-    ignores it, and here it is delivered (not lost) when the block ends."""
+    """Block SIGINT and SIGTERM in this thread while the pool spawns its workers:
+    they inherit the mask, so a Ctrl-C cannot hit them before
+    :func:`_pool_worker_init` ignores it, and here a signal is delivered (not
+    lost) when the block ends."""
     if not hasattr(signal, "pthread_sigmask"):  # pragma: no cover - not POSIX
         yield
         return
-    old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
     try:
         yield
     finally:
@@ -132,9 +212,11 @@ class Backend(Protocol):
 
     name: str
 
-    def run(self, fn: Callable[..., Any], jobs: Sequence[Job], take: Take) -> None:
-        """``take(key, fn(*args))`` for every job ``(key, args)``, as each finishes.
-        Any exception (Ctrl-C included) stops the outstanding jobs, then propagates."""
+    def run(self, fn: Callable[..., Any], jobs: Iterable[Job], take: Take) -> None:
+        """``take(key, fn(*args))`` for every job ``(key, args)``, as each finishes,
+        with at most a few jobs per worker taken from ``jobs`` at a time. A job
+        that raises gives :class:`JobFailed`; any exception (Ctrl-C included)
+        stops the outstanding jobs, then propagates."""
         ...
 
     def start(self) -> None:
@@ -152,28 +234,59 @@ class Backend(Protocol):
 
 
 class LocalBackend:
-    """``workers`` processes on this machine (1: this process)."""
+    """``workers`` processes on this machine (1: this process), at most
+    ``max_in_flight`` jobs submitted at once (default
+    :data:`IN_FLIGHT_PER_WORKER` per worker)."""
 
     name = "local"
 
-    def __init__(self, workers: int = 1) -> None:
+    def __init__(self, workers: int = 1, max_in_flight: int = 0) -> None:
         if workers < 1:
             raise ValueError(f"workers: must be >= 1, got {workers}")
         self.workers = int(workers)
+        self.max_in_flight = int(max_in_flight) or IN_FLIGHT_PER_WORKER * self.workers
 
-    def run(self, fn: Callable[..., Any], jobs: Sequence[Job], take: Take) -> None:
+    def run(self, fn: Callable[..., Any], jobs: Iterable[Job], take: Take) -> None:
         if self.workers == 1:
             worker_init()
             for key, args in jobs:
-                take(key, fn(*args))
+                try:
+                    out = fn(*args)
+                except Exception as err:
+                    raise JobFailed(key, args, _one_line(err)) from err
+                take(key, out)
             return
         ctx = mp.get_context("spawn")
         pool = ProcessPoolExecutor(self.workers, mp_context=ctx, initializer=_pool_worker_init)
+        todo = iter(jobs)
+        pending: dict[Future[Any], Job] = {}
+
+        def submit() -> bool:
+            job = next(todo, None)
+            if job is None:
+                return False
+            pending[pool.submit(fn, *job[1])] = job
+            return True
+
         try:
             with _sigint_blocked():  # the workers are spawned by the first submits
-                futs = {pool.submit(fn, *args): key for key, args in jobs}
-            for fut in as_completed(futs):
-                take(futs[fut], fut.result())
+                while len(pending) < self.max_in_flight and submit():
+                    pass
+            while pending:
+                done, _ = wait(pending, return_when=FIRST_COMPLETED)
+                for fut in done:
+                    key, args = pending.pop(fut)
+                    try:
+                        out = fut.result()
+                    except BrokenProcessPool as err:
+                        detail = "a worker process died (killed, out of memory, or a crash)"
+                        others = [a for _, a in pending.values()]
+                        raise JobFailed(key, args, detail, [args, *others]) from err
+                    except Exception as err:
+                        raise JobFailed(key, args, _one_line(err)) from err
+                    take(key, out)
+                while len(pending) < self.max_in_flight and submit():
+                    pass
         except BaseException:
             _stop_workers(pool)
             raise
@@ -214,6 +327,46 @@ def _ray_job(fn: Callable[..., Any], *args: Any) -> Any:
     worker_init()
     _quiet_parent_warnings()
     return fn(*args)
+
+
+RAY_LOST_ERRORS = (
+    "LocalRayletDiedError",
+    "NodeDiedError",
+    "RaySystemError",
+    "WorkerCrashedError",
+    "ObjectLostError",
+    "OwnerDiedError",
+)
+"""Ray's exceptions (by class name) that mean a node, worker or object was lost
+rather than a job raising: the run ends with :class:`BackendLost`, or, for a
+worker that crashed running one job, :class:`JobFailed` naming it."""
+
+
+def ray_failure(
+    err: BaseException, key: Hashable | None = None, args: tuple[Any, ...] | None = None
+) -> JobFailed | BackendLost | None:
+    """What a Ray exception means for the run: :class:`JobFailed` for a task that
+    raised (``RayTaskError``, the task's own error in one line) or whose worker
+    crashed, :class:`BackendLost` for a lost node (a raylet that died), None for
+    anything else (re-raised as it is). Picks by class name, so Ray need not be
+    importable to test it."""
+    names = {k.__name__ for k in type(err).__mro__}
+    if "RayTaskError" in names:
+        cause = getattr(err, "cause", None)
+        detail = _one_line(cause) if isinstance(cause, BaseException) else _one_line(err)
+        if key is not None and args is not None:
+            return JobFailed(key, args, detail)
+        return BackendLost(f"--backend ray: a task failed: {detail}")
+    lost = names & set(RAY_LOST_ERRORS)
+    if not lost:
+        return None
+    if "WorkerCrashedError" in names and key is not None and args is not None:
+        return JobFailed(key, args, "the Ray worker running it died (WorkerCrashedError)")
+    first = str(err).strip().splitlines()
+    why = f": {first[0][:200]}" if first else ""
+    return BackendLost(
+        f"--backend ray: the Ray node running the episodes was lost ({sorted(lost)[0]}{why})"
+    )
 
 
 def _split_address(address: str) -> tuple[str, int]:
@@ -314,17 +467,17 @@ class RayBackend:
         self._cpus = max(1, int(ray.cluster_resources().get("CPU", 1)))
         return ray
 
-    def run(self, fn: Callable[..., Any], jobs: Sequence[Job], take: Take) -> None:
+    def run(self, fn: Callable[..., Any], jobs: Iterable[Job], take: Take) -> None:
         ray = self._connect()
         task = ray.remote(num_cpus=1)(_ray_job)
         window = self.max_in_flight or 2 * self._cpus
         todo = iter(jobs)
-        pending: dict[Any, Hashable] = {}
+        pending: dict[Any, Job] = {}
 
         def submit() -> None:
             job = next(todo, None)
             if job is not None:
-                pending[task.remote(fn, *job[1])] = job[0]
+                pending[task.remote(fn, *job[1])] = job
 
         try:
             for _ in range(window):
@@ -332,16 +485,29 @@ class RayBackend:
             while pending:
                 done, _ = ray.wait(list(pending), num_returns=1)
                 for ref in done:
-                    key = pending.pop(ref)
-                    take(key, ray.get(ref))
+                    key, args = pending.pop(ref)
+                    try:
+                        out = ray.get(ref)
+                    except Exception as err:
+                        job_failure = ray_failure(err, key, args)
+                        if job_failure is None:
+                            raise
+                        raise job_failure from err
+                    take(key, out)
                     submit()
-        except BaseException:
-            for ref in pending:
-                try:
-                    ray.cancel(ref, force=True)
-                except Exception:  # pragma: no cover - a task that finished meanwhile
-                    pass
-            raise
+        except BaseException as err:
+            failure: BaseException = err
+            if isinstance(err, Exception) and not isinstance(err, (JobFailed, BackendLost)):
+                failure = ray_failure(err) or err
+            if not isinstance(failure, BackendLost):  # a lost node has nothing to cancel
+                for ref in pending:
+                    try:
+                        ray.cancel(ref, force=True)
+                    except Exception:  # pragma: no cover - a task that finished meanwhile
+                        pass
+            if failure is err:
+                raise
+            raise failure from err
 
     def describe(self) -> str:
         if self.address:

@@ -31,6 +31,7 @@ per job, so an interrupted run keeps every finished episode.
 from __future__ import annotations
 
 import json
+import math
 import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -53,15 +54,17 @@ from agents.evaluation.grid import (
 )
 from agents.evaluation.plots import boundary_edges, plot_files, plot_overview, plot_polar
 from agents.evaluation.provenance import provenance
-from agents.evaluation.run import EvalSpec, EvaluationInterrupted, run_specs
+from agents.evaluation.run import EvalSpec, EvaluationFailed, EvaluationInterrupted, run_specs
 from agents.evaluation.scoring import EpisodeResult, summarize
 from agents.jsontext import json_text, write_text_replacing
+from ship_landing_env.validation import check_integer, check_number
 
 __all__ = [
     "DEFAULT_THRESHOLD",
     "Cell",
     "Envelope",
     "EnvelopeConfig",
+    "EvaluationFailed",
     "EvaluationInterrupted",
     "Grid",
     "accepted",
@@ -252,36 +255,157 @@ class Envelope:
         return out
 
 
-def load_previous(path: Path | str, cfg: EnvelopeConfig) -> dict[tuple[Any, ...], dict]:
-    """The complete cell-policy scores of an envelope JSON written with the same
-    episode settings as ``cfg``, keyed ``(sea_state, speed, direction, policy)``.
-    ``ValueError`` naming ``--resume`` when the file is not such an envelope."""
-    path = Path(path)
+def _resume_error(path: Path, field: str, problem: str) -> ValueError:
+    return ValueError(f"--resume: {path}: {field}: {problem}")
+
+
+def _resume_number(path: Path, field: str, value: Any, lo: float, hi: float) -> float:
+    """``value`` as a number in ``[lo, hi]`` by the package's one number rule (no
+    bools, no strings), else ``ValueError`` naming ``--resume``, the file and the field."""
     try:
-        doc = json.loads(path.read_text())
-    except (OSError, json.JSONDecodeError) as err:
-        raise ValueError(f"--resume: cannot read {path}: {err}") from None
-    if not isinstance(doc, dict) or doc.get("kind") != _KIND:
-        raise ValueError(f"--resume: {path} is not a ship-landing envelope JSON")
+        return check_number(field, value, lo, hi)
+    except ValueError as err:
+        raise ValueError(f"--resume: {path}: {err}") from None
+
+
+def _resume_integer(path: Path, field: str, value: Any, lo: int, hi: int | None = None) -> int:
+    try:
+        return check_integer(field, value, lo, hi)
+    except ValueError as err:
+        raise ValueError(f"--resume: {path}: {err}") from None
+
+
+def _check_score(path: Path, field: str, s: Any, episodes: int) -> None:
+    """A complete cell-policy score of a resume file: the fields the table, the
+    plots and a rewrite of the file read, each of the right type and range."""
+    for key in ("success_rate", "success_ci95", "outcomes"):
+        if key not in s:
+            raise _resume_error(path, f"{field}.{key}", "missing")
+    rate = _resume_number(path, f"{field}.success_rate", s["success_rate"], 0.0, 1.0)
+    outcomes = s["outcomes"]
+    if not isinstance(outcomes, dict) or not all(isinstance(k, str) for k in outcomes):
+        raise _resume_error(path, f"{field}.outcomes", "must be an object of outcome counts")
+    counts = [
+        _resume_integer(path, f"{field}.outcomes[{k!r}]", v, 0, episodes)
+        for k, v in outcomes.items()
+    ]
+    if sum(counts) != episodes:
+        raise _resume_error(
+            path,
+            f"{field}.outcomes",
+            f"the counts add up to {sum(counts)}, not {episodes} episodes",
+        )
+    wins = outcomes.get("success", round(rate * episodes))
+    if abs(rate * episodes - wins) > 1e-6:
+        raise _resume_error(
+            path,
+            f"{field}.success_rate",
+            f"{rate!r} is not {wins} successes of {episodes} episodes",
+        )
+    ci = s["success_ci95"]
+    if not isinstance(ci, list) or len(ci) != 2:
+        raise _resume_error(path, f"{field}.success_ci95", f"must be [low, high], got {ci!r}")
+    lo, hi = (
+        _resume_number(path, f"{field}.success_ci95[{k}]", v, 0.0, 1.0) for k, v in enumerate(ci)
+    )
+    if not lo - 1e-9 <= rate <= hi + 1e-9:
+        raise _resume_error(
+            path, f"{field}.success_ci95", f"{ci!r} does not hold the success rate {rate!r}"
+        )
+
+
+def _check_settings(path: Path, doc: dict[str, Any], cfg: EnvelopeConfig) -> None:
+    """The settings that decide the episodes: present, of the right type, and
+    those of ``cfg``."""
     flags = {"env": "--env", "episodes": "--episodes", "seed": "--seed"}
     flags.update(episode_seconds="--episode-seconds", seeding="the seeding version")
     for k, want in cfg.same_episodes().items():
-        if doc.get(k) != want:
+        if k not in doc:
+            raise _resume_error(path, k, "missing")
+        got = doc[k]
+        if k == "env" and not isinstance(got, str):
+            raise _resume_error(path, k, f"must be an env id, got {got!r}")
+        if k in ("episodes", "seed", "seeding"):
+            _resume_integer(path, k, got, 0)  # True is not 1 here
+        if k == "episode_seconds" and got is not None:
+            _resume_number(path, k, got, 0.0, math.inf)
+        if got != want:
             raise ValueError(
-                f"--resume: {path} was computed with {flags[k]} {doc.get(k)!r}, not {want!r}; "
+                f"--resume: {path} was computed with {flags[k]} {got!r}, not {want!r}; "
                 "give the same settings, or another --json"
             )
-    out: dict[tuple[Any, ...], dict] = {}
-    for c in doc.get("cells", []):
-        speed, direction = c.get("wind_speed_kn"), c.get("wind_direction_deg")
-        key = (
-            int(c["sea_state"]),
-            None if speed is None else grid_coordinate(speed),
-            None if direction is None else grid_coordinate(direction),
+
+
+def _cell_key(path: Path, field: str, c: Any) -> tuple[int, float | None, float | None]:
+    """The coordinates of cell ``c`` of a resume file, checked."""
+    if not isinstance(c, dict):
+        raise _resume_error(path, field, "must be an object")
+    if "sea_state" not in c:
+        raise _resume_error(path, f"{field}.sea_state", "missing")
+    state = _resume_integer(path, f"{field}.sea_state", c["sea_state"], 2, 8)
+    speed, direction = c.get("wind_speed_kn"), c.get("wind_direction_deg")
+    if (speed is None) != (direction is None):
+        raise _resume_error(
+            path, field, "wind_speed_kn and wind_direction_deg: give both, or neither"
         )
-        for p, s in (c.get("results") or {}).items():
-            if s.get("complete") and s.get("episodes") == cfg.episodes:
-                out[key + (p,)] = s
+    if speed is None or direction is None:
+        return (state, None, None)
+    speed = _resume_number(path, f"{field}.wind_speed_kn", speed, 0.0, math.inf)
+    direction = _resume_number(path, f"{field}.wind_direction_deg", direction, 0.0, 360.0)
+    return (state, grid_coordinate(speed), grid_coordinate(direction))
+
+
+def _complete_scores(path: Path, field: str, c: dict[str, Any], episodes: int) -> dict[str, dict]:
+    """The complete scores of cell ``c`` of a resume file, by policy, checked."""
+    results = c.get("results") or {}
+    if not isinstance(results, dict):
+        raise _resume_error(path, f"{field}.results", "must be an object keyed by policy")
+    out = {}
+    for p, score in results.items():
+        where = f"{field}.results[{p!r}]"
+        if not isinstance(score, dict):
+            raise _resume_error(path, where, "must be an object")
+        complete = score.get("complete")
+        if not isinstance(complete, bool):
+            raise _resume_error(
+                path, f"{where}.complete", f"must be true or false, got {complete!r}"
+            )
+        if "episodes" not in score:
+            raise _resume_error(path, f"{where}.episodes", "missing")
+        n = _resume_integer(path, f"{where}.episodes", score["episodes"], 0, episodes)
+        if complete and n == episodes:
+            _check_score(path, where, score, n)
+            out[p] = score
+    return out
+
+
+def load_previous(path: Path | str, cfg: EnvelopeConfig) -> dict[tuple[Any, ...], dict]:
+    """The complete cell-policy scores of an envelope JSON written with the same
+    episode settings as ``cfg``, keyed ``(sea_state, speed, direction, policy)``.
+    ``ValueError`` naming ``--resume``, the file and the field when the file is
+    not such an envelope, was written with other settings, or was edited into
+    something the envelope would not write (a missing key, a wrong type, a rate
+    outside [0, 1], outcome counts that do not add up, a cell given twice)."""
+    path = Path(path)
+    try:
+        doc = json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError, UnicodeDecodeError) as err:
+        raise ValueError(f"--resume: cannot read {path}: {err}") from None
+    if not isinstance(doc, dict) or doc.get("kind") != _KIND:
+        raise ValueError(f"--resume: {path} is not a ship-landing envelope JSON")
+    _check_settings(path, doc, cfg)
+    cells = doc.get("cells", [])
+    if not isinstance(cells, list):
+        raise _resume_error(path, "cells", f"must be a list of cells, got {type(cells).__name__}")
+    out: dict[tuple[Any, ...], dict] = {}
+    seen: dict[tuple[Any, ...], int] = {}
+    for i, c in enumerate(cells):
+        key = _cell_key(path, f"cells[{i}]", c)
+        if key in seen:
+            raise _resume_error(path, f"cells[{i}]", f"the same cell as cells[{seen[key]}] {key}")
+        seen[key] = i
+        for p, score in _complete_scores(path, f"cells[{i}]", c, cfg.episodes).items():
+            out[key + (p,)] = score
     return out
 
 
@@ -317,8 +441,9 @@ def run_envelope(
     one :class:`EvalSpec` per cell and policy, seeded by its cell). Pairs found in
     ``previous`` (:func:`load_previous`) are not run again. ``checkpoint(envelope)``
     is called, at most every ``checkpoint_every_s``, when a cell is finished.
-    Raises :class:`EvaluationInterrupted` on Ctrl-C, its ``partial`` the
-    :class:`Envelope` of what finished (``complete`` false)."""
+    Raises :class:`EvaluationInterrupted` on Ctrl-C or SIGTERM, and
+    :class:`~agents.evaluation.run.EvaluationFailed` when an episode fails, each
+    with ``partial`` the :class:`Envelope` of what finished (``complete`` false)."""
     cells = cfg.grid.cells()
     env = Envelope(cfg, cells, complete=False)
     keys, specs, seeds = _pending(cfg, env, previous or {})
@@ -349,14 +474,20 @@ def run_envelope(
                 last = time.monotonic()
 
     desc = f"envelope ({len(cells)} cells, {len(cells) - len(left)} done before)"
-    try:
-        run_specs(specs, cfg.episodes, seeds, backend, (), progress, take, desc=desc)
-    except EvaluationInterrupted:
+
+    def partial() -> Envelope:
         for key in results:
             if key not in env.scores:
                 score(key)
         env.wall_s = time.perf_counter() - t0
-        raise EvaluationInterrupted(env, "envelope") from None
+        return env
+
+    try:
+        run_specs(specs, cfg.episodes, seeds, backend, (), progress, take, desc=desc)
+    except EvaluationInterrupted as stop:
+        raise EvaluationInterrupted(partial(), "envelope", stop.exit_status) from None
+    except EvaluationFailed as failed:
+        raise EvaluationFailed(partial(), failed.message) from failed
     env.complete = True
     env.wall_s = time.perf_counter() - t0
     return env

@@ -9,27 +9,45 @@ the scores do not depend on the number of workers or on the backend.
 Ctrl-C (``KeyboardInterrupt``) stops the workers at once and raises
 :class:`EvaluationInterrupted`, which carries the episodes finished so far. The
 workers ignore SIGINT themselves (a terminal sends it to the whole process
-group), so only the parent decides how they stop.
+group), so only the parent decides how they stop. SIGTERM ends a run the same
+way when :func:`sigterm_interrupts` is in force (``ship-landing`` does so): it
+raises :class:`Terminated`, a ``KeyboardInterrupt``, and the interruption's
+:attr:`~EvaluationInterrupted.exit_status` is 143 instead of 130.
+
+An episode that raises in a worker (or a worker that dies, or a lost Ray node)
+ends the run with :class:`EvaluationFailed`: the episodes finished so far, and
+a one-line message naming the policy, the env, the episode index and its seed.
+
+The jobs are a lazy sequence (:class:`Jobs`) that the backend reads a few at a
+time, so memory does not grow with the number of episodes beyond their results.
 """
 
 from __future__ import annotations
 
+import contextlib
+import signal
+import threading
 import time
+from bisect import bisect_right
 from collections import OrderedDict
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 from tqdm import tqdm
 
-from agents.evaluation.backends import Backend, LocalBackend
+from agents.evaluation.backends import Backend, BackendLost, JobFailed, LocalBackend
 from agents.evaluation.scoring import EXTRA_INFO, TOUCHDOWN_STATS, EpisodeResult
 
 __all__ = [
+    "EpisodeFailed",
     "EpisodeTrace",
     "EvalSpec",
+    "EvaluationFailed",
     "EvaluationInterrupted",
+    "Jobs",
+    "Terminated",
     "env_kwarg_names",
     "episode_seed",
     "evaluate_policy_episodes",
@@ -37,6 +55,7 @@ __all__ = [
     "run_chunk",
     "run_episode",
     "run_specs",
+    "sigterm_interrupts",
 ]
 
 
@@ -165,6 +184,7 @@ def run_episode(
 
     t_start = time.perf_counter()
     obs, info = env.reset(seed=seed)
+    deck_t0, deck_start = _sea_at_start(env)
     if hasattr(policy, "reset"):
         policy.reset()
     start = np.array([True])
@@ -211,7 +231,23 @@ def run_episode(
         extra={k: float(info[k]) for k in EXTRA_INFO if k in info},
         sea=sea,
         commit_time_s=commit_time,
+        deck_t0_s=deck_t0,
+        deck_start=deck_start,
     )
+
+
+def _sea_at_start(env: Any) -> tuple[float | None, tuple[float, float, float] | None]:
+    """The sea's phase at the episode's start and the deck's [heave, pitch, roll]
+    there (the deck model is a pure function of time: reading it changes nothing);
+    None where the env does not expose them."""
+    u = env.unwrapped
+    t0, motion = getattr(u, "t0", None), getattr(getattr(u, "model", None), "motion", None)
+    if t0 is None:
+        return None, None
+    if motion is None:
+        return float(t0), None
+    heave, pitch, roll = (float(v) for v in np.asarray(motion(float(t0)), dtype=float)[:3])
+    return float(t0), (heave, pitch, roll)
 
 
 WORKER_CACHE_SIZE = 16
@@ -239,6 +275,21 @@ def _env_and_policy(spec: EvalSpec) -> tuple[Any, Any]:
     return _WORKER_CACHE[key]
 
 
+class EpisodeFailed(Exception):
+    """An episode raised in a worker; the message (one line) names the policy, the
+    env, the episode index, its seed and the error. Picklable: it crosses from a
+    worker process to the parent."""
+
+
+def _spec_label(spec: EvalSpec) -> str:
+    return f"policy {spec.policy} on {spec.env_id}"
+
+
+def _fail_text(err: BaseException) -> str:
+    text = str(err).strip().splitlines()
+    return f"{type(err).__name__}: {text[0]}" if text else type(err).__name__
+
+
 def run_chunk(
     spec: EvalSpec,
     episodes: Sequence[int],
@@ -247,14 +298,28 @@ def run_chunk(
     setup: Callable[[], None] | None = None,
 ) -> list[tuple[EpisodeResult, EpisodeTrace | None]]:
     """What a job runs in a worker: episodes ``episodes`` of ``spec``, episode ``i``
-    reset with :func:`episode_seed` ``(seed, i)``; traces of ``trace_episodes``."""
+    reset with :func:`episode_seed` ``(seed, i)``; traces of ``trace_episodes``.
+    Any error becomes :class:`EpisodeFailed` naming the episode and its seed."""
     if setup is not None:
         setup()
-    env, policy = _env_and_policy(spec)
+    try:
+        env, policy = _env_and_policy(spec)
+    except Exception as err:
+        eps = ", ".join(map(str, episodes))
+        raise EpisodeFailed(
+            f"{_spec_label(spec)}: building the env and policy for episode {eps} failed: "
+            f"{_fail_text(err)}"
+        ) from err
     out = []
     for i in episodes:
         trace = EpisodeTrace() if i in trace_episodes else None
-        out.append((run_episode(env, policy, i, episode_seed(seed, i), trace), trace))
+        s = episode_seed(seed, i)
+        try:
+            out.append((run_episode(env, policy, i, s, trace), trace))
+        except Exception as err:
+            raise EpisodeFailed(
+                f"{_spec_label(spec)}: episode {i} (seed {s}) failed: {_fail_text(err)}"
+            ) from err
     return out
 
 
@@ -264,14 +329,127 @@ an interrupted run keeps every finished episode (the cost, a few kB of pickles
 per episode, did not show against episodes of 0.1-1 s)."""
 
 
-class EvaluationInterrupted(KeyboardInterrupt):
-    """Ctrl-C during a run (:func:`evaluate_policy_episodes`, :func:`run_specs`, or
-    :func:`agents.evaluation.envelope.run_envelope`). ``partial`` is what the
-    function would have returned, holding only the episodes that finished."""
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised in the main thread by :func:`sigterm_interrupts`' handler, so
+    that a terminated run stops as on Ctrl-C (partial results, workers stopped)."""
 
-    def __init__(self, partial: Any, what: str = "evaluation") -> None:
-        super().__init__(f"{what} interrupted")
+
+SIGINT_STATUS = 130
+"""Exit status of a run cut short by Ctrl-C (128 + SIGINT)."""
+SIGTERM_STATUS = 143
+"""Exit status of a run cut short by SIGTERM (128 + SIGTERM)."""
+
+
+def _raise_terminated(signum: int, frame: Any) -> None:
+    raise Terminated(f"terminated by signal {signum}")
+
+
+@contextlib.contextmanager
+def sigterm_interrupts() -> Iterator[None]:
+    """While in force, SIGTERM raises :class:`Terminated` in the main thread (the
+    previous handler is put back afterwards). Does nothing in another thread."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    old = signal.signal(signal.SIGTERM, _raise_terminated)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, old)
+
+
+class EvaluationInterrupted(KeyboardInterrupt):
+    """Ctrl-C (or SIGTERM) during a run (:func:`evaluate_policy_episodes`,
+    :func:`run_specs`, or :func:`agents.evaluation.envelope.run_envelope`).
+    ``partial`` is what the function would have returned, holding only the
+    episodes that finished; ``exit_status`` is 130 after Ctrl-C, 143 after SIGTERM."""
+
+    def __init__(
+        self, partial: Any, what: str = "evaluation", exit_status: int = SIGINT_STATUS
+    ) -> None:
+        super().__init__(
+            f"{what} {'terminated' if exit_status == SIGTERM_STATUS else 'interrupted'}"
+        )
         self.partial = partial
+        self.exit_status = exit_status
+
+    @property
+    def terminated(self) -> bool:
+        """Whether SIGTERM (not Ctrl-C) ended the run."""
+        return self.exit_status == SIGTERM_STATUS
+
+
+class EvaluationFailed(Exception):
+    """An episode raised (in a worker or here), a worker died, or the backend was
+    lost. ``partial`` is what the run would have returned, holding only the
+    episodes that finished; the message (one line) says which episode failed."""
+
+    def __init__(self, partial: Any, message: str) -> None:
+        super().__init__(message)
+        self.partial = partial
+        self.message = message
+
+
+def _interrupt_status(stop: BaseException) -> int:
+    return (
+        SIGTERM_STATUS
+        if isinstance(stop, Terminated)
+        else getattr(stop, "exit_status", SIGINT_STATUS)
+    )
+
+
+class Jobs(Sequence[tuple[int, tuple[Any, ...]]]):
+    """The jobs of :func:`run_specs`, computed when read: job ``k`` is ``(j, (spec,
+    episodes, seed, trace_episodes, setup))`` for the ``k``-th chunk of
+    :data:`CHUNK_EPISODES` episodes, spec by spec. Nothing is held per job, so a
+    run of a million episodes costs no memory before its first result."""
+
+    def __init__(
+        self,
+        specs: Sequence[EvalSpec],
+        counts: Sequence[int],
+        seeds: Sequence[int],
+        trace_episodes: tuple[int, ...],
+        setup: Callable[[], None] | None,
+    ) -> None:
+        self.specs, self.counts, self.seeds = list(specs), list(counts), list(seeds)
+        self.trace_episodes, self.setup = trace_episodes, setup
+        self._starts = [0]
+        for n in self.counts:
+            self._starts.append(self._starts[-1] + -(-n // CHUNK_EPISODES))
+
+    def __len__(self) -> int:
+        return self._starts[-1]
+
+    def __getitem__(self, k: Any) -> Any:
+        if isinstance(k, slice):
+            return [self[i] for i in range(*k.indices(len(self)))]
+        k = int(k) + (len(self) if int(k) < 0 else 0)
+        if not 0 <= k < len(self):
+            raise IndexError(f"job {k} of {len(self)}")
+        j = bisect_right(self._starts, k) - 1
+        i = (k - self._starts[j]) * CHUNK_EPISODES
+        episodes = list(range(i, min(self.counts[j], i + CHUNK_EPISODES)))
+        return (j, (self.specs[j], episodes, self.seeds[j], self.trace_episodes, self.setup))
+
+
+def _failure_message(err: JobFailed, specs: Sequence[EvalSpec]) -> str:
+    """One line naming the failed job: the worker's own message for an episode that
+    raised, else the spec, its episodes and their seeds, and the error."""
+    cause = err.__cause__
+    if isinstance(cause, EpisodeFailed):
+        return str(cause)
+
+    def where(args: tuple[Any, ...]) -> str:
+        spec, episodes, seed = args[:3]
+        eps = ", ".join(f"episode {i} (seed {episode_seed(seed, i)})" for i in episodes)
+        return f"{_spec_label(spec)}, {eps}"
+
+    if err.in_flight:
+        return f"{err.detail} while running one of: {'; '.join(map(where, err.in_flight))}"
+    spec, episodes, seed = err.args_[:3]
+    eps = ", ".join(f"episode {i} (seed {episode_seed(seed, i)})" for i in episodes)
+    return f"{_spec_label(spec)}: {eps} failed: {err.detail}"
 
 
 Collected = list[tuple[list[EpisodeResult], dict[int, EpisodeTrace]]]
@@ -294,19 +472,17 @@ def run_specs(
     order) its results sorted by episode and the traces of ``trace_episodes``;
     ``on_result(j, result)`` is called in this process as each episode arrives.
 
-    Raises :class:`EvaluationInterrupted` on Ctrl-C with the episodes finished so
-    far; the backend has stopped its workers first."""
+    Raises :class:`EvaluationInterrupted` on Ctrl-C (or SIGTERM under
+    :func:`sigterm_interrupts`) and :class:`EvaluationFailed` when an episode
+    raises, a worker dies or the backend is lost, each with the episodes finished
+    so far; the backend has stopped its workers first. The jobs (:class:`Jobs`)
+    are read a few at a time, so the memory is flat in the number of episodes."""
     counts = [episodes] * len(specs) if isinstance(episodes, int) else list(episodes)
     if len(counts) != len(specs) or len(seeds) != len(specs):
         raise ValueError("run_specs: one episode count and one seed per spec")
     results: list[list[EpisodeResult]] = [[] for _ in specs]
     traces: list[dict[int, EpisodeTrace]] = [{} for _ in specs]
-    wanted = tuple(trace_episodes)
-    calls = [
-        (j, (specs[j], list(range(i, min(n, i + CHUNK_EPISODES))), seeds[j], wanted, worker_setup))
-        for j, n in enumerate(counts)
-        for i in range(0, n, CHUNK_EPISODES)
-    ]
+    calls = Jobs(specs, counts, seeds, tuple(trace_episodes), worker_setup)
     bar = tqdm(total=sum(counts), desc=desc, disable=not progress, unit="ep")
 
     def take(j: int, chunk_out: list[tuple[EpisodeResult, EpisodeTrace | None]]) -> None:
@@ -325,8 +501,12 @@ def run_specs(
     try:
         if calls:
             backend.run(run_chunk, calls, take)
-    except KeyboardInterrupt:
-        raise EvaluationInterrupted(collected()) from None
+    except KeyboardInterrupt as stop:
+        raise EvaluationInterrupted(collected(), exit_status=_interrupt_status(stop)) from None
+    except JobFailed as err:
+        raise EvaluationFailed(collected(), _failure_message(err, specs)) from err
+    except BackendLost as err:
+        raise EvaluationFailed(collected(), str(err)) from err
     finally:
         bar.close()
     return collected()

@@ -72,6 +72,12 @@ class EpisodeResult:
     commit_time_s: float | None = None
     """Simulated time of the last commit on a Timing id (the one a touchdown follows;
     None when the policy never committed or the id has no commit)."""
+    deck_t0_s: float | None = None
+    """The sea's phase at the episode's start (s into the deck model): with the seed and
+    :attr:`sea`, what says which sea the episode met (None: not known)."""
+    deck_start: tuple[float, float, float] | None = None
+    """The deck's [heave m, pitch rad, roll rad] at the episode's start (the deck
+    model at :attr:`deck_t0_s`): the same for every policy in episode ``i`` of a seed."""
 
     def record(self) -> dict[str, Any]:
         """The episode as a JSON record (its seed reproduces it; the wall time, which

@@ -345,14 +345,20 @@ def _start(
 
 @pytest.mark.slow
 @linux
+@pytest.mark.parametrize("target", ["command only", "process group"])
 def test_sigterm_writes_the_partial_json_exits_143_and_leaves_no_process(
-    tmp_path: Path, popen_interruptible: Callable[..., subprocess.Popen[bytes]]
+    target: str, tmp_path: Path, popen_interruptible: Callable[..., subprocess.Popen[bytes]]
 ) -> None:
+    """``kill PID`` reaches the command alone; ``kill -- -PGID`` (a batch scheduler,
+    a terminal closing) its workers too, which then die at once: still 143."""
     proc, progress, children, out = _start(tmp_path, popen_interruptible)
     try:
         seen = progress.done
         t0 = time.monotonic()
-        os.kill(proc.pid, signal.SIGTERM)  # the command only, as a service manager does
+        if target == "process group":
+            os.killpg(proc.pid, signal.SIGTERM)
+        else:
+            os.kill(proc.pid, signal.SIGTERM)
         stdout, _ = proc.communicate(timeout=60)
         exit_s = time.monotonic() - t0
     finally:

@@ -190,6 +190,35 @@ def test_evaluate_writes_the_partial_json_and_exits_1_when_an_episode_fails(
     assert sorted(p.name for p in tmp_path.iterdir()) == ["partial.json"]  # no temp file
 
 
+def test_envelope_writes_the_partial_json_and_exits_1_when_an_episode_fails(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture
+) -> None:
+    real = run_module.run_episode
+    calls = 0
+
+    def flaky(env: Any, policy: Any, episode: int, seed: int, trace: Any = None) -> Any:
+        nonlocal calls
+        calls += 1
+        if calls == 3:  # the first episode of the second cell
+            raise RuntimeError("sea state 5 broke")
+        return real(env, policy, episode, seed, trace)
+
+    monkeypatch.setattr(run_module, "run_episode", flaky)
+    out = tmp_path / "envelope.json"
+    argv = ["envelope", "--policy", "naive", "--env", "ShipLanding/TimingIrregular-v1",
+            "--sea-states", "4", "5", "--episodes", "2", "--episode-seconds", "6",
+            "--workers", "1", "--quiet", "--json", str(out)]  # fmt: skip
+    assert main(argv) == 1
+    captured = capsys.readouterr()
+    doc = json.loads(out.read_text())
+    assert doc["complete"] is False
+    first, second = doc["cells"]
+    assert first["results"]["naive"]["complete"] and second["results"] == {}
+    assert "policy naive on ShipLanding/TimingIrregular-v1: episode 0 (seed " in captured.err
+    assert "failed: RuntimeError: sea state 5 broke" in captured.err
+    assert "Stopped by a failed episode after 2 episodes" in captured.out
+
+
 # --- a lost Ray node -------------------------------------------------------------------
 
 

@@ -214,31 +214,32 @@ def main(argv: Sequence[str] | None = None) -> int:
     except UsageError as exc:
         print(f"ship-landing: error: {exc}", file=sys.stderr)
         return 2
-    from agents.evaluation.run import (
-        SIGINT_STATUS,
-        SIGTERM_STATUS,
-        EvaluationFailed,
-        Terminated,
-        sigterm_interrupts,
-    )
-
     try:
-        with warnings.catch_warnings(), sigterm_interrupts():
+        with warnings.catch_warnings():
             quiet_version_note()
             one_line_notes()
-            return int(args.func(args))
+            from agents.evaluation.run import sigterm_interrupts  # SIGTERM as Ctrl-C
+
+            with sigterm_interrupts():
+                return int(args.func(args))
     except (ValueError, FileNotFoundError) as exc:
         print(f"ship-landing: error: {exc}", file=sys.stderr)
         return 2
-    except EvaluationFailed as exc:
-        print(f"ship-landing: error: {exc.message}", file=sys.stderr)
-        return 1
-    except Terminated:
-        print("ship-landing: terminated by SIGTERM", file=sys.stderr)
-        return SIGTERM_STATUS
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:
+        from agents.evaluation.run import SIGINT_STATUS, SIGTERM_STATUS, Terminated
+
+        if isinstance(exc, Terminated):
+            print("ship-landing: terminated by SIGTERM", file=sys.stderr)
+            return SIGTERM_STATUS
         print("ship-landing: interrupted", file=sys.stderr)
         return SIGINT_STATUS
+    except Exception as exc:
+        from agents.evaluation.run import EvaluationFailed
+
+        if not isinstance(exc, EvaluationFailed):
+            raise
+        print(f"ship-landing: error: {exc.message}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

@@ -8,7 +8,6 @@ the printed table and in ``--json`` come from one function (:func:`summarize`).
 from __future__ import annotations
 
 import math
-import os
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -16,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from agents.jsontext import json_text
+from agents.jsontext import json_text, write_text_replacing
 
 # Every ``info["outcome"]`` the environments report (envs.judge.OUTCOMES); re-exported here.
 from ship_landing_env.envs.judge import OUTCOMES
@@ -73,6 +72,12 @@ class EpisodeResult:
     commit_time_s: float | None = None
     """Simulated time of the last commit on a Timing id (the one a touchdown follows;
     None when the policy never committed or the id has no commit)."""
+    deck_t0_s: float | None = None
+    """The sea's phase at the episode's start (s into the deck model): with the seed and
+    :attr:`sea`, what says which sea the episode met (None: not known)."""
+    deck_start: tuple[float, float, float] | None = None
+    """The deck's [heave m, pitch rad, roll rad] at the episode's start (the deck
+    model at :attr:`deck_t0_s`): the same for every policy in episode ``i`` of a seed."""
 
     def record(self) -> dict[str, Any]:
         """The episode as a JSON record (its seed reproduces it; the wall time, which
@@ -258,9 +263,9 @@ def write_json(
 
     ``complete`` is false when the run was interrupted: each result then counts
     only the episodes that finished (``episodes`` says how many). The file is
-    written to a temporary name first and renamed, so it is never half-written."""
+    written to a temporary name first and renamed, so it is never half-written; only a
+    regular file is replaced (:func:`agents.jsontext.write_text_replacing`)."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     doc = {
         "complete": bool(complete),
         "results": [s.to_json() for s in summaries],
@@ -273,10 +278,4 @@ def write_json(
             {"policy": s.policy, "env": s.env, "records": [r.record() for r in res]}
             for s, res in zip(summaries, episodes)
         ]
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    try:
-        tmp.write_text(json_text(doc))
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
-    return path
+    return write_text_replacing(path, json_text(doc))

@@ -248,7 +248,7 @@ def check_seed(seed: Any) -> int | None:
         return None
     if isinstance(seed, (bool, np.bool_)):
         raise ArgumentTypeError(f"seed: must be None or an integer >= 0, got {describe(seed)}")
-    return seed  # type: ignore[no-any-return]  # Gymnasium checks the rest
+    return seed  # Gymnasium checks the rest (a Python integer >= 0)
 
 
 def check_commit_action(action: Any) -> bool:

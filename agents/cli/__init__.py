@@ -199,13 +199,17 @@ def _build_parser() -> argparse.ArgumentParser:
     from agents.cli.listing import add_list_parser
 
     add_list_parser(sub)
+    from agents.cli._args import add_trust_flag
+
+    for name in ("evaluate", "envelope", "replay"):  # the subcommands loading saved agents
+        add_trust_flag(sub.choices[name])
     return p
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``ship-landing``: 0 on success, 2 on a bad argument (one line on
     stderr naming the flag), 130 when interrupted by Ctrl-C."""
-    from agents.cli._args import UsageError
+    from agents.cli._args import UsageError, trusting_agent_files
     from agents.cli._warnings import one_line_notes, quiet_version_note
 
     try:
@@ -213,8 +217,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except UsageError as exc:
         print(f"ship-landing: error: {exc}", file=sys.stderr)
         return 2
+    trust = bool(getattr(args, "trust_agent_files", False))
     try:
-        with warnings.catch_warnings():
+        with warnings.catch_warnings(), trusting_agent_files(trust):
             quiet_version_note()
             one_line_notes()
             return int(args.func(args))

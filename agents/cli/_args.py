@@ -9,11 +9,12 @@ The same checks serve argparse (as ``type=``) and namespaces built in code
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
 import os
 import re
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any, NoReturn
 
@@ -23,6 +24,7 @@ __all__ = [
     "WORKERS_MAX",
     "CLIParser",
     "UsageError",
+    "add_trust_flag",
     "check_env_id",
     "check_int",
     "check_output",
@@ -31,6 +33,7 @@ __all__ = [
     "plain_text",
     "prepare_output",
     "seconds",
+    "trusting_agent_files",
 ]
 
 EPISODES_MAX = 1_000_000
@@ -178,3 +181,37 @@ def prepare_output(flag: str, value: str | None, folder: bool = False) -> None:
         (path if folder else path.parent).mkdir(parents=True, exist_ok=True)
     except OSError as err:
         raise ValueError(f"{flag}: cannot create {path}: {err.strerror or err}") from None
+
+
+TRUST_HELP = (
+    "load saved agents (model zips, their pickled statistics, ensemble members) that are "
+    "not shipped with the package without the warning that they can run code; use it only "
+    "for agents you trust"
+)
+
+
+def add_trust_flag(parser: argparse.ArgumentParser) -> None:
+    """Add ``--trust-agent-files`` (:mod:`agents.policies.trust`) to a subcommand
+    that loads saved agents."""
+    parser.add_argument("--trust-agent-files", action="store_true", help=TRUST_HELP)
+
+
+@contextlib.contextmanager
+def trusting_agent_files(on: bool) -> Iterator[None]:
+    """With ``on``: every agent file is trusted while the block runs, in this
+    process and in the worker processes it starts (they inherit
+    :data:`agents.policies.trust.TRUST_ENV`); the variable is restored after."""
+    if not on:
+        yield
+        return
+    from agents.policies.trust import TRUST_ENV
+
+    before = os.environ.get(TRUST_ENV)
+    os.environ[TRUST_ENV] = "1"
+    try:
+        yield
+    finally:
+        if before is None:
+            os.environ.pop(TRUST_ENV, None)
+        else:
+            os.environ[TRUST_ENV] = before

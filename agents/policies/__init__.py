@@ -26,11 +26,13 @@ if TYPE_CHECKING:
         resolve_policy_path,
         unregister_policy,
     )
+    from agents.policies.trust import UntrustedFileWarning
 
 __all__ = [
     "Policy",
     "PolicyEntry",
     "SB3Policy",
+    "UntrustedFileWarning",
     "make_policy",
     "needs_oracle_forecast",
     "policy_entries",
@@ -43,6 +45,8 @@ __all__ = [
 
 
 def __getattr__(name: str) -> Any:
+    if name == "UntrustedFileWarning":
+        return importlib.import_module("agents.policies.trust").UntrustedFileWarning
     if name in __all__:
         return getattr(importlib.import_module("agents.policies.registry"), name)
     raise AttributeError(f"module 'agents.policies' has no attribute {name!r}")

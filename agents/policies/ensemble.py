@@ -15,8 +15,10 @@ An ensemble is a JSON *manifest*, ``NAME.ensemble.json``::
     {"members": ["runs/d1/model.zip", "runs/d1_s1/model.zip", "runs/d1_s2/model.zip"],
      "combine": "median", "env_id": "ShipLanding/Landing-v1"}
 
-* ``members``: two or more saved agents (``.zip`` paths or run folders, relative to
-  the manifest's folder, or shipped policy names), each loaded by
+* ``members``: two to :data:`~agents.policies.trust.ENSEMBLE_MEMBERS_MAX` (64)
+  saved agents: ``.zip`` paths or run folders relative to the manifest's folder
+  (beside it or below it: an absolute path or a ``..`` component is refused, and
+  nothing is looked up in the current folder), or shipped policy names; each loaded by
   :class:`~agents.policies.sb3.SB3Policy` with its own VecNormalize statistics and
   sidecar. All must be ``end_to_end`` agents with the same decision rate, so their
   held commands change at the same control steps.
@@ -27,13 +29,17 @@ An ensemble is a JSON *manifest*, ``NAME.ensemble.json``::
   key is a record for people.
 
 ``ship-landing evaluate --policy PATH.ensemble.json`` loads one, as does a shipped
-name whose manifest is in ``assets/policies``.
+name whose manifest is in ``assets/policies``. The manifest is plain JSON, but its
+members are model zips and pickles, which can run code when loaded: members that
+are not shipped are loaded after an
+:class:`~agents.policies.trust.UntrustedFileWarning` (``trusted=True`` silences it;
+:mod:`agents.policies.trust`).
 """
 
 from __future__ import annotations
 
 import json
-from pathlib import Path
+from pathlib import Path, PurePosixPath, PureWindowsPath
 from typing import Any
 
 import numpy as np
@@ -41,9 +47,11 @@ from numpy.typing import NDArray
 
 from agents.envinfo import EnvFacts
 from agents.policies.registry import ENSEMBLE_SUFFIX, resolve_policy_path
+from agents.policies.trust import ENSEMBLE_MEMBERS_MAX
 
 __all__ = [
     "COMBINES",
+    "ENSEMBLE_MEMBERS_MAX",
     "ENSEMBLE_SUFFIX",
     "EnsemblePolicy",
     "ensemble_metadata",
@@ -65,7 +73,7 @@ def read_manifest(path: Path) -> dict[str, Any]:
     """The manifest at ``path``, checked: ``ValueError`` naming the field otherwise."""
     try:
         data = json.loads(Path(path).read_text())
-    except (OSError, json.JSONDecodeError) as err:
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as err:
         raise ValueError(f"ensemble {path}: cannot read the manifest ({err})") from None
     if not isinstance(data, dict):
         raise ValueError(f"ensemble {path}: the manifest must be a JSON object")
@@ -75,10 +83,18 @@ def read_manifest(path: Path) -> dict[str, Any]:
         or len(members) < 2
         or not all(isinstance(m, str) and m for m in members)
     ):
+        shown = members if not isinstance(members, list) or len(members) < 8 else "[...]"
         raise ValueError(
             f"ensemble {path}: members must be a list of two or more agent paths or names, "
-            f"got {members!r}"
+            f"got {shown!r}"
         )
+    if len(members) > ENSEMBLE_MEMBERS_MAX:
+        raise ValueError(
+            f"ensemble {path}: members lists {len(members)} agents, more than the limit of "
+            f"{ENSEMBLE_MEMBERS_MAX}"
+        )
+    for m in members:
+        _check_member_path(path, m)
     combine = data.get("combine", "median")
     if combine not in COMBINES:
         raise ValueError(
@@ -90,14 +106,44 @@ def read_manifest(path: Path) -> dict[str, Any]:
     return data
 
 
+def _check_member_path(path: Path, member: str) -> None:
+    """``ValueError`` naming the manifest and the member unless ``member`` is a path
+    relative to the manifest's folder without ``..`` (or a name)."""
+    for pure in (PurePosixPath(member), PureWindowsPath(member)):
+        if pure.is_absolute() or pure.anchor:
+            raise ValueError(
+                f"ensemble {path}: member {member!r} is an absolute path; members are paths "
+                "relative to the manifest's folder, or shipped names"
+            )
+        if ".." in pure.parts:
+            raise ValueError(
+                f"ensemble {path}: member {member!r} leaves the manifest's folder (..); "
+                "members are paths relative to the manifest's folder, or shipped names"
+            )
+
+
+def _member_target(path: Path, member: str) -> Path | None:
+    """A member's file or folder beside the manifest, or its shipped (or
+    registered) name's entry; never a path looked up in the current folder."""
+    from agents.policies.registry import policy_names, shipped_policy_names
+
+    candidate = Path(path).parent / member
+    if candidate.exists():
+        return resolve_policy_path(str(candidate))
+    if member in policy_names():
+        return resolve_policy_path(member)
+    shipped = ", ".join(shipped_policy_names())
+    raise ValueError(
+        f"ensemble {path}: member {member!r} is neither a file beside the manifest "
+        f"({candidate} does not exist) nor a shipped agent ({shipped})"
+    )
+
+
 def _member_zips(path: Path, members: list[str]) -> list[Path]:
     """The ``.zip`` files of a manifest's ``members`` (names and relative paths resolved)."""
-    base = Path(path).parent
     out: list[Path] = []
     for m in members:
-        candidate = base / m
-        target = str(candidate) if candidate.exists() else m
-        zip_path = resolve_policy_path(target)
+        zip_path = _member_target(path, m)
         if zip_path is None or is_manifest(zip_path):
             raise ValueError(
                 f"ensemble {path}: member {m!r} must be a saved agent, not a scripted rule "
@@ -144,12 +190,13 @@ class EnsemblePolicy:
     alone (its decision rate, its statistics) and the command flown is the
     per-component median (or mean) of their held commands."""
 
-    def __init__(self, path: Path, facts: EnvFacts) -> None:
+    def __init__(self, path: Path, facts: EnvFacts, trusted: bool = False) -> None:
         from agents.policies.sb3 import SB3Policy
 
         data = read_manifest(path)
         self.path, self.facts, self.combine = Path(path), facts, str(data.get("combine", "median"))
-        self.members = [SB3Policy(p, facts) for p in _member_zips(path, data["members"])]
+        zips = _member_zips(path, data["members"])
+        self.members = [SB3Policy(p, facts, trusted=trusted) for p in zips]
         for m in self.members:
             if not m.end_to_end:
                 raise ValueError(

@@ -153,7 +153,7 @@ class PolicyEntry:
 @dataclass(frozen=True)
 class FileFamily:
     """A kind of saved policy file: how its name ends, the class that loads it
-    (``load(path, facts) -> Policy``) and the function that reads its training
+    (``load(path, facts, trusted=False) -> Policy``) and the function that reads its training
     record (``metadata(path) -> dict``, with ``env_id``), both by path."""
 
     family: str
@@ -367,13 +367,16 @@ def needs_oracle_forecast(name: str) -> bool:
     return policy_env_kwargs(name).get("forecaster") == "oracle"
 
 
-def make_policy(name_or_path: str, env: Any) -> Policy:
+def make_policy(name_or_path: str, env: Any, trusted: bool = False) -> Policy:
     """A policy for ``env`` by registered name (the scripted rules ``naive``,
     ``reactive``, ``forecast``, ``oracle`` and any :func:`register_policy` added),
     shipped SB3 name (``ppo_timing``, ``ppo_landing``, ...), ``.zip`` path, ensemble
     manifest (:mod:`agents.policies.ensemble`) or run folder
-    (:func:`resolve_policy_path`). Saved agents unpickle their VecNormalize
-    statistics, which can run code: load only agents you trust.
+    (:func:`resolve_policy_path`). Saved agents unpickle entries of their model
+    zip and their VecNormalize statistics, which can run code: load only agents
+    you trust. A saved agent that is not shipped is loaded after an
+    :class:`~agents.policies.trust.UntrustedFileWarning`; ``trusted=True``
+    silences it (:mod:`agents.policies.trust`).
 
     ``oracle`` needs the env built with ``forecaster="oracle"`` (the evaluator
     does that); it raises ``ValueError`` otherwise."""
@@ -383,13 +386,14 @@ def make_policy(name_or_path: str, env: Any) -> Policy:
     facts = env_facts(env)  # first: a wrong env is the error, whatever the name
     path = resolve_policy_path(name_or_path)
     assert path is not None
-    return _load(path, facts)
+    return _load(path, facts, trusted)
 
 
-def _load(path: Path, facts: EnvFacts) -> Policy:
-    """The saved policy in ``path``, loaded by its file family's ``load``."""
+def _load(path: Path, facts: EnvFacts, trusted: bool = False) -> Policy:
+    """The saved policy in ``path``, loaded by its file family's ``load``
+    (``load(path, facts, trusted=...)``)."""
     family = file_family(path) or FILE_FAMILIES[-1]  # any other file: an SB3 zip
-    policy: Policy = _import(family.load)(path, facts)
+    policy: Policy = _import(family.load)(path, facts, trusted=trusted)
     return policy
 
 

@@ -8,15 +8,22 @@ agent acts on plain ``Landing-v0`` / ``Timing-v0`` observations like the
 scripted policies. Two layouts are understood (see :class:`SB3Policy`): the
 ``train.json`` sidecar of ``scripts/train_agent.py`` and rl-zoo3's run folder.
 
-Loading unpickles the VecNormalize statistics (``vecnormalize.pkl``), and
-unpickling can run code: load only agents you trust, as with SB3's own ``load``.
+Loading unpickles entries of the model zip (SB3 does, even without a ``.pkl``)
+and the VecNormalize statistics (``vecnormalize.pkl``), and unpickling can run
+code: load only agents you trust, as with SB3's own ``load``. A file that is not
+shipped with the package is loaded after an
+:class:`~agents.policies.trust.UntrustedFileWarning` (``trusted=True`` silences
+it), and a zip is checked against
+:data:`~agents.policies.trust.ZIP_INFLATED_MAX_BYTES` first
+(:mod:`agents.policies.trust`).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import inspect
 import json
-import pickle
+import math
 from pathlib import Path
 from typing import Any
 
@@ -42,12 +49,22 @@ from agents.features.end_to_end import (
 )
 from agents.policies.registry import policy_metadata as registry_metadata
 from agents.policies.scripted import LandingFlight, landing_command
+from agents.policies.trust import check_zip, load_pickle, warn_untrusted
 from ship_landing_env.obs import unpack_observation
 
-__all__ = ["ALGOS", "SB3Policy", "policy_metadata", "saved_agent_zip", "zip_metadata"]
+__all__ = [
+    "ALGOS",
+    "DECISION_INTERVAL_MAX_S",
+    "SB3Policy",
+    "policy_metadata",
+    "saved_agent_zip",
+    "zip_metadata",
+]
 
 ALGOS: tuple[str, ...] = ("a2c", "ddpg", "dqn", "ppo", "sac", "td3")
 """``algo`` values a saved agent may name (the Stable-Baselines3 algorithms)."""
+DECISION_INTERVAL_MAX_S = 60.0
+"""Largest sidecar ``decision_interval_s`` (s); it must be in ``(0, 60]``."""
 
 _ZOO_WRAPPERS: dict[str, str] = {
     f"{cls.__module__}.{cls.__qualname__}": name for name, cls in WRAPPERS.items() if cls
@@ -214,8 +231,10 @@ def zip_metadata(zip_path: Path) -> dict[str, Any]:
     if meta_path is not None:
         try:
             meta = json.loads(meta_path.read_text())
-        except json.JSONDecodeError as err:
+        except (json.JSONDecodeError, UnicodeDecodeError) as err:
             raise ValueError(f"policy: {meta_path}: not JSON ({err})") from None
+        except OSError as err:
+            raise ValueError(f"policy: cannot read {meta_path} ({err.strerror or err})") from None
         if not isinstance(meta, dict):
             raise ValueError(f"policy: {meta_path}: must be a JSON object")
         return meta
@@ -243,6 +262,43 @@ def vecnormalize_path(zip_path: Path) -> Path | None:
     return None
 
 
+def _decision_interval(path: Path, value: Any) -> float:
+    """The sidecar's ``decision_interval_s``: a number in ``(0, 60]`` s, else
+    ``ValueError`` naming the agent and the range."""
+    ok = isinstance(value, (int, float)) and not isinstance(value, bool)
+    if not ok or not (0.0 < float(value) <= DECISION_INTERVAL_MAX_S):
+        raise ValueError(
+            f"policy {path}: decision_interval_s must be a number of seconds in "
+            f"(0, {DECISION_INTERVAL_MAX_S:g}], got {value!r}"
+        )
+    return float(value)
+
+
+_FLIGHT_FIELDS = {f.name: f for f in dataclasses.fields(LandingFlight)}
+
+
+def _flight_keywords(path: Path, value: Any) -> dict[str, Any]:
+    """The sidecar's ``flight``: an object of :class:`LandingFlight` fields (finite
+    numbers; ``follow_deck`` true or false), else ``ValueError`` naming the key."""
+    if value is None:
+        return {}
+    if not isinstance(value, dict):
+        raise ValueError(f"policy {path}: flight must be a JSON object, got {value!r}")
+    unknown = sorted(set(value) - set(_FLIGHT_FIELDS))
+    if unknown:
+        raise ValueError(
+            f"policy {path}: flight has no key {', '.join(map(repr, unknown))}; "
+            f"allowed: {', '.join(_FLIGHT_FIELDS)}"
+        )
+    for key, v in value.items():
+        if key == "follow_deck":
+            if not isinstance(v, bool):
+                raise ValueError(f"policy {path}: flight.follow_deck must be true or false")
+        elif not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(float(v)):
+            raise ValueError(f"policy {path}: flight.{key} must be a finite number, got {v!r}")
+    return dict(value)
+
+
 class SB3Policy:
     """A saved SB3 agent acting on the raw environment.
 
@@ -252,7 +308,9 @@ class SB3Policy:
     held in between, exactly as during training. Per-env decision state is
     reset where ``episode_start`` is true.
 
-    **Files.** ``path`` is the model ``NAME.zip``. Beside it:
+    **Files.** ``path`` is the model ``NAME.zip`` (SB3 unpickles entries of it,
+    so load only agents you trust; it may inflate to at most
+    :data:`~agents.policies.trust.ZIP_INFLATED_MAX_BYTES`). Beside it:
 
     * VecNormalize statistics, ``NAME_vecnormalize.pkl`` or ``vecnormalize.pkl``
       (optional; unpickled, so load only agents you trust);
@@ -271,7 +329,8 @@ class SB3Policy:
       (:class:`~agents.features.end_to_end.EndToEnd`: the agent's action is the
       Landing env's velocity command, held for one decision) or ``"none"``
       (default: the raw observation, one action per control step);
-    * ``decision_interval_s``: seconds per decision with a wrapper (default 0.5);
+    * ``decision_interval_s``: seconds per decision with a wrapper, in ``(0, 60]``
+      (:data:`DECISION_INTERVAL_MAX_S`; default 0.5);
     * ``decision_hz``: decisions per second with ``"end_to_end"`` (default 5);
     * ``features``: with ``"end_to_end"`` one of
       :data:`~agents.features.end_to_end.E2E_FEATURES` (default ``"obs"``); else the
@@ -280,7 +339,8 @@ class SB3Policy:
       :data:`~agents.features.decisions.FEATURE_ALIASES` (default ``"combined"``,
       the oldest set; ``scripts/train_agent.py`` always writes it);
     * ``flight``: Landing-v0, keyword arguments of
-      :class:`~agents.policies.scripted.LandingFlight` (default ``{}``);
+      :class:`~agents.policies.scripted.LandingFlight` (default ``{}``; finite
+      numbers, ``follow_deck`` true or false; any other key is refused);
     * ``commit_bias``: for a model whose action net is a
       :class:`~agents.policies.commit_head.CommitHead`, the shift of its commit
       logit (``CommitHead.commit_bias``; default 0).
@@ -300,11 +360,17 @@ class SB3Policy:
     keyword arguments as above, unset ones at the wrapper's defaults), and
     ``RUN/ENV/vecnormalize.pkl`` the statistics. The YAML is read with a safe
     loader (no code runs); other wrappers, ``frame_stack`` and
-    ``vec_env_wrapper`` are refused."""
+    ``vec_env_wrapper`` are refused.
 
-    def __init__(self, path: Path, facts: EnvFacts) -> None:
+    Files that are not shipped with the package are loaded after an
+    :class:`~agents.policies.trust.UntrustedFileWarning`; ``trusted=True``
+    silences it. Every bad file is a ``ValueError`` naming it."""
+
+    def __init__(self, path: Path, facts: EnvFacts, trusted: bool = False) -> None:
         import stable_baselines3
 
+        path = Path(path)
+        check_zip(path)  # before anything is unpacked
         meta = zip_metadata(path)
         algo_name = str(meta.get("algo", "ppo")).lower()
         if algo_name not in ALGOS:
@@ -312,16 +378,21 @@ class SB3Policy:
                 f"policy {path}: unknown algo {algo_name!r}; allowed: {', '.join(ALGOS)}"
             )
         algo: Any = getattr(stable_baselines3, algo_name.upper())
+        norm = vecnormalize_path(path)
+        warn_untrusted([path] if norm is None else [path, norm], trusted)
         try:
             self.model = algo.load(path, device="cpu")
         except Exception as err:  # SB3 raises many types for a bad archive
             raise ValueError(f"policy {path}: cannot load an SB3 model ({err})") from None
         self.path, self.facts, self.meta = path, facts, meta
-        norm = vecnormalize_path(path)
         self.vecnorm: Any = None
         if norm is not None:
-            with open(norm, "rb") as fh:
-                self.vecnorm = pickle.load(fh)
+            self.vecnorm = load_pickle(norm)
+            if not callable(getattr(self.vecnorm, "normalize_obs", None)):
+                raise ValueError(
+                    f"policy: {norm} holds a {type(self.vecnorm).__name__}, not VecNormalize "
+                    "statistics"
+                )
             self.vecnorm.training = False
         self.end_to_end = str(meta.get("wrapper", "none")) == "end_to_end"
         self._held: NDArray[np.float32] = np.zeros((0, 4), dtype=np.float32)
@@ -374,9 +445,9 @@ class SB3Policy:
     def _init_decisions(self, path: Path, facts: EnvFacts, meta: dict[str, Any]) -> int:
         wrapper = resolve_wrapper(str(meta.get("wrapper", "none")), facts.env_id)
         self.decisions = wrapper is not None
-        interval = float(meta.get("decision_interval_s", 0.5))
+        interval = _decision_interval(path, meta.get("decision_interval_s", 0.5))
         self.steps_per_decision = max(1, round(interval / facts.control_dt_s))
-        self.flight = LandingFlight(**meta.get("flight", {}))
+        self.flight = LandingFlight(**_flight_keywords(path, meta.get("flight", {})))
         try:  # the first release's names are mapped to the current ones
             self.features = feature_set(str(meta.get("features", "combined")))
         except ValueError as err:

@@ -51,6 +51,7 @@ from numpy.typing import ArrayLike, NDArray
 from predictors._validation import check_integer, check_number
 from predictors.base import check_history
 from predictors.baselines import AutoRegressive
+from predictors.limits import check_file_fields, check_file_weights
 
 __all__ = ["LongAutoRegressive", "check_std_scale", "load_ar_long", "load_choice"]
 
@@ -317,11 +318,21 @@ def read_kind_file(
     return data
 
 
+def _numeric(path: Any, key: str, value: Any) -> Any:
+    """``value`` as an array, or ``ValueError`` naming the file and the field."""
+    try:
+        return np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"path: {path}: {key} must be numbers, got {value!r:.60}") from None
+
+
 def load_choice(
     kind: str, default_file: str, path: Any, overrides: dict[str, Any], structure: tuple[str, ...]
 ) -> dict[str, Any]:
     """Keyword arguments of a forecaster from its validated-choice file, then
-    ``overrides`` (entries that are None are ignored). The file's calibrated
+    ``overrides`` (entries that are None are ignored). The file's sizes are checked
+    against :mod:`predictors.limits` first (``ValueError`` naming the file, the
+    field and the range). The file's calibrated
     ``std_scale`` applies only when no entry of ``structure`` is overridden (the
     calibration belongs to the validated model), unless ``std_scale`` is given."""
     if path is None:
@@ -329,8 +340,14 @@ def load_choice(
 
         path = assets.asset_path("forecaster", default_file)
     data = read_kind_file(path, kind)
+    config = data["config"]
+    if not isinstance(config, dict):
+        raise ValueError(f"path: {path}: config must be a JSON object, got {config!r}")
+    check_file_fields(path, config, "config.")
+    if data.get("std_scale") is not None:
+        check_file_weights(path, {"std_scale": _numeric(path, "std_scale", data["std_scale"])})
     given = {k: v for k, v in overrides.items() if v is not None}
-    kwargs: dict[str, Any] = dict(data["config"]) | given
+    kwargs: dict[str, Any] = dict(config) | given
     if "std_scale" not in given:
         same = not any(k in given for k in structure)
         kwargs["std_scale"] = data.get("std_scale", 1.0) if same else 1.0

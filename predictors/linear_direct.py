@@ -40,6 +40,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from predictors._validation import ArgumentTypeError, check_integer, check_number, describe
 from predictors.base import check_history
+from predictors.limits import check_file_fields, check_file_weights, check_npz_size
 
 __all__ = [
     "LINEAR_FORMAT_VERSION",
@@ -242,12 +243,17 @@ def load_linear_direct(path: str | Path) -> LinearDirect:
     p = Path(path)
     if not p.is_file():
         raise FileNotFoundError(f"path: no linear forecaster at {p}")
+    check_npz_size(p)
     try:
         with np.load(p, allow_pickle=False) as data:
             files = {k: data[k] for k in data.files}
         meta = json.loads(str(files.pop("meta_json")))
     except (OSError, ValueError, EOFError, zipfile.BadZipFile, KeyError) as exc:
         raise ValueError(f"path: {p} is not a readable linear forecaster: {exc}") from exc
+    if not isinstance(meta, dict):
+        raise ValueError(
+            f"path: {p} is not a readable linear forecaster: its metadata is no object"
+        )
     if meta.get("kind") != _KIND or meta.get("format_version") != LINEAR_FORMAT_VERSION:
         raise ValueError(
             f"path: {p} holds kind {meta.get('kind')!r} version {meta.get('format_version')!r}; "
@@ -255,6 +261,8 @@ def load_linear_direct(path: str | Path) -> LinearDirect:
         )
     if "weights" not in files:
         raise ValueError(f"path: {p} has no weights entry")
+    check_file_fields(p, meta)
+    check_file_weights(p, files)
     try:
         return LinearDirect(
             files["weights"],

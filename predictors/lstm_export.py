@@ -15,6 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from predictors._validation import check_integer, check_number
+from predictors.limits import check_file_fields, check_file_weights, check_npz_size
 from predictors.lstm_context import context_size
 
 __all__ = [
@@ -114,6 +115,7 @@ def load_export(path: str | Path) -> tuple[dict[str, NDArray[np.float64]], dict[
     p = Path(path)
     if not p.is_file():
         raise FileNotFoundError(f"path: no LSTM export at {p}")
+    check_npz_size(p)
     try:
         with np.load(p, allow_pickle=False) as data:
             files = {k: data[k] for k in data.files}
@@ -127,6 +129,8 @@ def load_export(path: str | Path) -> tuple[dict[str, NDArray[np.float64]], dict[
         meta = json.loads(str(files.pop("meta_json")))
     except json.JSONDecodeError as exc:
         raise ValueError(f"path: {p} has unreadable metadata: {exc}") from exc
+    if not isinstance(meta, dict) or not isinstance(meta.get("config", {}), dict):
+        raise ValueError(f"path: {p} has unreadable metadata: not a JSON object")
     if meta.get("kind") != _KIND:
         raise ValueError(f"path: {p} holds kind {meta.get('kind')!r}, expected {_KIND!r}")
     if meta.get("format_version") != EXPORT_FORMAT_VERSION:
@@ -134,11 +138,16 @@ def load_export(path: str | Path) -> tuple[dict[str, NDArray[np.float64]], dict[
             f"path: {p} has format_version {meta.get('format_version')!r}; this code reads "
             f"{EXPORT_FORMAT_VERSION}"
         )
-    cfg = check_config(meta.get("config", {}))
+    check_file_fields(p, meta.get("config", {}), "config.")
+    try:
+        cfg = check_config(meta.get("config", {}))
+    except ValueError as exc:
+        raise ValueError(f"path: {p}: {exc}") from None
     for key, shape in _expected_shapes(cfg).items():
         if key not in files or files[key].shape != shape:
             got = None if key not in files else files[key].shape
             raise ValueError(f"path: {p} entry {key!r} has shape {got}, config expects {shape}")
+    check_file_weights(p, files)
     arrays = {k: v.astype(np.float64) for k, v in files.items()}
     if not all(np.all(np.isfinite(v)) for v in arrays.values()) or np.any(arrays["std"] <= 0):
         raise ValueError(f"path: {p} holds non-finite weights or a non-positive std")

@@ -30,6 +30,7 @@ from numpy.typing import NDArray
 
 from predictors._validation import check_integer, check_number
 from predictors.base import Forecaster, TruthForecaster
+from predictors.limits import DT_MAX_S, DT_MIN_S, HORIZON_MAX, WINDOW_MAX
 from predictors.registry import forecaster_entries, forecaster_entry, forecaster_names
 from ship_landing_env.deck import CompositeSineDeck
 from ship_landing_env.envs import config as cfg
@@ -48,6 +49,9 @@ __all__ = [
 _NO_FORECASTER_DT = 0.5
 """Sample interval of the (unused) history when the env has no forecaster (s)."""
 _EPS_S = 1e-9
+_FLOAT32_OVERFLOW = float(np.finfo(np.float32).max) + 2.0**103
+"""Magnitudes from here up round to infinity when cast to float32 (the observation's
+dtype): half a unit in the last place above float32's largest value."""
 
 
 def resolve_forecaster(value: Any) -> Forecaster | None:
@@ -61,17 +65,29 @@ def resolve_forecaster(value: Any) -> Forecaster | None:
         return None
     if isinstance(value, str):
         # any registered name, the oracle too: the env binds it to each episode's deck
-        return forecaster_entry(value, "forecaster", tail=", a Forecaster instance or None").make()
+        entry = forecaster_entry(value, "forecaster", tail=", a Forecaster instance or None")
+        made: Forecaster = entry.make()
+        _check_forecaster_sizes(made, repr(value))
+        return made
     if not isinstance(value, Forecaster):
         missing = [a for a in ("dt", "window", "horizon", "predict") if not hasattr(value, a)]
         raise ValueError(
             "forecaster: expected a name, None or a predictors.Forecaster (dt, window, "
             f"horizon, predict); {type(value).__name__} lacks {', '.join(missing)}"
         )
-    check_number("forecaster.dt", value.dt, 0.0, 10.0, lo_open=True)
-    check_integer("forecaster.window", value.window, 1, 100_000)
-    check_integer("forecaster.horizon", value.horizon, 1, 10_000)
+    _check_forecaster_sizes(value, type(value).__name__)
     return value
+
+
+def _check_forecaster_sizes(fc: Forecaster, name: str) -> None:
+    """The bounds of :mod:`predictors.limits` on a forecaster's ``dt`` (0.01-10 s),
+    ``window`` (1-100,000) and ``horizon`` (1-10,000); the error names ``name``."""
+    try:
+        check_number("forecaster.dt", fc.dt, DT_MIN_S, DT_MAX_S)
+        check_integer("forecaster.window", fc.window, 1, WINDOW_MAX)
+        check_integer("forecaster.horizon", fc.horizon, 1, HORIZON_MAX)
+    except ValueError as err:
+        raise type(err)(f"{err} (forecaster {name})") from None
 
 
 def spread_forecaster_text() -> str:
@@ -259,10 +275,27 @@ class DeckObserver:
             sd = cfg.check_forecast(sd, self.horizon, f"{name} (predict_distribution std)")
             if np.any(sd < 0):
                 raise ValueError(f"forecaster {name}: predict_distribution returned a std < 0")
-            self.forecast_std = sd / self._scale
+            self.forecast_std = _fits_float32(
+                sd / self._scale, f"{name} (predict_distribution std)"
+            )
         else:
             raw = fc.predict(self.history)
-        self.forecast = cfg.check_forecast(raw, self.horizon, name) / self._scale
+        self.forecast = _fits_float32(
+            cfg.check_forecast(raw, self.horizon, name) / self._scale, name
+        )
+
+
+def _fits_float32(scaled: NDArray[np.float64], name: str) -> NDArray[np.float64]:
+    """``scaled`` (a forecast in observation units) unchanged if every entry stays
+    finite in the float32 observation; ``ValueError`` naming the forecaster otherwise."""
+    big = np.abs(scaled) >= _FLOAT32_OVERFLOW
+    if big.any():
+        rows = np.flatnonzero(big.any(axis=1)).tolist()
+        raise ValueError(
+            f"forecaster {name}: predict returned {int(big.sum())} values too large for the "
+            f"float32 observation (rows {rows}; they would be infinite there)"
+        )
+    return scaled
 
 
 class ObserverAttributes:

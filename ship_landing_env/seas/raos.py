@@ -26,15 +26,33 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass
 from functools import lru_cache
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["DOFS", "RaoTable", "load_rao_table"]
+__all__ = ["DOFS", "HYDRO_ABS_MAX", "RAO_ABS_MAX", "RaoTable", "load_rao_table", "read_rao_table"]
 
 DOFS: tuple[str, ...] = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 """Degrees of freedom of the table, in its axis order."""
+
+RAO_ABS_MAX = 1e3
+"""Largest RAO magnitude a table may hold (m/m, rad/m; the frigate's is 1.1)."""
+HYDRO_ABS_MAX = 1e15
+"""Largest magnitude of every other entry (SI; the frigate's largest, its
+hydrostatic stiffness, is 1.1e10 and its excitation 1.8e8 N/m)."""
+_ARRAYS = (
+    "omega",
+    "heading_deg",
+    "mass_matrix",
+    "hydrostatic_stiffness",
+    "viscous_damping",
+    "added_mass",
+    "radiation_damping",
+    "excitation",
+    "rao",
+)
 
 _MIRROR = np.array([1.0, -1.0, 1.0, -1.0, 1.0, -1.0])
 """Sign of each dof's excitation when waves come from the other side."""
@@ -120,9 +138,58 @@ def load_rao_table() -> RaoTable:
     """The shipped frigate table (loaded once; numpy only)."""
     from assets import asset_path
 
-    with np.load(asset_path("ship", "frigate_raos.npz")) as d:
-        arrays = {k: np.array(d[k]) for k in d.files}
-    meta = json.loads(asset_path("ship", "frigate_raos.json").read_text())
+    return read_rao_table(
+        asset_path("ship", "frigate_raos.npz"), asset_path("ship", "frigate_raos.json")
+    )
+
+
+def _check_table(path: Path, arrays: dict[str, NDArray[Any]]) -> None:
+    """Every entry of the table present, shaped alike, finite and within its bound
+    (:data:`RAO_ABS_MAX`, :data:`HYDRO_ABS_MAX`); ``ValueError`` naming the file and
+    the field otherwise (a damaged asset)."""
+    missing = [k for k in _ARRAYS if k not in arrays]
+    if missing:
+        raise ValueError(f"RAO table {path}: has no {', '.join(missing)}")
+    w, h = arrays["omega"].shape, arrays["heading_deg"].shape
+    shapes = {"omega": w, "heading_deg": h, "excitation": (*w, *h, 6), "rao": (*w, *h, 6)}
+    shapes |= {k: (6, 6) for k in ("mass_matrix", "hydrostatic_stiffness", "viscous_damping")}
+    shapes |= {k: (*w, 6, 6) for k in ("added_mass", "radiation_damping")}
+    for key in _ARRAYS:
+        a = arrays[key]
+        if len(w) != 1 or len(h) != 1 or a.shape != shapes[key] or a.dtype.kind not in "iufc":
+            raise ValueError(
+                f"RAO table {path}: {key} has shape {a.shape} and dtype {a.dtype}; expected "
+                f"numbers of shape {shapes[key] if len(w) == len(h) == 1 else '(W,) and (H,)'}"
+            )
+        limit = RAO_ABS_MAX if key == "rao" else HYDRO_ABS_MAX
+        mag = np.abs(a)
+        if not np.all(np.isfinite(mag)) or (mag.size and float(mag.max()) > limit):
+            what = "NaN or infinite" if not np.all(np.isfinite(mag)) else f"{mag.max():.3g}"
+            raise ValueError(
+                f"RAO table {path}: {key} holds NaN, infinite or too large values (largest "
+                f"magnitude {what}, limit {limit:g}): a damaged asset"
+            )
+
+
+def read_rao_table(npz_path: Path | str, json_path: Path | str) -> RaoTable:
+    """A table from its ``.npz`` arrays and ``.json`` record (the layout of
+    ``assets/ship/frigate_raos.*``), checked: ``ValueError`` naming the file and the
+    field for a missing, misshapen, non-finite or out-of-bound entry. The values of
+    a valid table are returned as they are stored."""
+    from predictors.limits import check_npz_size
+
+    npz_path, json_path = Path(npz_path), Path(json_path)
+    check_npz_size(npz_path)
+    try:
+        with np.load(npz_path, allow_pickle=False) as d:
+            arrays = {k: np.array(d[k]) for k in d.files}
+    except (OSError, ValueError, EOFError) as err:
+        raise ValueError(f"RAO table {npz_path}: cannot read it ({err})") from None
+    try:
+        meta = json.loads(json_path.read_text())
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as err:
+        raise ValueError(f"RAO table {json_path}: cannot read it ({err})") from None
+    _check_table(npz_path, arrays)
     for v in arrays.values():
         v.setflags(write=False)
     return RaoTable(

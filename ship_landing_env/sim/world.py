@@ -66,6 +66,20 @@ class ContactEvent:
     """UAV world velocity at the start of the contact substep."""
 
 
+def _load_urdf(client: bullet_client.BulletClient, name: str, **kwargs: object) -> int:
+    """``client.loadURDF`` of the shipped ``assets/vehicles/NAME``; ``ValueError``
+    naming the file when pybullet cannot load it (pybullet's own error names none)."""
+    path = asset_path("vehicles", name)
+    try:
+        body: int = client.loadURDF(str(path), **kwargs)
+    except pb.error as err:
+        raise ValueError(
+            f"vehicle asset {path}: pybullet cannot load this URDF file ({err}); "
+            "reinstall the package if the file is damaged"
+        ) from None
+    return body
+
+
 class World:
     """PyBullet client with the UAV and the ship; owns the actuator states."""
 
@@ -80,10 +94,28 @@ class World:
         c.setTimeStep(1.0 / PHYSICS_HZ)
         c.setGravity(0.0, 0.0, -9.81)
         c.setPhysicsEngineParameter(numSolverIterations=10, deterministicOverlappingPairs=1)
+        try:
+            self._load_bodies(c)
+        except BaseException:
+            c.disconnect()  # no client left behind by a damaged asset
+            raise
+        n = len(params.rotor_spin)
+        self.rotor_speeds = [0.0] * n
+        self.tilt = 0.0
+        """Collective nacelle tilt (rad), the servo's state."""
+        self.dt = 1.0 / PHYSICS_HZ
+        self._motor_alpha = 1.0 - math.exp(-self.dt / params.motor_time_constant_s)
+        self._pods: list[int] = []
+        self._closed = False
+        self.contact_log: list[int] = []
+
+    def _load_bodies(self, c: bullet_client.BulletClient) -> None:
+        """Load the UAV and the ship; ``ValueError`` naming a URDF pybullet cannot load."""
+        params = self.params
         # tiltrotor.urdf's links already merged into one body, as URDF_MERGE_FIXED_LINKS
         # merges them (the same inertial frame and collision shapes: tested), since
         # PyBullet keeps about 90 KB per load of a file it has to merge
-        self.uav = c.loadURDF(str(asset_path("vehicles", "tiltrotor_merged.urdf")))
+        self.uav = _load_urdf(c, "tiltrotor_merged.urdf")
         c.changeDynamics(
             self.uav,
             -1,
@@ -99,7 +131,7 @@ class World:
         # ever attached to it), is then given a huge mass: it keeps the velocity we
         # set, which now enters the contact solver, and the UAV's impulses barely
         # move it. Its pose and velocity are reset every substep.
-        self.ship = c.loadURDF(str(asset_path("vehicles", "ship.urdf")), useMaximalCoordinates=True)
+        self.ship = _load_urdf(c, "ship.urdf", useMaximalCoordinates=True)
         c.changeDynamics(
             self.ship,
             -1,
@@ -110,15 +142,6 @@ class World:
             angularDamping=0.0,
             activationState=pb.ACTIVATION_STATE_DISABLE_SLEEPING,
         )
-        n = len(params.rotor_spin)
-        self.rotor_speeds = [0.0] * n
-        self.tilt = 0.0
-        """Collective nacelle tilt (rad), the servo's state."""
-        self.dt = 1.0 / PHYSICS_HZ
-        self._motor_alpha = 1.0 - math.exp(-self.dt / params.motor_time_constant_s)
-        self._pods: list[int] = []
-        self._closed = False
-        self.contact_log: list[int] = []
 
     @property
     def closed(self) -> bool:

@@ -20,10 +20,8 @@ it), and a zip is checked against
 
 from __future__ import annotations
 
-import dataclasses
 import inspect
 import json
-import math
 from pathlib import Path
 from typing import Any
 
@@ -49,6 +47,7 @@ from agents.features.end_to_end import (
 )
 from agents.policies.registry import policy_metadata as registry_metadata
 from agents.policies.scripted import LandingFlight, landing_command
+from agents.policies.sidecar import DECISION_INTERVAL_MAX_S, decision_interval, flight_keywords
 from agents.policies.trust import check_zip, load_pickle, warn_untrusted
 from ship_landing_env.obs import unpack_observation
 
@@ -63,8 +62,6 @@ __all__ = [
 
 ALGOS: tuple[str, ...] = ("a2c", "ddpg", "dqn", "ppo", "sac", "td3")
 """``algo`` values a saved agent may name (the Stable-Baselines3 algorithms)."""
-DECISION_INTERVAL_MAX_S = 60.0
-"""Largest sidecar ``decision_interval_s`` (s); it must be in ``(0, 60]``."""
 
 _ZOO_WRAPPERS: dict[str, str] = {
     f"{cls.__module__}.{cls.__qualname__}": name for name, cls in WRAPPERS.items() if cls
@@ -262,43 +259,6 @@ def vecnormalize_path(zip_path: Path) -> Path | None:
     return None
 
 
-def _decision_interval(path: Path, value: Any) -> float:
-    """The sidecar's ``decision_interval_s``: a number in ``(0, 60]`` s, else
-    ``ValueError`` naming the agent and the range."""
-    ok = isinstance(value, (int, float)) and not isinstance(value, bool)
-    if not ok or not (0.0 < float(value) <= DECISION_INTERVAL_MAX_S):
-        raise ValueError(
-            f"policy {path}: decision_interval_s must be a number of seconds in "
-            f"(0, {DECISION_INTERVAL_MAX_S:g}], got {value!r}"
-        )
-    return float(value)
-
-
-_FLIGHT_FIELDS = {f.name: f for f in dataclasses.fields(LandingFlight)}
-
-
-def _flight_keywords(path: Path, value: Any) -> dict[str, Any]:
-    """The sidecar's ``flight``: an object of :class:`LandingFlight` fields (finite
-    numbers; ``follow_deck`` true or false), else ``ValueError`` naming the key."""
-    if value is None:
-        return {}
-    if not isinstance(value, dict):
-        raise ValueError(f"policy {path}: flight must be a JSON object, got {value!r}")
-    unknown = sorted(set(value) - set(_FLIGHT_FIELDS))
-    if unknown:
-        raise ValueError(
-            f"policy {path}: flight has no key {', '.join(map(repr, unknown))}; "
-            f"allowed: {', '.join(_FLIGHT_FIELDS)}"
-        )
-    for key, v in value.items():
-        if key == "follow_deck":
-            if not isinstance(v, bool):
-                raise ValueError(f"policy {path}: flight.follow_deck must be true or false")
-        elif not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(float(v)):
-            raise ValueError(f"policy {path}: flight.{key} must be a finite number, got {v!r}")
-    return dict(value)
-
-
 class SB3Policy:
     """A saved SB3 agent acting on the raw environment.
 
@@ -445,9 +405,9 @@ class SB3Policy:
     def _init_decisions(self, path: Path, facts: EnvFacts, meta: dict[str, Any]) -> int:
         wrapper = resolve_wrapper(str(meta.get("wrapper", "none")), facts.env_id)
         self.decisions = wrapper is not None
-        interval = _decision_interval(path, meta.get("decision_interval_s", 0.5))
+        interval = decision_interval(path, meta.get("decision_interval_s", 0.5))
         self.steps_per_decision = max(1, round(interval / facts.control_dt_s))
-        self.flight = LandingFlight(**_flight_keywords(path, meta.get("flight", {})))
+        self.flight = LandingFlight(**flight_keywords(path, meta.get("flight", {})))
         try:  # the first release's names are mapped to the current ones
             self.features = feature_set(str(meta.get("features", "combined")))
         except ValueError as err:

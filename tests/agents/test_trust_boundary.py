@@ -5,8 +5,11 @@ sizes, and a clear error (never a traceback) for every damaged file."""
 from __future__ import annotations
 
 import json
+import os
 import pickle
 import shutil
+import subprocess
+import sys
 import warnings
 import zipfile
 from importlib import resources
@@ -23,7 +26,7 @@ from agents.policies import trust as trust_mod
 from agents.policies.ensemble import ENSEMBLE_MEMBERS_MAX, read_manifest
 from agents.policies.registry import make_policy
 from agents.policies.sb3 import DECISION_INTERVAL_MAX_S, SB3Policy
-from agents.policies.trust import TRUST_ENV, WARNED_ENV, ZIP_INFLATED_MAX_BYTES
+from agents.policies.trust import TRUST_ENV, WARNED_ENV, ZIP_INFLATED_MAX_BYTES, warn_untrusted
 
 SHIPPED = Path(str(resources.files("assets.policies")))
 E2E = "e2e_bc_landing_v1"
@@ -151,6 +154,32 @@ def test_the_cli_warns_in_one_line_and_the_flag_silences_it(
     assert main([*argv, "--policy", str(_copy(TIMING, tmp_path / "b")), "--trust-agent-files"]) == 0
     assert "can run code" not in capsys.readouterr().err
     assert TRUST_ENV not in trust_mod.os.environ  # restored after the command
+
+
+def test_a_worker_started_after_the_warning_does_not_repeat_it(tmp_path: Path) -> None:
+    warned, other = tmp_path / "warned.zip", tmp_path / "other.zip"
+    with pytest.warns(UntrustedFileWarning):
+        warn_untrusted([warned])
+    code = (
+        "import sys, warnings\n"
+        "from agents.policies.trust import UntrustedFileWarning, warn_untrusted\n"
+        "with warnings.catch_warnings(record=True) as seen:\n"
+        "    warnings.simplefilter('always')\n"
+        "    warn_untrusted([sys.argv[1]])\n"
+        "    warn_untrusted([sys.argv[2]])\n"
+        "print(len([w for w in seen if w.category is UntrustedFileWarning]))\n"
+    )
+    root = Path(__file__).resolve().parents[2]
+    env = os.environ | {"PYTHONPATH": str(root)}  # the warned files are in os.environ
+    out = subprocess.run(
+        [sys.executable, "-c", code, str(warned), str(other)],
+        env=env,
+        cwd=root,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    assert out.stdout.strip() == "1"  # only the file the parent had not warned about
 
 
 # --- sizes -------------------------------------------------------------------------------

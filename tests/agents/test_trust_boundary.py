@@ -293,3 +293,14 @@ def test_a_folder_where_a_file_belongs_is_a_clear_error(
         trust_mod.check_zip(tmp_path / "agent.zip")
     with pytest.raises(ValueError, match="is a folder"):
         trust_mod.load_pickle(tmp_path / "agent.zip")
+
+
+@pytest.mark.parametrize("command", ["evaluate", "envelope", "replay"])
+def test_every_subcommand_that_loads_agents_takes_the_flag(command: str) -> None:
+    import argparse
+
+    from agents.cli import _build_parser
+
+    (sub,) = [a for a in _build_parser()._actions if isinstance(a, argparse._SubParsersAction)]
+    options = {o for a in sub.choices[command]._actions for o in a.option_strings}
+    assert "--trust-agent-files" in options

@@ -163,9 +163,9 @@ def _comparison(recorded: dict[str, Any], replayed: dict[str, Any]) -> str:
 def run_replay(args: argparse.Namespace) -> int:
     """Replay the chosen episode; 0 if it agrees with its record, 1 if not."""
     import ship_landing_env
-    from agents.evaluation.backends import worker_init
     from agents.evaluation.provenance import git_commit
     from agents.evaluation.run import EpisodeTrace, EvalSpec, make_eval_env, run_episode
+    from agents.evaluation.workers import worker_init
     from agents.policies.registry import make_policy
 
     doc = load_results(args.json)

@@ -11,8 +11,8 @@ which jobs finish: the same seeds give identical episodes on both backends.
   SIGINT, and Ctrl-C (or SIGTERM) ends them at once (:mod:`agents.evaluation.run`).
   A worker also ends by itself within a second when the parent dies without
   stopping it (SIGKILL): a thread waits on the parent's death pipe and polls
-  ``os.getppid()`` (:func:`_exit_with_parent`), and the resource tracker, which
-  only the parent and the workers hold open, then ends too.
+  ``os.getppid()`` (:mod:`agents.evaluation.workers`), and the resource tracker,
+  which only the parent and the workers hold open, then ends too.
 * :class:`RayBackend` (``--backend ray [--address ADDR]``): every job is a Ray
   task of one CPU. Without an address a private local Ray instance of
   ``--workers`` CPUs is started (and stopped afterwards); with ``--address auto``
@@ -35,19 +35,23 @@ is reported as a one-line error naming the ``[ray]`` extra.
 
 from __future__ import annotations
 
-import contextlib
 import importlib.util
 import logging
 import multiprocessing as mp
 import os
-import signal
 import socket
-import threading
-import time
-from collections.abc import Callable, Hashable, Iterable, Iterator
+from collections.abc import Callable, Hashable, Iterable
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Protocol
+
+from agents.evaluation.workers import (
+    pool_worker_init,
+    quiet_parent_warnings,
+    sigint_blocked,
+    stop_workers,
+    worker_init,
+)
 
 __all__ = [
     "ADDRESS_HELP",
@@ -111,102 +115,6 @@ class BackendLost(Exception):
     """The backend itself failed (a Ray node died); the message is one line."""
 
 
-# --- the worker processes -----------------------------------------------------------
-def worker_init() -> None:
-    os.environ.setdefault("OMP_NUM_THREADS", "1")
-    try:
-        import torch
-
-        torch.set_num_threads(1)
-    except ImportError:  # pragma: no cover - torch is a dependency
-        pass
-
-
-def _quiet_parent_warnings() -> None:
-    """In a worker process: no margins warning (the parent built every policy before
-    the first episode and has given it once; :mod:`agents.policies.scripted`)."""
-    import warnings
-
-    from agents.policies.scripted import UntunedMarginsWarning
-
-    warnings.simplefilter("ignore", UntunedMarginsWarning)
-
-
-PARENT_POLL_S = 0.5
-"""How often a worker checks that its parent is alive (s)."""
-
-
-def _exit_with_parent(poll_s: float = PARENT_POLL_S) -> None:
-    """In a worker process: end it (``os._exit``) as soon as its parent is gone.
-    A daemon thread waits on the parent's death pipe that ``spawn`` hands every
-    child (readable once the parent has died, however it died), and every
-    ``poll_s`` also compares ``os.getppid()`` with the parent's pid (where there
-    is no such pipe). Without it a worker blocked on the job queue outlives a
-    parent killed by SIGKILL, and keeps the resource tracker alive with it."""
-    parent = mp.parent_process()
-    pid = parent.pid if parent is not None and parent.pid else os.getppid()
-
-    def watch() -> None:
-        while True:
-            if parent is not None:
-                parent.join(poll_s)  # returns early when the parent dies
-                gone = not parent.is_alive()
-            else:  # pragma: no cover - not started by multiprocessing
-                time.sleep(poll_s)
-                gone = False
-            if gone or os.getppid() != pid:
-                os._exit(1)
-
-    threading.Thread(target=watch, name="exit-with-parent", daemon=True).start()
-
-
-def _pool_worker_init() -> None:
-    """Initializer of the worker processes: one thread each, SIGINT ignored (the
-    parent stops the workers; see :func:`_sigint_blocked`), SIGTERM at its default
-    (the parent's way to end them), an exit when the parent dies, no repeated
-    warnings."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
-    if hasattr(signal, "pthread_sigmask"):
-        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT, signal.SIGTERM})
-    _exit_with_parent()
-    worker_init()
-    _quiet_parent_warnings()
-
-
-@contextlib.contextmanager
-def _sigint_blocked() -> Iterator[None]:
-    """Block SIGINT and SIGTERM in this thread while the pool spawns its workers:
-    they inherit the mask, so a Ctrl-C cannot hit them before
-    :func:`_pool_worker_init` ignores it, and here a signal is delivered (not
-    lost) when the block ends."""
-    if not hasattr(signal, "pthread_sigmask"):  # pragma: no cover - not POSIX
-        yield
-        return
-    old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
-    try:
-        yield
-    finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, old)
-
-
-def _stop_workers(pool: ProcessPoolExecutor, grace_s: float = 1.0) -> None:
-    """Drop the queued chunks and end the workers now (SIGTERM, then SIGKILL
-    after ``grace_s``), instead of waiting for every submitted chunk."""
-    # ProcessPoolExecutor has no public way to end its workers before Python 3.14
-    # (terminate_workers); its _processes mapping is stable since 3.2.
-    procs = list((getattr(pool, "_processes", None) or {}).values())
-    for proc in procs:
-        proc.terminate()
-    pool.shutdown(wait=False, cancel_futures=True)
-    deadline = time.monotonic() + grace_s
-    for proc in procs:
-        proc.join(max(0.0, deadline - time.monotonic()))
-        if proc.is_alive():
-            proc.kill()
-            proc.join(grace_s)
-
-
 class Backend(Protocol):
     """Runs jobs; see the module docstring."""
 
@@ -257,7 +165,7 @@ class LocalBackend:
                 take(key, out)
             return
         ctx = mp.get_context("spawn")
-        pool = ProcessPoolExecutor(self.workers, mp_context=ctx, initializer=_pool_worker_init)
+        pool = ProcessPoolExecutor(self.workers, mp_context=ctx, initializer=pool_worker_init)
         todo = iter(jobs)
         pending: dict[Future[Any], Job] = {}
 
@@ -269,7 +177,7 @@ class LocalBackend:
             return True
 
         try:
-            with _sigint_blocked():  # the workers are spawned by the first submits
+            with sigint_blocked():  # the workers are spawned by the first submits
                 while len(pending) < self.max_in_flight and submit():
                     pass
             while pending:
@@ -288,7 +196,7 @@ class LocalBackend:
                 while len(pending) < self.max_in_flight and submit():
                     pass
         except BaseException:
-            _stop_workers(pool)
+            stop_workers(pool)
             raise
         pool.shutdown()
 
@@ -325,7 +233,7 @@ def _ray_job(fn: Callable[..., Any], *args: Any) -> Any:
     """What a Ray task runs: one thread per worker and no repeated warnings, as in
     the local processes."""
     worker_init()
-    _quiet_parent_warnings()
+    quiet_parent_warnings()
     return fn(*args)
 
 
@@ -383,7 +291,6 @@ def _split_address(address: str) -> tuple[str, int]:
 def _auto_address() -> str:
     """The address ``auto`` stands for: ``RAY_ADDRESS``, or the cluster that
     ``ray start --head`` recorded on this machine."""
-    import os
 
     if os.environ.get("RAY_ADDRESS") and os.environ["RAY_ADDRESS"] != "auto":
         return os.environ["RAY_ADDRESS"]

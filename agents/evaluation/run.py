@@ -24,13 +24,10 @@ time, so memory does not grow with the number of episodes beyond their results.
 
 from __future__ import annotations
 
-import contextlib
-import signal
-import threading
 import time
 from bisect import bisect_right
 from collections import OrderedDict
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -38,9 +35,20 @@ import numpy as np
 from tqdm import tqdm
 
 from agents.evaluation.backends import Backend, BackendLost, JobFailed, LocalBackend
+from agents.evaluation.ends import (
+    SIGINT_STATUS,
+    SIGTERM_STATUS,
+    EvaluationFailed,
+    EvaluationInterrupted,
+    Terminated,
+    interrupt_status,
+    sigterm_interrupts,
+)
 from agents.evaluation.scoring import EXTRA_INFO, TOUCHDOWN_STATS, EpisodeResult
 
 __all__ = [
+    "SIGINT_STATUS",
+    "SIGTERM_STATUS",
     "EpisodeFailed",
     "EpisodeTrace",
     "EvalSpec",
@@ -329,75 +337,6 @@ an interrupted run keeps every finished episode (the cost, a few kB of pickles
 per episode, did not show against episodes of 0.1-1 s)."""
 
 
-class Terminated(KeyboardInterrupt):
-    """SIGTERM, raised in the main thread by :func:`sigterm_interrupts`' handler, so
-    that a terminated run stops as on Ctrl-C (partial results, workers stopped)."""
-
-
-SIGINT_STATUS = 130
-"""Exit status of a run cut short by Ctrl-C (128 + SIGINT)."""
-SIGTERM_STATUS = 143
-"""Exit status of a run cut short by SIGTERM (128 + SIGTERM)."""
-
-
-def _raise_terminated(signum: int, frame: Any) -> None:
-    raise Terminated(f"terminated by signal {signum}")
-
-
-@contextlib.contextmanager
-def sigterm_interrupts() -> Iterator[None]:
-    """While in force, SIGTERM raises :class:`Terminated` in the main thread (the
-    previous handler is put back afterwards). Does nothing in another thread."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    old = signal.signal(signal.SIGTERM, _raise_terminated)
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGTERM, old)
-
-
-class EvaluationInterrupted(KeyboardInterrupt):
-    """Ctrl-C (or SIGTERM) during a run (:func:`evaluate_policy_episodes`,
-    :func:`run_specs`, or :func:`agents.evaluation.envelope.run_envelope`).
-    ``partial`` is what the function would have returned, holding only the
-    episodes that finished; ``exit_status`` is 130 after Ctrl-C, 143 after SIGTERM."""
-
-    def __init__(
-        self, partial: Any, what: str = "evaluation", exit_status: int = SIGINT_STATUS
-    ) -> None:
-        super().__init__(
-            f"{what} {'terminated' if exit_status == SIGTERM_STATUS else 'interrupted'}"
-        )
-        self.partial = partial
-        self.exit_status = exit_status
-
-    @property
-    def terminated(self) -> bool:
-        """Whether SIGTERM (not Ctrl-C) ended the run."""
-        return self.exit_status == SIGTERM_STATUS
-
-
-class EvaluationFailed(Exception):
-    """An episode raised (in a worker or here), a worker died, or the backend was
-    lost. ``partial`` is what the run would have returned, holding only the
-    episodes that finished; the message (one line) says which episode failed."""
-
-    def __init__(self, partial: Any, message: str) -> None:
-        super().__init__(message)
-        self.partial = partial
-        self.message = message
-
-
-def _interrupt_status(stop: BaseException) -> int:
-    return (
-        SIGTERM_STATUS
-        if isinstance(stop, Terminated)
-        else getattr(stop, "exit_status", SIGINT_STATUS)
-    )
-
-
 class Jobs(Sequence[tuple[int, tuple[Any, ...]]]):
     """The jobs of :func:`run_specs`, computed when read: job ``k`` is ``(j, (spec,
     episodes, seed, trace_episodes, setup))`` for the ``k``-th chunk of
@@ -502,7 +441,7 @@ def run_specs(
         if calls:
             backend.run(run_chunk, calls, take)
     except KeyboardInterrupt as stop:
-        raise EvaluationInterrupted(collected(), exit_status=_interrupt_status(stop)) from None
+        raise EvaluationInterrupted(collected(), exit_status=interrupt_status(stop)) from None
     except JobFailed as err:
         raise EvaluationFailed(collected(), _failure_message(err, specs)) from err
     except BackendLost as err:

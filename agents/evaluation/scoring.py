@@ -84,6 +84,8 @@ class EpisodeResult:
         does not reproduce, is left out)."""
         d = asdict(self)
         del d["wall_s"]
+        if d["deck_start"] is not None:  # a list, as it reads back from JSON
+            d["deck_start"] = list(d["deck_start"])
         return d
 
 

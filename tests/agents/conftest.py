@@ -6,11 +6,15 @@ import logging
 import os
 import signal
 import subprocess
+import sys
 from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
 import pytest
+
+if str(Path(__file__).parent) not in sys.path:  # the tests' helper modules (_*.py)
+    sys.path.insert(0, str(Path(__file__).parent))
 
 
 def _default_sigint() -> None:

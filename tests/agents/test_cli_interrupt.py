@@ -10,68 +10,25 @@ from __future__ import annotations
 
 import json
 import os
-import re
 import signal
 import subprocess
 import sys
-import threading
 import time
 from collections.abc import Callable
 from pathlib import Path
-from typing import IO
 
 import pytest
+from _subprocess_watch import EPISODES
+from _subprocess_watch import Progress as _Progress
+from _subprocess_watch import children as _children
+from _subprocess_watch import running as _running
 
 ROOT = Path(__file__).resolve().parents[2]
-EPISODES = 1000  # far more than can finish before the interrupt
 
 pytestmark = [
     pytest.mark.slow,
     pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc"),
 ]
-
-
-class _Progress:
-    """Reads the progress bar from the command's stderr: episodes done so far."""
-
-    def __init__(self, stream: IO[bytes]) -> None:
-        self.text = b""
-        self.done = 0
-        self.first = threading.Event()
-        self._thread = threading.Thread(target=self._read, args=(stream,), daemon=True)
-        self._thread.start()
-
-    def _read(self, stream: IO[bytes]) -> None:
-        while chunk := stream.read1(4096):  # type: ignore[attr-defined]
-            self.text += chunk
-            counts = re.findall(rb"\| *(\d+)/%d " % EPISODES, self.text)
-            if counts:
-                self.done = int(counts[-1])
-            if self.done >= 1:
-                self.first.set()
-
-    def stderr(self) -> str:
-        self._thread.join(5)
-        return self.text.decode(errors="replace")
-
-
-def _children(pid: int) -> dict[int, str]:
-    """Child processes of ``pid`` and their command lines."""
-    kids = {}
-    for task in Path(f"/proc/{pid}/task").iterdir():
-        for child in (task / "children").read_text().split():
-            cmdline = Path(f"/proc/{child}/cmdline").read_bytes().replace(b"\0", b" ")
-            kids[int(child)] = cmdline.decode(errors="replace")
-    return kids
-
-
-def _running(pid: int) -> bool:
-    """Whether ``pid`` is alive (a zombie awaiting its reaper is not)."""
-    try:
-        stat = Path(f"/proc/{pid}/stat").read_text()
-    except (FileNotFoundError, ProcessLookupError):
-        return False
-    return stat.rsplit(")", 1)[1].split()[0] != "Z"
 
 
 @pytest.mark.parametrize("target", ["process group", "command only"])

@@ -11,14 +11,15 @@ import re
 import signal
 import subprocess
 import sys
-import threading
 import time
 from collections.abc import Callable
 from pathlib import Path
-from typing import IO, Any
+from typing import Any
 
 import numpy as np
 import pytest
+from _subprocess_watch import EPISODES
+from _subprocess_watch import Progress as _Progress
 
 import agents.evaluation.envelope as envelope_module
 from agents.cli import main
@@ -381,32 +382,6 @@ def test_a_tiny_wind_envelope_runs(tmp_path: Path) -> None:
 
 
 # --- Ctrl-C of the real command ----------------------------------------------------------
-
-EPISODES = 1000  # far more than can finish before the interrupt
-
-
-class _Progress:
-    """Reads the progress bar from the command's stderr: episodes done so far."""
-
-    def __init__(self, stream: IO[bytes]) -> None:
-        self.text = b""
-        self.done = 0
-        self.first = threading.Event()
-        self._thread = threading.Thread(target=self._read, args=(stream,), daemon=True)
-        self._thread.start()
-
-    def _read(self, stream: IO[bytes]) -> None:
-        while chunk := stream.read1(4096):  # type: ignore[attr-defined]
-            self.text += chunk
-            counts = re.findall(rb"\| *(\d+)/%d " % EPISODES, self.text)
-            if counts:
-                self.done = int(counts[-1])
-            if self.done >= 1:
-                self.first.set()
-
-    def stderr(self) -> str:
-        self._thread.join(5)
-        return self.text.decode(errors="replace")
 
 
 @pytest.mark.slow

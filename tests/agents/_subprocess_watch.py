@@ -5,6 +5,7 @@
 from __future__ import annotations
 
 import re
+import subprocess
 import threading
 from pathlib import Path
 from typing import IO
@@ -15,15 +16,27 @@ the signal."""
 
 
 class Progress:
-    """Reads the progress bar from the command's stderr: episodes done so far."""
+    """Reads the command's output while it runs: the progress bar on stderr (episodes
+    done so far) and stdout, each in a thread of its own.
 
-    def __init__(self, stream: IO[bytes], total: int = EPISODES) -> None:
+    Both pipes are read here and nowhere else: ``Popen.communicate`` would read
+    stderr too, and whichever reader got a chunk first would keep it, so the last
+    lines (the one-line note a test looks for) could land in either."""
+
+    def __init__(self, proc: subprocess.Popen[bytes], total: int = EPISODES) -> None:
+        assert proc.stdout is not None and proc.stderr is not None
         self.text = b""
+        self.out = b""
         self.done = 0
         self.first = threading.Event()
+        self._proc = proc
         self._total = total
-        self._thread = threading.Thread(target=self._read, args=(stream,), daemon=True)
-        self._thread.start()
+        self._threads = [
+            threading.Thread(target=self._read, args=(proc.stderr,), daemon=True),
+            threading.Thread(target=self._read_out, args=(proc.stdout,), daemon=True),
+        ]
+        for thread in self._threads:
+            thread.start()
 
     def _read(self, stream: IO[bytes]) -> None:
         while chunk := stream.read1(4096):  # type: ignore[attr-defined]
@@ -34,8 +47,19 @@ class Progress:
             if self.done >= 1:
                 self.first.set()
 
+    def _read_out(self, stream: IO[bytes]) -> None:
+        while chunk := stream.read1(4096):  # type: ignore[attr-defined]
+            self.out += chunk
+
+    def wait(self, timeout: float) -> bytes:
+        """Wait for the command to end (``subprocess.TimeoutExpired`` after
+        ``timeout`` s) and return its stdout."""
+        self._proc.wait(timeout)
+        self._threads[1].join(5)
+        return self.out
+
     def stderr(self) -> str:
-        self._thread.join(5)
+        self._threads[0].join(5)
         return self.text.decode(errors="replace")
 
 

@@ -42,8 +42,7 @@ def test_ctrl_c_stops_the_workers_and_keeps_the_finished_episodes(
         "--seed", "5", "--json", str(out),
     ]  # fmt: skip
     proc = popen_interruptible(cmd, ROOT)
-    assert proc.stderr is not None
-    progress = _Progress(proc.stderr)
+    progress = _Progress(proc)
     try:
         assert progress.first.wait(180), "no episode finished"
         workers = [pid for pid, cmdline in _children(proc.pid).items() if "spawn_main" in cmdline]
@@ -54,7 +53,7 @@ def test_ctrl_c_stops_the_workers_and_keeps_the_finished_episodes(
             os.killpg(proc.pid, signal.SIGINT)
         else:
             os.kill(proc.pid, signal.SIGINT)
-        stdout, _ = proc.communicate(timeout=60)
+        stdout = progress.wait(60)
         exit_s = time.monotonic() - t0
     finally:
         if proc.poll() is None:

@@ -396,14 +396,13 @@ def test_ctrl_c_of_the_command_writes_the_partial_json(
         "--json", str(out),
     ]  # fmt: skip
     proc = popen_interruptible(cmd, ROOT)
-    assert proc.stderr is not None
-    progress = _Progress(proc.stderr)
+    progress = _Progress(proc)
     try:
         assert progress.first.wait(120), "no episode finished"
         seen = progress.done
         t0 = time.monotonic()
         os.killpg(proc.pid, signal.SIGINT)  # a terminal's Ctrl-C: the whole group
-        stdout, _ = proc.communicate(timeout=60)
+        stdout = progress.wait(60)
         exit_s = time.monotonic() - t0
     finally:
         if proc.poll() is None:

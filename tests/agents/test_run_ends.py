@@ -319,8 +319,7 @@ def _start(
         "--episodes", str(EPISODES), "--workers", "2", "--seed", "5", "--json", str(out),
     ]  # fmt: skip
     proc = popen(cmd, ROOT)
-    assert proc.stderr is not None
-    progress = _Progress(proc.stderr)
+    progress = _Progress(proc)
     assert progress.first.wait(180), "no episode finished"
     kids = _children(proc.pid)
     workers = [pid for pid, cmdline in kids.items() if "spawn_main" in cmdline]
@@ -345,7 +344,7 @@ def test_sigterm_writes_the_partial_json_exits_143_and_leaves_no_process(
             os.killpg(proc.pid, signal.SIGTERM)
         else:
             os.kill(proc.pid, signal.SIGTERM)
-        stdout, _ = proc.communicate(timeout=60)
+        stdout = progress.wait(60)
         exit_s = time.monotonic() - t0
     finally:
         if proc.poll() is None:

@@ -9,9 +9,8 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
-
-from agents.evaluation.run import EvalSpec, episode_seed
+from agents.evaluation.run import EvalSpec
+from agents.evaluation.seeding import cell_seed, envelope_episode_seed
 from ship_landing_env.deck.registry import DEFAULT_SEA, seas_taking
 from ship_landing_env.validation import check_integer, check_number
 
@@ -125,23 +124,6 @@ class Grid:
             "wind_speeds_kn": list(self.wind_speeds_kn) or None,
             "wind_directions_deg": list(self.wind_directions_deg) or None,
         }
-
-
-def cell_seed(seed: int, cell: Cell) -> int:
-    """The seed of a cell's episodes: from the envelope's seed and the cell's
-    coordinates (speed and direction to 1e-3), not from the policy or the grid."""
-    if seed < 0:
-        raise ValueError(f"seed: must be >= 0, got {seed}")
-    words = [int(seed), int(cell.sea_state), 0, 0, 0]
-    if cell.has_wind:
-        assert cell.wind_speed_kn is not None and cell.wind_direction_deg is not None
-        words[2:] = [1, round(cell.wind_speed_kn * 1000), round(cell.wind_direction_deg * 1000)]
-    return int(np.random.SeedSequence(words).generate_state(1)[0])
-
-
-def envelope_episode_seed(seed: int, cell: Cell, episode: int) -> int:
-    """The reset seed of episode ``episode`` of ``cell`` (policy-independent)."""
-    return episode_seed(cell_seed(seed, cell), episode)
 
 
 SEA_STATE_FAMILIES: tuple[str, ...] = seas_taking("sea_state")

@@ -45,6 +45,7 @@ from agents.evaluation.ends import (
     sigterm_interrupts,
 )
 from agents.evaluation.scoring import EXTRA_INFO, TOUCHDOWN_STATS, EpisodeResult
+from agents.evaluation.seeding import episode_seed
 
 __all__ = [
     "SIGINT_STATUS",
@@ -65,13 +66,6 @@ __all__ = [
     "run_specs",
     "sigterm_interrupts",
 ]
-
-
-def episode_seed(seed: int, episode: int) -> int:
-    """Seed of episode ``episode`` in an evaluation seeded ``seed`` (policy-independent)."""
-    if seed < 0 or episode < 0:
-        raise ValueError(f"seed/episode: must be >= 0, got {seed}, {episode}")
-    return int(np.random.SeedSequence([int(seed), int(episode)]).generate_state(1)[0])
 
 
 @dataclass(frozen=True, eq=False)

@@ -1,16 +1,19 @@
-"""Mutation pass over the touchdown judge and the rest rules (mutmut, in a copy).
+"""Mutation pass over the code that decides every score (mutmut, in a copy): the
+rest rules, the touchdown judge, the securing flight, the flight outcome, the
+scoring, the episode seeds and the scripted rules (:data:`MUTATE`).
 
 Copies the working tree (without ``.git``, ``.venv`` and build output) to a
 temporary directory, writes a ``[mutmut]`` section there restricted to
-``ship_landing_env/deck/rest.py`` and ``ship_landing_env/envs/judge.py`` and to the
-tests that judge them, runs ``mutmut run`` (mutmut ≥ 3, ``pip install mutmut``),
-and prints every surviving mutant's diff. The working tree is never modified.
+:data:`MUTATE` and to the tests that judge them (:data:`TESTS`), runs ``mutmut
+run`` (mutmut ≥ 3, ``pip install mutmut``), and prints every surviving mutant's
+diff. The working tree is never modified.
 
 Exit status: 0 when every mutant is killed (or listed in :data:`EQUIVALENT` with
 the reason it cannot change behaviour), 1 otherwise. Results are in
 ``docs/mutation.md``.
 
-    python -m scripts.studies.mutation_check            # 1-4 minutes on 2 cores
+    python -m scripts.studies.mutation_check            # about 30 minutes on 2 cores
+    python -m scripts.studies.mutation_check --only ship_landing_env/envs/judge.py
     python -m scripts.studies.mutation_check --keep     # keep the copy (mutmut browse there)
 """
 
@@ -26,41 +29,67 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 
-MUTATE = ("ship_landing_env/deck/rest.py", "ship_landing_env/envs/judge.py")
-TESTS = ("tests/deck/test_rest.py", "tests/envs/test_judge.py")
+MUTATE = (
+    "ship_landing_env/deck/rest.py",
+    "ship_landing_env/envs/judge.py",
+    "ship_landing_env/envs/securing.py",
+    "ship_landing_env/envs/geometry.py",
+    "agents/evaluation/scoring.py",
+    "agents/evaluation/seeding.py",
+    "agents/policies/scripted.py",
+)
+"""The modules mutated: every outcome, success rate and interval reported passes
+through them."""
+TESTS = (
+    "tests/deck/test_rest.py",
+    "tests/envs/test_judge.py",
+    "tests/envs/test_securing.py",
+    "tests/envs/test_gear.py",
+    "tests/envs/test_geometry.py",
+    "tests/agents/test_scoring.py",
+    "tests/agents/test_seeding.py",
+    "tests/agents/test_scripted_rules.py",
+    "tests/agents/test_policies.py",
+    "tests/agents/test_margin_warnings.py",
+)
+"""The tests run against each mutant (mutmut runs only those that reach the
+mutated function, fastest first)."""
+SOURCES = ("agents", "ship_landing_env")
 COPY = ("agents", "assets", "predictors", "ship_landing_env", "tests", "pyproject.toml")
 
 EQUIVALENT: dict[str, str] = {}
-"""Mutant name → why it cannot change behaviour (none at present)."""
+"""Mutant name → why it cannot change behaviour."""
 
 _RESULT = re.compile(r"^\s*(\S+__mutmut_\d+): (\w+)", re.MULTILINE)
 
 
 @dataclass
 class Args:
-    """Mutation pass (mutmut) over ship_landing_env/deck/rest.py and envs/judge.py."""
+    """Mutation pass (mutmut) over the modules that decide the scores."""
 
+    only: tuple[str, ...] = ()
+    """Mutate only these of :data:`MUTATE` (default: all)."""
     keep: bool = False
     """Keep the temporary copy (its path is printed)."""
     mutmut: str = str(Path(sys.executable).with_name("mutmut"))
     """The mutmut executable (mutmut >= 3)."""
 
 
-def _setup_cfg() -> str:
+def _setup_cfg(mutate: tuple[str, ...]) -> str:
     def lines(values: tuple[str, ...]) -> str:
         return "\n    ".join(values)
 
     return (
         "[mutmut]\n"
-        "source_paths=ship_landing_env\n"
-        f"only_mutate={lines(MUTATE)}\n"
+        f"source_paths={lines(SOURCES)}\n"
+        f"only_mutate={lines(mutate)}\n"
         f"pytest_add_cli_args_test_selection={lines(TESTS)}\n"
-        "also_copy=agents\n    assets\n    predictors\n"
+        "also_copy=assets\n    predictors\n"
         "pytest_add_cli_args=-p\n    no:cacheprovider\n"
     )
 
 
-def _copy_tree(dest: Path) -> None:
+def _copy_tree(dest: Path, mutate: tuple[str, ...]) -> None:
     ignore = shutil.ignore_patterns("__pycache__", "*.pyc", ".pytest_cache", "mutants")
     for name in COPY:
         src = ROOT / name
@@ -68,7 +97,7 @@ def _copy_tree(dest: Path) -> None:
             shutil.copytree(src, dest / name, ignore=ignore)
         else:
             shutil.copy2(src, dest / name)
-    (dest / "setup.cfg").write_text(_setup_cfg())
+    (dest / "setup.cfg").write_text(_setup_cfg(mutate))
 
 
 def main(args: Args) -> int:
@@ -80,12 +109,18 @@ def main(args: Args) -> int:
 
 
 def _run(args: Args) -> int:
+    unknown = sorted(set(args.only) - set(MUTATE))
+    if unknown:
+        print(f"--only: not a mutated module: {unknown} (one of {list(MUTATE)})", file=sys.stderr)
+        return 2
+    mutate = args.only or MUTATE
     work = Path(tempfile.mkdtemp(prefix="mutation_check_"))
     try:
-        _copy_tree(work)
-        run = subprocess.run([args.mutmut, "run"], cwd=work, capture_output=True, text=True)
+        _copy_tree(work, mutate)
+        print(f"mutating {len(mutate)} modules in {work} (mutmut shows its progress)", flush=True)
+        run = subprocess.run([args.mutmut, "run"], cwd=work)  # its progress on the terminal
         if run.returncode != 0:
-            print(run.stdout[-2000:], run.stderr[-4000:], sep="\n", file=sys.stderr)
+            print(f"mutmut run failed (exit {run.returncode})", file=sys.stderr)
             return 2
         res = subprocess.run(
             [args.mutmut, "results", "--all", "true"], cwd=work, capture_output=True, text=True
@@ -101,7 +136,7 @@ def _run(args: Args) -> int:
         for name in alive:
             shown = subprocess.run([args.mutmut, "show", name], cwd=work, capture_output=True)
             print(shown.stdout.decode(errors="replace"))
-        per_file = {f: sum(1 for m in status if m.startswith(_module(f))) for f in MUTATE}
+        per_file = {f: sum(1 for m in status if m.startswith(_module(f))) for f in mutate}
         print(
             f"mutants tried: {len(status)} ({', '.join(f'{f}: {n}' for f, n in per_file.items())})"
         )

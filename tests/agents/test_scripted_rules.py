@@ -1,0 +1,412 @@
+"""The scripted rules decision by decision, on hand-built observations: the
+touchdown-time model, the centring and decision-height gates, the Landing command
+(gains, the lateral speed limit, deck following), the Timing-v2 station and
+wave-off checks, and each rule's test. Whole episodes are in ``test_policies.py``."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import ship_landing_env  # noqa: F401  (registers the ids)
+from agents.envinfo import EnvFacts, env_facts
+from agents.policies.rest_forecast import RestMargins
+from agents.policies.scripted import (
+    RULES,
+    STATION_HEIGHT_TOL_M,
+    STATION_SPEED_TOL_MPS,
+    LandingFlight,
+    ScriptedPolicy,
+    descent_touchdown_in_s,
+    landing_centred,
+    landing_command,
+    landing_descends,
+    landing_touchdown_in_s,
+)
+from ship_landing_env.deck.rest import pad_vertical_velocity_from_motion
+from ship_landing_env.obs import Observation
+
+STILL = np.zeros((20, 3))
+"""A forecast of a deck at rest over the whole horizon."""
+pytestmark = pytest.mark.filterwarnings(
+    "ignore::agents.policies.scripted.UntunedMarginsWarning"  # tested in test_margin_warnings.py
+)
+ROLLING = np.tile([0.0, 0.0, 0.2], (20, 1))
+"""A forecast of a deck rolled 0.2 rad (11°) throughout: never at rest."""
+
+
+def _facts(env_id: str) -> EnvFacts:
+    env = gym.make(env_id)
+    try:
+        return env_facts(env)
+    finally:
+        env.close()
+
+
+@pytest.fixture(scope="module")
+def landing() -> EnvFacts:
+    return _facts("ShipLanding/Landing-v1")
+
+
+@pytest.fixture(scope="module")
+def timing2() -> EnvFacts:
+    return _facts("ShipLanding/Timing-v2")
+
+
+@pytest.fixture(scope="module")
+def timing0() -> EnvFacts:
+    return _facts("ShipLanding/Timing-v0")
+
+
+def obs(
+    pos: tuple[float, float, float] = (0.0, 0.0, 3.39),
+    vel: tuple[float, float, float] = (0.0, 0.0, 0.0),
+    yaw: float = 0.0,
+    deck: tuple[float, float, float] = (0.0, 0.0, 0.0),
+    rates: tuple[float, float, float] = (0.0, 0.0, 0.0),
+    forecast: np.ndarray = STILL,
+    committed: bool | None = None,
+    elapsed: float | None = None,
+    age: float = 0.0,
+) -> Observation:
+    return Observation(
+        pos_rel_pad_m=np.array(pos, dtype=float),
+        vel_rel_pad_mps=np.array(vel, dtype=float),
+        attitude_rad=np.array([0.0, 0.0, yaw]),
+        body_rates_radps=np.zeros(3),
+        deck_measured=np.array(deck, dtype=float),
+        deck_rates_measured=np.array(rates, dtype=float),
+        forecast_age_s=age,
+        forecast=np.asarray(forecast, dtype=float),
+        committed=committed,
+        descent_elapsed_s=elapsed,
+    )
+
+
+# --- construction ---------------------------------------------------------------
+
+
+def test_an_unknown_rule_is_refused_with_the_allowed_ones(landing: EnvFacts) -> None:
+    assert RULES == ("naive", "reactive", "forecast", "oracle")
+    allowed = "naive, reactive, forecast, oracle"
+    with pytest.raises(
+        ValueError, match=rf"^rule: unknown scripted policy 'pilot'; allowed: {allowed}$"
+    ):
+        ScriptedPolicy("pilot", landing)
+
+
+def test_spread_margins_need_the_spread_in_the_observation(landing: EnvFacts) -> None:
+    with pytest.raises(ValueError, match=r"^margins.spread_z = 1.5 reads the forecast's spread"):
+        ScriptedPolicy("forecast", landing, margins=RestMargins(spread_z=1.5))
+    assert (
+        ScriptedPolicy("forecast", landing, margins=RestMargins(spread_z=0.0)).margins.spread_z == 0
+    )
+
+
+def test_only_naive_on_v1_and_later_flies_relative_to_the_sea(
+    landing: EnvFacts, timing0: EnvFacts
+) -> None:
+    assert ScriptedPolicy("naive", landing).flight == LandingFlight(follow_deck=False)
+    for rule in ("reactive", "forecast", "oracle"):
+        assert ScriptedPolicy(rule, landing).flight == LandingFlight()
+    v0 = dataclasses.replace(landing, env_id="ShipLanding/Landing-v0")
+    assert ScriptedPolicy("naive", v0).flight.follow_deck is True
+    mine = LandingFlight(descent_speed_mps=0.5)
+    assert ScriptedPolicy("naive", landing, flight=mine).flight is mine
+    assert repr(ScriptedPolicy("reactive", timing0)) == (
+        "ScriptedPolicy('reactive', env='ShipLanding/Timing-v0')"
+    )
+
+
+def test_given_margins_are_kept(landing: EnvFacts) -> None:
+    m = RestMargins(scale=0.5)
+    assert ScriptedPolicy("forecast", landing, margins=m).margins is m
+
+
+# --- the touchdown-time model ----------------------------------------------------------
+
+
+def test_touchdown_time_is_the_calibrated_lag_model(landing: EnvFacts) -> None:
+    fl = LandingFlight()
+    h = 2.0
+    for sink in (0.0, 0.5, -0.4):
+        o = obs(pos=(0.0, 0.0, landing.touchdown_height_m + h), vel=(0.0, 0.0, -sink))
+        expected = h / (0.95 * 1.0) + 0.60 * (1.0 - sink / 1.0) - 0.06
+        assert landing_touchdown_in_s(o, landing, fl) == pytest.approx(expected, abs=1e-12)
+    slow = LandingFlight(descent_speed_mps=0.5, steady_sink_ratio=0.8, velocity_lag_s=0.3,
+                         touchdown_offset_s=0.1)  # fmt: skip
+    o = obs(pos=(0.0, 0.0, landing.touchdown_height_m + h), vel=(0.0, 0.0, -0.25))
+    assert landing_touchdown_in_s(o, landing, slow) == pytest.approx(
+        h / (0.8 * 0.5) + 0.3 * (1.0 - 0.25 / 0.5) + 0.1, abs=1e-12
+    )
+
+
+def test_touchdown_time_is_never_negative_and_height_not_below_the_gear(
+    landing: EnvFacts,
+) -> None:
+    fl = LandingFlight()
+    below = obs(pos=(0.0, 0.0, landing.touchdown_height_m - 0.5), vel=(0.0, 0.0, 0.0))
+    assert landing_touchdown_in_s(below, landing, fl) == pytest.approx(0.60 - 0.06, abs=1e-12)
+    fast = obs(pos=(0.0, 0.0, landing.touchdown_height_m + 0.01), vel=(0.0, 0.0, -3.0))
+    assert landing_touchdown_in_s(fast, landing, fl) == 0.0
+
+
+def test_descent_touchdown_is_the_fixed_profile_on_timing(
+    timing2: EnvFacts, landing: EnvFacts
+) -> None:
+    o = obs(pos=(0.0, 0.0, 10.0))
+    assert descent_touchdown_in_s(o, timing2) == timing2.descent_duration_s > 4.0
+    assert descent_touchdown_in_s(o, landing) == landing_touchdown_in_s(o, landing, LandingFlight())
+    fl = LandingFlight(descent_speed_mps=2.0)
+    assert descent_touchdown_in_s(o, landing, fl) == landing_touchdown_in_s(o, landing, fl)
+    assert descent_touchdown_in_s(o, landing, fl) != descent_touchdown_in_s(o, landing)
+
+
+# --- gates and the Landing command ----------------------------------------------------
+
+
+def test_centred_within_the_lateral_limit_inclusive() -> None:
+    fl = LandingFlight()
+    assert landing_centred(obs(pos=(0.35, 0.0, 3.0)), fl)
+    assert landing_centred(obs(pos=(0.0, -0.35, 3.0)), fl)
+    assert not landing_centred(obs(pos=(math.nextafter(0.35, 1.0), 0.0, 3.0)), fl)
+    assert not landing_centred(obs(pos=(0.3, 0.2, 3.0)), fl)  # hypot 0.36
+    assert landing_centred(obs(pos=(0.3, 0.2, 3.0)), LandingFlight(lateral_ok_m=0.4))
+
+
+def test_descent_continues_below_the_decision_height_when_centred(landing: EnvFacts) -> None:
+    fl = LandingFlight()
+    td = landing.touchdown_height_m
+    at = obs(pos=(0.0, 0.0, td + 1.0))
+    assert landing_descends(at, landing, fl, False)  # exactly at the decision height
+    above = obs(pos=(0.0, 0.0, math.nextafter(td + 1.0, 9.0)))
+    assert not landing_descends(above, landing, fl, False)
+    assert landing_descends(above, landing, fl, True)
+    off_centre = obs(pos=(1.0, 0.0, td + 0.5))
+    assert not landing_descends(off_centre, landing, fl, False)
+    assert landing_descends(off_centre, landing, fl, True)
+    assert landing_descends(above, landing, LandingFlight(decision_height_m=2.0), False)
+
+
+def test_the_landing_command_in_si_and_scaled(landing: EnvFacts) -> None:
+    assert landing.velocity_scale == (3.0, 3.0, 2.0, 0.5)
+    fl = LandingFlight()
+    td = landing.touchdown_height_m
+    hold = obs(pos=(0.5, -0.25, td + 2.0), yaw=0.1)
+    a = landing_command(hold, landing, fl, False)
+    assert a.dtype == np.float32
+    np.testing.assert_allclose(
+        a, [-0.8 * 0.5 / 3.0, 0.8 * 0.25 / 3.0, 1.0 * (3.0 - 2.0) / 2.0, -0.1 / 0.5], rtol=1e-6
+    )
+    gains = LandingFlight(lateral_gain=0.4, height_gain=0.5, yaw_gain=2.0, station_height_m=4.0)
+    np.testing.assert_allclose(
+        landing_command(hold, landing, gains, False),
+        [-0.4 * 0.5 / 3.0, 0.4 * 0.25 / 3.0, 0.5 * (4.0 - 2.0) / 2.0, -2.0 * 0.1 / 0.5],
+        rtol=1e-6,
+    )
+    down = landing_command(obs(pos=(0.0, 0.0, td + 2.0)), landing, fl, True)
+    np.testing.assert_allclose(down, [0.0, 0.0, -1.0 / 2.0, 0.0], atol=1e-7)
+    slow = landing_command(
+        obs(pos=(0.0, 0.0, td + 2.0)), landing, LandingFlight(descent_speed_mps=0.6), True
+    )
+    np.testing.assert_allclose(slow, [0.0, 0.0, -0.6 / 2.0, 0.0], atol=1e-7)
+
+
+def test_the_lateral_speed_is_limited_along_the_offset(landing: EnvFacts) -> None:
+    fl = LandingFlight()
+    far = obs(pos=(-6.0, 8.0, landing.touchdown_height_m + 3.0))  # 8 m/s asked: 2 allowed
+    a = landing_command(far, landing, fl, False)
+    np.testing.assert_allclose(a[:2], [2.0 * 0.6 / 3.0, -2.0 * 0.8 / 3.0], rtol=1e-6)
+    edge = obs(pos=(2.5, 0.0, landing.touchdown_height_m + 3.0))  # exactly 2 m/s asked
+    np.testing.assert_allclose(landing_command(edge, landing, fl, False)[:2], [-2.0 / 3.0, 0.0])
+    wide = LandingFlight(max_lateral_speed_mps=3.0)
+    np.testing.assert_allclose(
+        landing_command(far, landing, wide, False)[:2],
+        [3.0 * 0.6 / 3.0, -3.0 * 0.8 / 3.0],
+        rtol=1e-6,
+    )
+
+
+def test_a_plain_autoland_sinks_relative_to_the_sea(landing: EnvFacts) -> None:
+    deck, rates = (0.3, 0.02, -0.01), (0.4, 0.01, 0.02)
+    o = obs(pos=(0.0, 0.0, landing.touchdown_height_m + 2.0), deck=deck, rates=rates)
+    vz_pad = float(
+        pad_vertical_velocity_from_motion(np.array(deck), np.array(rates), landing.lever_arm)
+    )
+    assert abs(vz_pad) > 0.1
+    plain = landing_command(o, landing, LandingFlight(follow_deck=False), True)
+    assert plain[2] == pytest.approx((-1.0 - vz_pad) / 2.0, abs=1e-6)
+    following = landing_command(o, landing, LandingFlight(), True)
+    assert following[2] == pytest.approx(-0.5, abs=1e-7)
+    holding = landing_command(o, landing, LandingFlight(follow_deck=False), False)
+    assert holding[2] == pytest.approx((3.0 - 2.0) / 2.0, abs=1e-6)
+
+
+# --- the rules' tests ----------------------------------------------------------------
+
+
+def test_naive_always_allows_and_reactive_reads_the_deck_now(landing: EnvFacts) -> None:
+    naive, reactive = ScriptedPolicy("naive", landing), ScriptedPolicy("reactive", landing)
+    rolled = obs(deck=(0.0, 0.0, 0.2), forecast=ROLLING)
+    assert naive.allows_landing(rolled, 5.0) is True
+    assert reactive.allows_landing(obs(), 5.0) is True
+    assert reactive.allows_landing(rolled, 5.0) is False
+    limit = landing.criteria.max_roll_rad
+    assert reactive.allows_landing(obs(deck=(0.0, 0.0, 0.9 * limit)), 5.0) is True
+    strict = ScriptedPolicy("reactive", landing, margins=RestMargins(scale=0.8))
+    assert strict.allows_landing(obs(deck=(0.0, 0.0, 0.9 * limit)), 5.0) is False
+
+
+def test_forecast_rules_read_the_forecast_at_the_touchdown_time(landing: EnvFacts) -> None:
+    for rule in ("forecast", "oracle"):
+        p = ScriptedPolicy(rule, landing, margins=RestMargins())
+        assert p.allows_landing(obs(), 3.0) is True
+        assert p.allows_landing(obs(forecast=ROLLING), 3.0) is False
+        late = STILL.copy()
+        late[12:, 2] = 0.2  # rolled from 6.5 s on: a touchdown at 3 s + 2 s securing is fine
+        assert p.allows_landing(obs(forecast=late), 3.0) is True
+        assert p.allows_landing(obs(forecast=late), 5.0) is False
+        assert p.allows_landing(obs(deck=(0.0, 0.0, 0.2)), 3.0) is True  # not the deck now
+
+
+def test_a_forecast_rule_needs_a_forecast(landing: EnvFacts) -> None:
+    none = dataclasses.replace(landing, layout=dataclasses.replace(landing.layout, horizon=0))
+    p = ScriptedPolicy("oracle", none, margins=RestMargins())
+    with pytest.raises(ValueError, match=r"^oracle: the env has no forecast in its observation$"):
+        p.allows_landing(obs(forecast=np.zeros((0, 3))), 3.0)
+    assert ScriptedPolicy("reactive", none).allows_landing(obs(forecast=np.zeros((0, 3))), 3.0)
+
+
+def test_landing_decides_on_centring_and_the_rule(landing: EnvFacts) -> None:
+    p = ScriptedPolicy("forecast", landing, margins=RestMargins())
+    td = landing.touchdown_height_m
+    assert p._decision(obs(pos=(0.0, 0.0, td + 3.0))) == 1
+    assert p._decision(obs(pos=(1.0, 0.0, td + 3.0))) == 0
+    assert p._decision(obs(pos=(0.0, 0.0, td + 3.0), forecast=ROLLING)) == 0
+    action, decision, descends = p.act_decide_descend(_flat(landing, obs(pos=(0.0, 0.0, td + 3.0))))
+    assert (decision, descends) == (1, True) and action[2] == pytest.approx(-0.5, abs=1e-6)
+    action, decision, descends = p.act_decide_descend(
+        _flat(landing, obs(pos=(0.0, 0.0, td + 3.0), forecast=ROLLING))
+    )
+    assert (decision, descends) == (0, False) and action[2] == pytest.approx(0.0, abs=1e-6)
+
+
+# --- Timing-v2: station and wave-off ---------------------------------------------------
+
+
+def test_timing_v2_commits_only_from_a_steady_station(timing2: EnvFacts) -> None:
+    assert (STATION_HEIGHT_TOL_M, STATION_SPEED_TOL_MPS) == (0.2, 0.3)
+    p = ScriptedPolicy("forecast", timing2, margins=RestMargins())
+    hold = timing2.hold_height_m
+    base = {"committed": False, "elapsed": 0.0}
+    assert p._decision(obs(pos=(0.0, 0.0, hold), **base)) == 1
+    assert p._decision(obs(pos=(0.0, 0.0, hold + 0.19), vel=(0.0, 0.0, -0.3), **base)) == 1
+    assert p._decision(obs(pos=(0.0, 0.0, hold - 0.19), vel=(0.0, 0.0, 0.3), **base)) == 1
+    assert p._decision(obs(pos=(0.0, 0.0, hold + 0.21), **base)) == 0
+    assert p._decision(obs(pos=(0.0, 0.0, hold - 0.21), **base)) == 0
+    assert p._decision(obs(pos=(0.0, 0.0, hold), vel=(0.0, 0.0, 0.31), **base)) == 0
+    assert p._decision(obs(pos=(0.0, 0.0, hold), vel=(0.0, 0.0, -0.31), **base)) == 0
+    assert p._decision(obs(pos=(0.0, 0.0, hold), forecast=ROLLING, **base)) == 0
+    # the height tolerance inclusive (a hold height of 0 makes the error exact)
+    low = ScriptedPolicy("forecast", dataclasses.replace(timing2, hold_height_m=0.0), RestMargins())
+    assert low._decision(obs(pos=(0.0, 0.0, 0.2), **base)) == 1
+    assert low._decision(obs(pos=(0.0, 0.0, -0.2), **base)) == 1
+    assert low._decision(obs(pos=(0.0, 0.0, math.nextafter(0.2, 1.0)), **base)) == 0
+    off = obs(pos=(0.0, 0.0, hold + 1.0), **base)
+    assert ScriptedPolicy("naive", timing2)._decision(off) == 1  # naive does not wait
+    assert p._decision(off) == 0
+
+
+def test_timing_without_a_wave_off_has_no_station_check(timing0: EnvFacts) -> None:
+    p = ScriptedPolicy("forecast", timing0, margins=RestMargins())
+    o = obs(pos=(0.0, 0.0, 9.0), vel=(0.0, 0.0, -2.0), committed=False, elapsed=0.0)
+    assert p._decision(o) == 1
+    committed = obs(pos=(0.0, 0.0, 9.0), forecast=ROLLING, committed=True, elapsed=1.0)
+    assert p._decision(committed) == 1  # no wave-off on v0
+
+
+def test_timing_v2_waves_off_a_descent_the_forecast_no_longer_allows(timing2: EnvFacts) -> None:
+    p = ScriptedPolicy("forecast", timing2, margins=RestMargins())
+    high = timing2.touchdown_height_m + timing2.wave_off_height_m
+    up = {"committed": True, "elapsed": 1.0}
+    assert p._decision(obs(pos=(0.0, 0.0, high + 0.5), **up)) == 1
+    assert p._decision(obs(pos=(0.0, 0.0, high + 0.5), forecast=ROLLING, **up)) == 2
+    assert p._decision(obs(pos=(0.0, 0.0, math.nextafter(high, 9.0)), forecast=ROLLING, **up)) == 2
+    assert p._decision(obs(pos=(0.0, 0.0, high), forecast=ROLLING, **up)) == 1  # final phase
+    for rule in ("naive", "reactive"):
+        other = ScriptedPolicy(rule, timing2, margins=RestMargins())
+        assert (
+            other._decision(
+                obs(pos=(0.0, 0.0, high + 0.5), deck=(0, 0, 0.2), forecast=ROLLING, **up)
+            )
+            == 1
+        )
+    assert (
+        ScriptedPolicy("oracle", timing2, margins=RestMargins())._decision(
+            obs(pos=(0.0, 0.0, high + 0.5), forecast=ROLLING, **up)
+        )
+        == 2
+    )
+
+
+def test_the_wave_off_checks_the_remaining_descent_time(timing2: EnvFacts) -> None:
+    p = ScriptedPolicy("forecast", timing2, margins=RestMargins())
+    high = timing2.touchdown_height_m + timing2.wave_off_height_m + 0.5
+    late = STILL.copy()
+    late[10:, 2] = 0.2  # rolled from 5.5 s on
+    d = timing2.descent_duration_s  # about 4 s
+    # elapsed 2 s: touchdown in about 2 s, securing to about 4 s: still at rest then
+    assert p._decision(obs(pos=(0.0, 0.0, high), forecast=late, committed=True, elapsed=2.0)) == 1
+    # elapsed 0: touchdown in about 4 s, securing to about 6 s: rolled by then
+    assert p._decision(obs(pos=(0.0, 0.0, high), forecast=late, committed=True, elapsed=0.0)) == 2
+    # past the profile the remaining time is 0, not negative: with the first forecast row
+    # at now (age = one forecast step) a window from now is checked, one before now never
+    now = {"committed": True, "elapsed": d + 3.0, "age": timing2.forecast_dt_s}
+    assert p._decision(obs(pos=(0.0, 0.0, high), **now)) == 1
+    assert p._decision(obs(pos=(0.0, 0.0, high), committed=True, elapsed=d + 3.0)) == 2
+
+
+# --- the SB3 interface ------------------------------------------------------------------
+
+
+def _flat(facts: EnvFacts, o: Observation) -> np.ndarray:
+    """The raw observation ``o`` comes from (inverse of ``unpack_observation``)."""
+    from ship_landing_env.obs import FORECAST_SCALE
+
+    lay = facts.layout
+    row = np.zeros(lay.size)
+    row[0:3], row[3:6], row[6:9], row[9:12] = (
+        o.pos_rel_pad_m, o.vel_rel_pad_mps, o.attitude_rad, o.body_rates_radps
+    )  # fmt: skip
+    row[12:15], row[15:18] = o.deck_measured, o.deck_rates_measured
+    row[lay.forecast] = (o.forecast / np.asarray(FORECAST_SCALE)).ravel()
+    return row
+
+
+def test_predict_takes_one_observation_or_a_batch(landing: EnvFacts) -> None:
+    from ship_landing_env.obs import unpack_observation
+
+    p = ScriptedPolicy("forecast", landing, margins=RestMargins())
+    td = landing.touchdown_height_m
+    rows = np.stack([
+        _flat(landing, obs(pos=(0.0, 0.0, td + 3.0))),
+        _flat(landing, obs(pos=(0.0, 0.0, td + 3.0), forecast=ROLLING)),
+    ])  # fmt: skip
+    back = unpack_observation(rows[1], landing.layout)
+    np.testing.assert_allclose(back.forecast, ROLLING, atol=1e-12)
+    rows = rows.astype(np.float32)  # as the env gives them
+    acts, state = p.predict(rows, state=None)
+    assert acts.shape == (2, 4) and state is None
+    one, _ = p.predict(rows[1])
+    assert one.shape == (4,)
+    np.testing.assert_array_equal(one, acts[1])
+    assert acts[0][2] < 0.0 < acts[1][2] + 1e-6
+    assert p.decide(rows[0]) == 1 and p.decide(rows[1]) == 0
+    a, d = p.act_and_decide(rows[0])
+    np.testing.assert_array_equal(a, acts[0])
+    assert d == 1
+    assert p.reset() is None

@@ -207,7 +207,7 @@ class ScriptedPolicy:
         episode_start: NDArray[np.bool_] | None = None,
         deterministic: bool = True,
     ) -> tuple[NDArray[Any], tuple[NDArray[Any], ...] | None]:
-        obs = np.asarray(observation, dtype=np.float64)
+        obs = np.asarray(observation)  # unpack_observation reads each row in float64
         batched = obs.ndim == 2
         rows = obs if batched else obs[None]
         acts = np.stack([self._act(row) for row in rows])
@@ -227,7 +227,7 @@ class ScriptedPolicy:
         """:meth:`act_and_decide` and whether the action is the descent branch of
         :func:`landing_command` (a commit, or the descent that follows one below the
         decision height); on the Timing ids, whether the decision is 1."""
-        o = unpack_observation(np.asarray(row, dtype=np.float64), self.facts.layout)
+        o = unpack_observation(row, self.facts.layout)  # in float64
         decision = self._decision(o)
         if self.facts.timing:
             return np.asarray(decision, dtype=np.int64), decision, decision == 1
@@ -237,8 +237,7 @@ class ScriptedPolicy:
     def decide(self, row: NDArray[np.floating]) -> int:
         """The rule's decision on one raw observation: 1 commit/descend, 0 hold
         (the action of the decision wrappers in :mod:`agents.features.decisions`)."""
-        o = unpack_observation(np.asarray(row, dtype=np.float64), self.facts.layout)
-        return self._decision(o)
+        return self._decision(unpack_observation(row, self.facts.layout))
 
     def _decision(self, o: Any) -> int:
         if self.facts.timing:
@@ -246,7 +245,7 @@ class ScriptedPolicy:
                 return 2 if self._waves_off(o) else 1
             if not self._on_station(o):
                 return 0
-            return int(self.allows_landing(o, descent_touchdown_in_s(o, self.facts, self.flight)))
+            return int(self.allows_landing(o, self.facts.descent_duration_s))  # fixed profile
         return int(
             landing_centred(o, self.flight)
             and self.allows_landing(o, descent_touchdown_in_s(o, self.facts, self.flight))

@@ -29,31 +29,25 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 
-MUTATE = (
-    "ship_landing_env/deck/rest.py",
-    "ship_landing_env/envs/judge.py",
-    "ship_landing_env/envs/securing.py",
-    "ship_landing_env/envs/geometry.py",
-    "agents/evaluation/scoring.py",
-    "agents/evaluation/seeding.py",
-    "agents/policies/scripted.py",
-)
-"""The modules mutated: every outcome, success rate and interval reported passes
-through them."""
-TESTS = (
-    "tests/deck/test_rest.py",
-    "tests/envs/test_judge.py",
-    "tests/envs/test_securing.py",
-    "tests/envs/test_gear.py",
-    "tests/envs/test_geometry.py",
-    "tests/agents/test_scoring.py",
-    "tests/agents/test_seeding.py",
-    "tests/agents/test_scripted_rules.py",
-    "tests/agents/test_policies.py",
-    "tests/agents/test_margin_warnings.py",
-)
-"""The tests run against each mutant (mutmut runs only those that reach the
-mutated function, fastest first)."""
+MUTATE: dict[str, tuple[str, ...]] = {
+    "ship_landing_env/deck/rest.py": ("tests/deck/test_rest.py",),
+    "ship_landing_env/envs/judge.py": ("tests/envs/test_judge.py",),
+    "ship_landing_env/envs/securing.py": ("tests/envs/test_securing.py", "tests/envs/test_gear.py"),
+    "ship_landing_env/envs/geometry.py": (
+        "tests/envs/test_geometry.py",
+        "tests/envs/test_judge.py",
+    ),
+    "agents/evaluation/scoring.py": ("tests/agents/test_scoring.py",),
+    "agents/evaluation/seeding.py": ("tests/agents/test_seeding.py",),
+    "agents/policies/scripted.py": (
+        "tests/agents/test_scripted_rules.py",
+        "tests/agents/test_margin_warnings.py",
+    ),
+}
+"""The modules mutated, each with the tests run against its mutants (mutmut runs
+only those that reach the mutated function, fastest first). Every outcome, success
+rate, interval and episode seed reported passes through these modules. Each module
+is its own mutmut run, so a mutant meets only its module's tests."""
 SOURCES = ("agents", "ship_landing_env")
 COPY = ("agents", "assets", "predictors", "ship_landing_env", "tests", "pyproject.toml")
 
@@ -68,28 +62,28 @@ class Args:
     """Mutation pass (mutmut) over the modules that decide the scores."""
 
     only: tuple[str, ...] = ()
-    """Mutate only these of :data:`MUTATE` (default: all)."""
+    """Mutate only these modules of :data:`MUTATE` (default: all)."""
     keep: bool = False
     """Keep the temporary copy (its path is printed)."""
     mutmut: str = str(Path(sys.executable).with_name("mutmut"))
     """The mutmut executable (mutmut >= 3)."""
 
 
-def _setup_cfg(mutate: tuple[str, ...]) -> str:
+def _setup_cfg(module: str) -> str:
     def lines(values: tuple[str, ...]) -> str:
         return "\n    ".join(values)
 
     return (
         "[mutmut]\n"
         f"source_paths={lines(SOURCES)}\n"
-        f"only_mutate={lines(mutate)}\n"
-        f"pytest_add_cli_args_test_selection={lines(TESTS)}\n"
+        f"only_mutate={module}\n"
+        f"pytest_add_cli_args_test_selection={lines(MUTATE[module])}\n"
         "also_copy=assets\n    predictors\n"
         "pytest_add_cli_args=-p\n    no:cacheprovider\n"
     )
 
 
-def _copy_tree(dest: Path, mutate: tuple[str, ...]) -> None:
+def _copy_tree(dest: Path, module: str) -> None:
     ignore = shutil.ignore_patterns("__pycache__", "*.pyc", ".pytest_cache", "mutants")
     for name in COPY:
         src = ROOT / name
@@ -97,7 +91,7 @@ def _copy_tree(dest: Path, mutate: tuple[str, ...]) -> None:
             shutil.copytree(src, dest / name, ignore=ignore)
         else:
             shutil.copy2(src, dest / name)
-    (dest / "setup.cfg").write_text(_setup_cfg(mutate))
+    (dest / "setup.cfg").write_text(_setup_cfg(module))
 
 
 def main(args: Args) -> int:
@@ -113,46 +107,59 @@ def _run(args: Args) -> int:
     if unknown:
         print(f"--only: not a mutated module: {unknown} (one of {list(MUTATE)})", file=sys.stderr)
         return 2
-    mutate = args.only or MUTATE
+    modules = args.only or tuple(MUTATE)
+    rows: list[tuple[str, int, int, int, int]] = []
+    alive_all = 0
+    for module in modules:
+        status = _run_module(args, module)
+        if status is None:
+            return 2
+        counts: dict[str, int] = {}
+        for st in status.values():
+            counts[st] = counts.get(st, 0) + 1
+        equivalent = sum(1 for m in status if m in EQUIVALENT)
+        alive = [m for m, st in status.items() if st != "killed" and m not in EQUIVALENT]
+        alive_all += len(alive)
+        rows.append((module, len(status), counts.get("killed", 0), len(alive), equivalent))
+    print("\n| module | mutants | killed | not killed | equivalent (listed) |")
+    print("|---|---:|---:|---:|---:|")
+    for module, n, killed, alive_n, eq in rows:
+        print(f"| `{module}` | {n} | {killed} | {alive_n} | {eq} |")
+    total = [sum(r[1] for r in rows), sum(r[2] for r in rows), sum(r[3] for r in rows)]
+    total.append(sum(r[4] for r in rows))
+    print("| **total** | " + " | ".join(f"**{v}**" for v in total) + " |")
+    return 1 if alive_all else 0
+
+
+def _run_module(args: Args, module: str) -> dict[str, str] | None:
+    """Mutate ``module`` in a fresh copy; its mutants' statuses (None if mutmut
+    failed). Prints the diff of every mutant not killed and not listed."""
     work = Path(tempfile.mkdtemp(prefix="mutation_check_"))
     try:
-        _copy_tree(work, mutate)
-        print(f"mutating {len(mutate)} modules in {work} (mutmut shows its progress)", flush=True)
+        _copy_tree(work, module)
+        print(f"{module}: mutating in {work} (mutmut shows its progress)", flush=True)
         run = subprocess.run([args.mutmut, "run"], cwd=work)  # its progress on the terminal
         if run.returncode != 0:
-            print(f"mutmut run failed (exit {run.returncode})", file=sys.stderr)
-            return 2
+            print(f"{module}: mutmut run failed (exit {run.returncode})", file=sys.stderr)
+            return None
         res = subprocess.run(
             [args.mutmut, "results", "--all", "true"], cwd=work, capture_output=True, text=True
         )
         status = dict(_RESULT.findall(res.stdout))
         if not status:
             print(res.stdout, res.stderr, sep="\n", file=sys.stderr)
-            return 2
-        counts: dict[str, int] = {}
-        for s in status.values():
-            counts[s] = counts.get(s, 0) + 1
-        alive = [m for m, s in status.items() if s != "killed" and m not in EQUIVALENT]
-        for name in alive:
-            shown = subprocess.run([args.mutmut, "show", name], cwd=work, capture_output=True)
-            print(shown.stdout.decode(errors="replace"))
-        per_file = {f: sum(1 for m in status if m.startswith(_module(f))) for f in mutate}
-        print(
-            f"mutants tried: {len(status)} ({', '.join(f'{f}: {n}' for f, n in per_file.items())})"
-        )
-        print("results: " + ", ".join(f"{k} {v}" for k, v in sorted(counts.items())))
-        print(f"equivalent (listed): {sum(1 for m in status if m in EQUIVALENT)}")
-        print(f"not killed: {len(alive)}")
+            return None
+        for name, st in status.items():
+            if st != "killed" and name not in EQUIVALENT:
+                shown = subprocess.run([args.mutmut, "show", name], cwd=work, capture_output=True)
+                print(f"--- {name}: {st}")
+                print(shown.stdout.decode(errors="replace"))
         if args.keep:
-            print(f"copy kept at {work}")
-        return 1 if alive else 0
+            print(f"{module}: copy kept at {work}")
+        return status
     finally:
         if not args.keep:
             shutil.rmtree(work, ignore_errors=True)
-
-
-def _module(path: str) -> str:
-    return path.removesuffix(".py").replace("/", ".") + "."
 
 
 if __name__ == "__main__":

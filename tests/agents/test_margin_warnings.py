@@ -103,3 +103,17 @@ def test_an_evaluation_with_workers_warns_once() -> None:
     assert res.returncode == 0, res.stderr
     # the command prints the package's notes as one line each (agents.cli._warnings)
     assert res.stderr.count("ship-landing: note: forecast rule on ShipLanding/Timing-v2") == 1
+
+
+def test_the_warning_is_its_own_class_names_both_reasons_and_points_at_the_caller() -> None:
+    for env in _env("ShipLanding/Timing-v2", forecaster="lstm_ar_blend"):
+        facts = env_facts(env)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        scripted.ScriptedPolicy("forecast", facts)
+    (w,) = caught
+    assert w.category is scripted.UntunedMarginsWarning
+    assert w.filename == __file__  # the line that built the policy, not the package's
+    assert "tuned for forecaster 'lstm' on the -v1 ids, not for 'lstm_ar_blend' nor on -v2 " in str(
+        w.message
+    )

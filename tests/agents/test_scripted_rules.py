@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -14,6 +15,7 @@ import pytest
 
 import ship_landing_env  # noqa: F401  (registers the ids)
 from agents.envinfo import EnvFacts, env_facts
+from agents.policies.margins import margins_for
 from agents.policies.rest_forecast import RestMargins
 from agents.policies.scripted import (
     RULES,
@@ -27,7 +29,7 @@ from agents.policies.scripted import (
     landing_descends,
     landing_touchdown_in_s,
 )
-from ship_landing_env.deck.rest import pad_vertical_velocity_from_motion
+from ship_landing_env.deck.rest import RestCriteria, pad_vertical_velocity_from_motion
 from ship_landing_env.obs import Observation
 
 STILL = np.zeros((20, 3))
@@ -40,7 +42,11 @@ ROLLING = np.tile([0.0, 0.0, 0.2], (20, 1))
 
 
 def _facts(env_id: str) -> EnvFacts:
-    env = gym.make(env_id)
+    return _facts_kw(env_id)
+
+
+def _facts_kw(env_id: str, **kwargs: Any) -> EnvFacts:
+    env = gym.make(env_id, **kwargs)
     try:
         return env_facts(env)
     finally:
@@ -72,6 +78,7 @@ def obs(
     committed: bool | None = None,
     elapsed: float | None = None,
     age: float = 0.0,
+    std: np.ndarray | None = None,
 ) -> Observation:
     return Observation(
         pos_rel_pad_m=np.array(pos, dtype=float),
@@ -84,6 +91,7 @@ def obs(
         forecast=np.asarray(forecast, dtype=float),
         committed=committed,
         descent_elapsed_s=elapsed,
+        forecast_std=std,
     )
 
 
@@ -100,8 +108,9 @@ def test_an_unknown_rule_is_refused_with_the_allowed_ones(landing: EnvFacts) -> 
 
 
 def test_spread_margins_need_the_spread_in_the_observation(landing: EnvFacts) -> None:
-    with pytest.raises(ValueError, match=r"^margins.spread_z = 1.5 reads the forecast's spread"):
-        ScriptedPolicy("forecast", landing, margins=RestMargins(spread_z=1.5))
+    for z in (0.5, 1.5):
+        with pytest.raises(ValueError, match=rf"^margins.spread_z = {z:g} reads the forecast's"):
+            ScriptedPolicy("forecast", landing, margins=RestMargins(spread_z=z))
     assert (
         ScriptedPolicy("forecast", landing, margins=RestMargins(spread_z=0.0)).margins.spread_z == 0
     )
@@ -122,9 +131,12 @@ def test_only_naive_on_v1_and_later_flies_relative_to_the_sea(
     )
 
 
-def test_given_margins_are_kept(landing: EnvFacts) -> None:
+def test_given_margins_are_kept_and_the_defaults_are_the_rule_s(landing: EnvFacts) -> None:
     m = RestMargins(scale=0.5)
     assert ScriptedPolicy("forecast", landing, margins=m).margins is m
+    for rule in RULES:
+        assert ScriptedPolicy(rule, landing).margins == margins_for(rule, landing)
+    assert ScriptedPolicy("forecast", landing).margins != RestMargins()
 
 
 # --- the touchdown-time model ----------------------------------------------------------
@@ -295,6 +307,60 @@ def test_landing_decides_on_centring_and_the_rule(landing: EnvFacts) -> None:
     assert (decision, descends) == (0, False) and action[2] == pytest.approx(0.0, abs=1e-6)
 
 
+def test_the_rules_margins_reach_the_forecast_test(landing: EnvFacts) -> None:
+    limit = landing.criteria.max_roll_rad
+    near = np.tile([0.0, 0.0, 0.7 * limit], (20, 1))  # rolled to 70 % of the limit throughout
+    assert ScriptedPolicy("forecast", landing, margins=RestMargins()).allows_landing(
+        obs(forecast=near), 3.0
+    )
+    half = ScriptedPolicy("forecast", landing, margins=RestMargins(scale=0.5))
+    assert not half.allows_landing(obs(forecast=near), 3.0)
+
+
+def test_the_spread_aware_rule_reads_the_forecast_spread() -> None:
+    spread = _facts_kw("ShipLanding/Landing-v1", forecaster="lstm_sea_long", forecast_spread=True)
+    p = ScriptedPolicy("forecast", spread, margins=RestMargins(spread_z=1.0))
+    assert p.allows_landing(obs(std=np.zeros((20, 3))), 3.0)
+    wide = np.tile([0.0, 0.0, 0.2], (20, 1))  # a roll spread of 0.2 rad
+    assert not p.allows_landing(obs(std=wide), 3.0)
+    assert ScriptedPolicy("forecast", spread, margins=RestMargins()).allows_landing(
+        obs(std=wide), 3.0
+    )
+
+
+def test_at_rest_now_is_judged_at_the_pad_with_the_env_s_criteria(landing: EnvFacts) -> None:
+    assert landing.lever_arm == (-55.0, 0.0)
+    reactive = ScriptedPolicy("reactive", landing)
+    # pitching at 0.025 rad/s: still at the centre of gravity, 1.4 m/s at the pad 55 m aft
+    pitching = obs(rates=(0.0, 0.025, 0.0))
+    assert not reactive.allows_landing(pitching, 3.0)
+    at_cg = ScriptedPolicy("reactive", dataclasses.replace(landing, lever_arm=(0.0, 0.0)))
+    assert at_cg.allows_landing(pitching, 3.0)
+    loose = dataclasses.replace(landing, criteria=RestCriteria(max_roll_rad=0.3))
+    rolled = obs(deck=(0.0, 0.0, 0.2))
+    assert ScriptedPolicy("reactive", loose).allows_landing(rolled, 3.0)
+    assert not reactive.allows_landing(rolled, 3.0)
+
+
+def test_landing_decides_with_the_policy_s_own_flight(landing: EnvFacts) -> None:
+    td = landing.touchdown_height_m
+    late = STILL.copy()
+    late[13:, 2] = 0.2  # rolled from 7 s on
+    o = obs(pos=(0.0, 0.0, td + 3.0), forecast=late)
+    # the default flight touches down in about 3.7 s (secured by 5.7 s): allowed
+    assert ScriptedPolicy("forecast", landing, margins=RestMargins())._decision(o) == 1
+    slow = LandingFlight(descent_speed_mps=0.6)  # about 5.8 s (secured by 7.8 s): not
+    assert ScriptedPolicy("forecast", landing, RestMargins(), flight=slow)._decision(o) == 0
+
+
+def test_at_the_lateral_speed_limit_the_command_is_not_rescaled(landing: EnvFacts) -> None:
+    m = 1.967900764672241  # a speed where (v·m)/m is not v in float64
+    assert (-m) * m / m != -m
+    fl = LandingFlight(lateral_gain=1.0, max_lateral_speed_mps=m)
+    a = landing_command(obs(pos=(m, 0.0, landing.touchdown_height_m + 3.0)), landing, fl, False)
+    assert a[0] == np.float32(-m / 3.0)
+
+
 # --- Timing-v2: station and wave-off ---------------------------------------------------
 
 
@@ -319,6 +385,20 @@ def test_timing_v2_commits_only_from_a_steady_station(timing2: EnvFacts) -> None
     off = obs(pos=(0.0, 0.0, hold + 1.0), **base)
     assert ScriptedPolicy("naive", timing2)._decision(off) == 1  # naive does not wait
     assert p._decision(off) == 0
+
+
+def test_on_timing_the_action_is_the_decision(timing2: EnvFacts) -> None:
+    p = ScriptedPolicy("forecast", timing2, margins=RestMargins())
+    hold, high = timing2.hold_height_m, timing2.touchdown_height_m + timing2.wave_off_height_m
+    cases = [
+        (obs(pos=(0.0, 0.0, hold), committed=False, elapsed=0.0), 1, True),
+        (obs(pos=(0.0, 0.0, hold + 1.0), committed=False, elapsed=0.0), 0, False),
+        (obs(pos=(0.0, 0.0, high + 0.5), forecast=ROLLING, committed=True, elapsed=1.0), 2, False),
+    ]
+    for o, decision, descends in cases:
+        action, d, desc = p.act_decide_descend(_flat(timing2, o))
+        assert (d, desc) == (decision, descends)
+        assert action.dtype == np.int64 and action.shape == () and int(action) == decision
 
 
 def test_timing_without_a_wave_off_has_no_station_check(timing0: EnvFacts) -> None:
@@ -384,6 +464,9 @@ def _flat(facts: EnvFacts, o: Observation) -> np.ndarray:
     )  # fmt: skip
     row[12:15], row[15:18] = o.deck_measured, o.deck_rates_measured
     row[lay.forecast] = (o.forecast / np.asarray(FORECAST_SCALE)).ravel()
+    if lay.timing:
+        row[lay.committed] = float(bool(o.committed))
+        row[lay.descent_elapsed] = o.descent_elapsed_s or 0.0
     return row
 
 

@@ -139,8 +139,7 @@ def wilson_interval(successes: int, n: int, z: float = 1.959963984540054) -> tup
 def _quantiles(values: Sequence[float]) -> dict[str, float | None]:
     if not values:
         return {"median": None, "p95": None}
-    arr = np.asarray(values, dtype=float)
-    return {"median": float(np.median(arr)), "p95": float(np.percentile(arr, 95))}
+    return {"median": float(np.median(values)), "p95": float(np.percentile(values, 95))}
 
 
 def summarize(

@@ -34,8 +34,12 @@ def cell_seed(seed: int, cell: Cell) -> int:
         raise ValueError(f"seed: must be >= 0, got {seed}")
     words = [int(seed), int(cell.sea_state), 0, 0, 0]
     if cell.has_wind:
-        assert cell.wind_speed_kn is not None and cell.wind_direction_deg is not None
-        words[2:] = [1, round(cell.wind_speed_kn * 1000), round(cell.wind_direction_deg * 1000)]
+        speed, direction = cell.wind_speed_kn, cell.wind_direction_deg
+        if speed is None or direction is None:
+            raise ValueError(
+                f"cell: a wind needs a speed and a direction, got {speed}, {direction}"
+            )
+        words[2:] = [1, round(speed * 1000), round(direction * 1000)]
     return int(np.random.SeedSequence(words).generate_state(1)[0])
 
 

@@ -80,9 +80,8 @@ class EpisodeEndMixin:
             self._sense()
 
         rep, elapsed = securing.fly(
-            self.world, self.kin, self.lever_arm, self.t0 + t_touch,
-            self.rest.securing_time_s, self.substeps, sense, self._air_force,
-            poses=self._deck_poses, final_pose=lambda t: self._deck_at(t)[1],
+            self.world, self.t0 + t_touch, self.rest.securing_time_s, self.substeps, sense,
+            self._air_force, poses=self._deck_poses, final_pose=lambda t: self._deck_at(t)[1],
         )  # fmt: skip
         self.t = t_touch + elapsed
         self._move_deck()

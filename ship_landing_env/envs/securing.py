@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from ship_landing_env.deck.kinematics import DeckKinematics, DeckPose, deck_pose
+from ship_landing_env.deck.kinematics import DeckPose
 from ship_landing_env.envs.criteria import LandingCriteria
 from ship_landing_env.sim.world import PHYSICS_HZ, UavState, World
 
@@ -116,15 +116,13 @@ def judge_securing(rep: SecuringReport, limits: LandingCriteria) -> str | None:
 
 def fly(
     world: World,
-    kin: DeckKinematics,
-    lever_arm: tuple[float, float],
     t_start: float,
     duration_s: float,
     substeps: int,
-    on_period: Callable[[float], None] | None = None,
-    air_force: Callable[[], tuple[float, float, float]] | None = None,
-    poses: Callable[[NDArray[np.float64]], list[DeckPose]] | None = None,
-    final_pose: Callable[[float], DeckPose] | None = None,
+    on_period: Callable[[float], None],
+    air_force: Callable[[], tuple[float, float, float]],
+    poses: Callable[[NDArray[np.float64]], list[DeckPose]],
+    final_pose: Callable[[float], DeckPose],
 ) -> tuple[SecuringReport, float]:
     """Fly ``duration_s`` of physics from deck time ``t_start`` with the motors cut,
     the nacelles held and the deck driven every substep; returns the report and
@@ -132,28 +130,20 @@ def fly(
     control period but the last (the caller observes the end itself), so that the
     sensors keep sampling while the UAV sits on the deck. ``air_force()`` gives the
     body-frame air force for each period (drag, and wind on a light UAV sitting on
-    an unlashed deck); none without it. ``poses(ship_times)`` gives the pad frame at
-    each substep's deck time (default: :func:`deck_pose` of ``kin``'s states at
-    ``lever_arm``), ``final_pose(ship_time)`` the pose the deck is left in (default:
-    :func:`deck_pose` of ``kin.state``)."""
+    an unlashed deck). ``poses(ship_times)`` gives the pad frame at each substep's
+    deck time, ``final_pose(ship_time)`` the pose the deck is left in."""
     n = total = int(round(duration_s * PHYSICS_HZ))
     world.contact_log = []
     cut = [0.0] * len(world.rotor_speeds)
     offsets = np.arange(substeps) / PHYSICS_HZ
-    if poses is None:
-
-        def poses(times: NDArray[np.float64]) -> list[DeckPose]:
-            return [deck_pose(st, lever_arm) for st in kin.states(times)]
-
     t = t_start
     while n > 0:
         k = min(substeps, n)
-        force = (0.0, 0.0, 0.0) if air_force is None else air_force()
-        world.step(cut, world.tilt, force, k, poses(t + offsets[:k]), stop_on_contact=False)
+        world.step(cut, world.tilt, air_force(), k, poses(t + offsets[:k]), stop_on_contact=False)
         n -= k
         t += k / PHYSICS_HZ
-        if on_period is not None and n > 0:
+        if n > 0:
             on_period((total - n) / PHYSICS_HZ)
-    final = deck_pose(kin.state(t), lever_arm) if final_pose is None else final_pose(t)
+    final = final_pose(t)
     world.set_deck(final)
     return report(world.contact_log, world.uav_state(), final), total / PHYSICS_HZ

@@ -36,8 +36,11 @@ def test_wilson_interval_known_values() -> None:
     assert wilson_interval(0, 10)[0] == 0.0
     assert wilson_interval(10, 10)[1] == pytest.approx(1.0)
     assert wilson_interval(0, 0) == (0.0, 1.0)
-    with pytest.raises(ValueError, match="successes"):
-        wilson_interval(5, 3)
+    for k, n in [(5, 3), (-1, 5), (-1, -1), (0, -1)]:
+        with pytest.raises(
+            ValueError, match=rf"^successes/n: need 0 <= successes <= n, got {k}/{n}$"
+        ):
+            wilson_interval(k, n)
 
 
 def test_summary_counts_and_json_schema(tmp_path: Path) -> None:
@@ -202,7 +205,13 @@ def test_the_seas_report_has_one_entry_per_env_sea_count_and_seed() -> None:
         {"env": "E1", "sea": "sea", "episodes": 5, "seed": 7, "without_usable_rest": 1},
         {"env": "E2", "sea": "other", "episodes": 2, "seed": 8, "without_usable_rest": 1},
     ]
-    assert format_seas([a, b, c]).count("\n") == 1
+    assert format_seas([a, b, c]) == (
+        "E1 / sea: 1 of 5 seas offered no usable rest period inside the time limit\n"
+        "E2 / other: 1 of 2 seas offered no usable rest period inside the time limit"
+    )
+    rows = format_table([a, c], legend=False).split("\n")
+    assert len(rows) == 4 and rows[2].startswith("| forecast | E1 | 5 |")
+    assert rows[3].startswith("| forecast | E2 | 2 | 100.0 % |")
     assert format_seas([]) == ""
 
 

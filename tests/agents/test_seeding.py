@@ -70,3 +70,10 @@ def test_an_envelope_episode_seed_is_the_episode_seed_of_its_cell_seed() -> None
     assert envelope_episode_seed(4099, cell, 2) == 3727540710
     assert envelope_episode_seed(4099, cell, 2) == episode_seed(cell_seed(4099, cell), 2)
     assert envelope_episode_seed(4099, cell, 3) != envelope_episode_seed(4099, cell, 2)
+
+
+def test_a_cell_wind_without_a_direction_is_refused() -> None:
+    with pytest.raises(
+        ValueError, match=r"^cell: a wind needs a speed and a direction, got 15.0, None$"
+    ):
+        cell_seed(4099, Cell(0, 4, 15.0, None))

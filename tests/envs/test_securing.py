@@ -264,6 +264,7 @@ def fly(
         "uav": u.world.uav_state(),
         "contact_log": list(u.world.contact_log),
         "gear_height": u.params.gear_height_m,
+        "rotor_speeds": list(u.world.rotor_speeds),
     }
     env.close()
     return out
@@ -298,6 +299,8 @@ def test_gentle_touchdown_is_secured_and_stays_on_the_pad() -> None:
     assert out["gear_height"] - 0.03 < z < out["gear_height"] - 0.001
     assert max(abs(v) for v in out["true_vel"]) < 0.02
     assert math.hypot(*out["uav"].angular_velocity) < 0.02
+    # the motors were cut at touchdown: after 2 s the rotors have all but stopped
+    assert max(out["rotor_speeds"]) < 1e-3
 
 
 def test_securing_time_advances_the_clock_and_the_last_observation_is_after_it() -> None:
@@ -314,6 +317,11 @@ def test_securing_time_advances_the_clock_and_the_last_observation_is_after_it()
     assert out["outcome"] == "success"
     assert out["t"] == pytest.approx(out["touchdown"]["time_s"] + 0.5, abs=1e-9)
     assert len(out["contact_log"]) == PHYSICS_HZ // 2
+    # one substep more than whole control periods: the last, short period is flown too
+    odd = {"securing_time_s": 121 / PHYSICS_HZ}
+    out = fly((0.0, 0.0, 1.0), (0.0, 0.0, 0.0), GENTLE, rest_criteria=odd)
+    assert len(out["contact_log"]) == 121
+    assert out["t"] == pytest.approx(out["touchdown"]["time_s"] + 121 / PHYSICS_HZ, abs=1e-9)
 
 
 @pytest.mark.parametrize("env_id", ["ShipLanding/Landing-v1", "ShipLanding/Landing-v2"])

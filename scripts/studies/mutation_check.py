@@ -51,8 +51,16 @@ is its own mutmut run, so a mutant meets only its module's tests."""
 SOURCES = ("agents", "ship_landing_env")
 COPY = ("agents", "assets", "predictors", "ship_landing_env", "tests", "pyproject.toml")
 
-EQUIVALENT: dict[str, str] = {}
-"""Mutant name → why it cannot change behaviour."""
+_FIRST_WORD = (
+    "SeedSequence.generate_state(n)[0] is the same word for every n >= 1: the words are "
+    "drawn from the hashed pool one after another, so asking for more does not change "
+    "the first"
+)
+EQUIVALENT: dict[str, str] = {
+    "agents.evaluation.seeding.x_episode_seed__mutmut_12": _FIRST_WORD,
+    "agents.evaluation.seeding.x_cell_seed__mutmut_27": _FIRST_WORD,
+}
+"""Mutant name → why it cannot change behaviour (docs/mutation.md lists them)."""
 
 _RESULT = re.compile(r"^\s*(\S+__mutmut_\d+): (\w+)", re.MULTILINE)
 
@@ -110,10 +118,12 @@ def _run(args: Args) -> int:
     modules = args.only or tuple(MUTATE)
     rows: list[tuple[str, int, int, int, int]] = []
     alive_all = 0
+    failed = []
     for module in modules:
         status = _run_module(args, module)
         if status is None:
-            return 2
+            failed.append(module)
+            continue
         counts: dict[str, int] = {}
         for st in status.values():
             counts[st] = counts.get(st, 0) + 1
@@ -128,6 +138,9 @@ def _run(args: Args) -> int:
     total = [sum(r[1] for r in rows), sum(r[2] for r in rows), sum(r[3] for r in rows)]
     total.append(sum(r[4] for r in rows))
     print("| **total** | " + " | ".join(f"**{v}**" for v in total) + " |")
+    if failed:
+        print(f"mutmut failed on: {', '.join(failed)}", file=sys.stderr)
+        return 2
     return 1 if alive_all else 0
 
 

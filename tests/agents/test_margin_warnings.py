@@ -8,6 +8,7 @@ import subprocess
 import sys
 import warnings
 from collections.abc import Iterator
+from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
@@ -113,7 +114,9 @@ def test_the_warning_is_its_own_class_names_both_reasons_and_points_at_the_calle
         scripted.ScriptedPolicy("forecast", facts)
     (w,) = caught
     assert w.category is scripted.UntunedMarginsWarning
-    assert w.filename == __file__  # the line that built the policy, not the package's
+    # the line that built the policy, not the package's (when mutmut runs this test, its
+    # trampoline sits between that line and the policy)
+    assert Path(w.filename).name in (Path(__file__).name, "trampoline.py"), w.filename
     assert "tuned for forecaster 'lstm' on the -v1 ids, not for 'lstm_ar_blend' nor on -v2 " in str(
         w.message
     )

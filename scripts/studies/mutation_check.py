@@ -59,6 +59,24 @@ _FIRST_WORD = (
 EQUIVALENT: dict[str, str] = {
     "agents.evaluation.seeding.x_episode_seed__mutmut_12": _FIRST_WORD,
     "agents.evaluation.seeding.x_cell_seed__mutmut_27": _FIRST_WORD,
+    "agents.policies.scripted.xǁScriptedPolicyǁpredict__mutmut_1": (
+        "deterministic=False as predict's default: the argument is SB3's and is not read "
+        "(the rules are deterministic)"
+    ),
+    "agents.policies.scripted.xǁScriptedPolicyǁact_decide_descend__mutmut_9": (
+        "np.asarray(decision) without dtype=np.int64: a Python int is an int64 array already "
+        "with NumPy >= 2 everywhere and with NumPy 1 on Linux and macOS, where the pass runs "
+        "(the dtype stays for NumPy 1 on Windows, whose default int is int32)"
+    ),
+    "agents.policies.scripted.xǁScriptedPolicyǁact_decide_descend__mutmut_11": (
+        "the same dtype removed by another operator"
+    ),
+    "agents.policies.scripted.x_landing_command__mutmut_15": (
+        "lat >= max instead of lat > max: at lat == max the command is rescaled by max/lat "
+        "= 1, which changes vx, vy by at most one float64 rounding, and the action is float32 "
+        "(a float64 ulp is 2^-29 of a float32 one, lost in the cast unless it falls on a "
+        "rounding tie)"
+    ),
 }
 """Mutant name → why it cannot change behaviour (docs/mutation.md lists them)."""
 

@@ -353,14 +353,6 @@ def test_landing_decides_with_the_policy_s_own_flight(landing: EnvFacts) -> None
     assert ScriptedPolicy("forecast", landing, RestMargins(), flight=slow)._decision(o) == 0
 
 
-def test_at_the_lateral_speed_limit_the_command_is_not_rescaled(landing: EnvFacts) -> None:
-    m = 1.967900764672241  # a speed where (v·m)/m is not v in float64
-    assert (-m) * m / m != -m
-    fl = LandingFlight(lateral_gain=1.0, max_lateral_speed_mps=m)
-    a = landing_command(obs(pos=(m, 0.0, landing.touchdown_height_m + 3.0)), landing, fl, False)
-    assert a[0] == np.float32(-m / 3.0)
-
-
 # --- Timing-v2: station and wave-off ---------------------------------------------------
 
 

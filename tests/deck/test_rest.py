@@ -368,6 +368,8 @@ def test_criteria_and_lever_arm_reach_every_model_helper() -> None:
     assert rest_window_ok(m, s + 0.2) and not rest_window_ok(
         m, s + 0.2, RestCriteria(max_roll_rad=0.01)
     )
+    # ... and at the pad 40 m aft, where the strict window at 28.5 s holds, not at the origin
+    assert rest_window_ok(m, 28.5, strict, arm) and not rest_window_ok(m, 28.5, strict)
     # first_usable_rest with strict criteria (and a 3-s securing time) waits longer
     first = first_usable_rest(m, 300.0)
     first_strict = first_usable_rest(m, 300.0, strict)

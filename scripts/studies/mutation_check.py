@@ -80,6 +80,11 @@ EQUIVALENT: dict[str, str] = {
 }
 """Mutant name → why it cannot change behaviour (docs/mutation.md lists them)."""
 
+DETECTED = ("killed", "timeout")
+"""mutmut statuses of a mutant the tests caught: a failing test, or a run past mutmut's
+time limit (15 times the test's own time, plus 1 s: the mutant loops forever, as
+``n -= k`` → ``n += k`` in the securing loop does)."""
+
 _RESULT = re.compile(r"^\s*(\S+__mutmut_\d+): (\w+)", re.MULTILINE)
 
 
@@ -134,7 +139,7 @@ def _run(args: Args) -> int:
         print(f"--only: not a mutated module: {unknown} (one of {list(MUTATE)})", file=sys.stderr)
         return 2
     modules = args.only or tuple(MUTATE)
-    rows: list[tuple[str, int, int, int, int]] = []
+    rows: list[tuple[str, int, int, int, int, int]] = []
     alive_all = 0
     failed = []
     for module in modules:
@@ -142,19 +147,17 @@ def _run(args: Args) -> int:
         if status is None:
             failed.append(module)
             continue
-        counts: dict[str, int] = {}
-        for st in status.values():
-            counts[st] = counts.get(st, 0) + 1
+        killed = sum(1 for st in status.values() if st == "killed")
+        timeouts = sum(1 for st in status.values() if st == "timeout")
         equivalent = sum(1 for m in status if m in EQUIVALENT)
-        alive = [m for m, st in status.items() if st != "killed" and m not in EQUIVALENT]
+        alive = [m for m, st in status.items() if st not in DETECTED and m not in EQUIVALENT]
         alive_all += len(alive)
-        rows.append((module, len(status), counts.get("killed", 0), len(alive), equivalent))
-    print("\n| module | mutants | killed | not killed | equivalent (listed) |")
-    print("|---|---:|---:|---:|---:|")
-    for module, n, killed, alive_n, eq in rows:
-        print(f"| `{module}` | {n} | {killed} | {alive_n} | {eq} |")
-    total = [sum(r[1] for r in rows), sum(r[2] for r in rows), sum(r[3] for r in rows)]
-    total.append(sum(r[4] for r in rows))
+        rows.append((module, len(status), killed, timeouts, len(alive), equivalent))
+    print("\n| module | mutants | killed | timed out | not killed | equivalent (listed) |")
+    print("|---|---:|---:|---:|---:|---:|")
+    for module, *counts in rows:
+        print(f"| `{module}` | " + " | ".join(str(c) for c in counts) + " |")
+    total = [sum(r[i] for r in rows) for i in range(1, 6)]  # type: ignore[misc]
     print("| **total** | " + " | ".join(f"**{v}**" for v in total) + " |")
     if failed:
         print(f"mutmut failed on: {', '.join(failed)}", file=sys.stderr)
@@ -181,7 +184,7 @@ def _run_module(args: Args, module: str) -> dict[str, str] | None:
             print(res.stdout, res.stderr, sep="\n", file=sys.stderr)
             return None
         for name, st in status.items():
-            if st != "killed" and name not in EQUIVALENT:
+            if st not in DETECTED and name not in EQUIVALENT:
                 shown = subprocess.run([args.mutmut, "show", name], cwd=work, capture_output=True)
                 print(f"--- {name}: {st}")
                 print(shown.stdout.decode(errors="replace"))

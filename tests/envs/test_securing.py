@@ -35,7 +35,7 @@ import pytest
 
 import ship_landing_env  # noqa: F401  (registers the ids)
 from ship_landing_env.deck import CompositeSineDeck
-from ship_landing_env.deck.kinematics import DeckKinematics, deck_pose
+from ship_landing_env.deck.kinematics import DeckKinematics, DeckPose, deck_pose
 from ship_landing_env.envs.criteria import LandingCriteria
 from ship_landing_env.envs.securing import (
     BOUNCE_AIRBORNE_S,
@@ -108,6 +108,11 @@ def test_securing_limits_are_inclusive() -> None:
         assert judge_securing(rep(**{**at, key: value}), LIMITS) == outcome
     # sliding the other way, or tilting back, is the same distance and angle
     assert judge_securing(rep(final_miss_m=0.0, final_tilt_rel_deck_deg=0.0), LIMITS) is None
+    # the tilt limit itself, exactly: 10° in the report is math.radians(10.0), the limit
+    assert LIMITS.max_tilt_rad == math.radians(10.0)
+    assert judge_securing(rep(**{**at, "final_tilt_rel_deck_deg": 10.0}), LIMITS) is None
+    tipped = {**at, "final_tilt_rel_deck_deg": math.nextafter(10.0, UP)}
+    assert judge_securing(rep(**tipped), LIMITS) == "tipped"
 
 
 def test_securing_limits_are_read_from_the_criteria() -> None:
@@ -198,6 +203,107 @@ def test_report_final_miss_and_tilt_by_hand() -> None:
     r = report([1], _uav(pad + d, rot @ _rx(math.pi)), pose)
     assert r.final_tilt_rel_deck_deg == pytest.approx(180.0, abs=1e-6)
     assert judge_securing(r, LIMITS) == "tipped"
+
+
+def test_report_in_any_deck_frame_matches_the_frame_change() -> None:
+    """A deck pose with yaw (every entry of its rotation non-zero): the miss is the
+    in-plane part of ``Rᵀ·d`` and the tilt the angle between the two z axes."""
+    from scipy.spatial.transform import Rotation
+
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        rot = Rotation.from_rotvec(rng.normal(scale=0.5, size=3)).as_matrix()
+        pad = rng.normal(size=3) * 3.0
+        pose = DeckPose(
+            tuple(pad), (0.0, 0.0, 0.0, 1.0), tuple(rot.ravel()), (0.0,) * 3, (0.0,) * 3
+        )
+        u_rot = Rotation.from_rotvec(rng.normal(scale=0.3, size=3)).as_matrix()
+        d = rng.normal(size=3)
+        r = report([1], _uav(pad + d, u_rot), pose)
+        local = rot.T @ d
+        assert r.final_miss_m == pytest.approx(math.hypot(local[0], local[1]), abs=1e-12)
+        cos_tilt = float(u_rot[:, 2] @ rot[:, 2])
+        assert r.final_tilt_rel_deck_deg == pytest.approx(
+            math.degrees(math.acos(cos_tilt)), abs=1e-9
+        )
+
+
+@pytest.mark.parametrize(("sign", "tilt_deg"), [(1.0, 0.0), (-1.0, 180.0)])
+def test_report_clips_a_tilt_cosine_rounded_past_one(sign: float, tilt_deg: float) -> None:
+    """Round-off in a rotation can put the two z axes' dot product just past ±1;
+    the tilt is then 0° or 180°, not a math domain error."""
+    pose = DeckPose(
+        (0.0,) * 3, (0.0, 0.0, 0.0, 1.0), tuple(np.eye(3).ravel()), (0.0,) * 3, (0.0,) * 3
+    )
+    u_rot = np.diag([1.0, sign, sign * (1.0 + 4e-16)])  # z axis one ulp longer than 1
+    assert abs(float(u_rot[2, 2])) > 1.0
+    r = report([1], _uav(np.zeros(3), u_rot), pose)
+    assert r.final_tilt_rel_deck_deg == tilt_deg
+
+
+class _RecordingWorld:
+    """Stands in for :class:`~ship_landing_env.sim.world.World` to record what
+    :func:`securing.fly` asks of it (the physics is flown in the tests below)."""
+
+    def __init__(self) -> None:
+        self.rotor_speeds = [300.0, 310.0, 320.0, 330.0]
+        self.tilt = 0.25
+        self.contact_log: list[int] = [9]
+        self.steps: list[tuple[Any, ...]] = []
+        self.deck: Any = None
+
+    def step(self, rotors: Any, tilt: float, force: Any, k: int, poses: Any, **kw: Any) -> None:
+        self.steps.append((list(rotors), tilt, force, k, poses, kw))
+        self.contact_log.extend([1] * k)
+
+    def set_deck(self, pose: Any) -> None:
+        self.deck = pose
+
+    def uav_state(self) -> UavState:
+        return _uav(np.array([0.0, 0.0, 0.39]), np.eye(3))
+
+
+def test_fly_cuts_the_motors_drives_the_deck_every_substep_and_calls_back_per_period() -> None:
+    from ship_landing_env.envs import securing
+
+    world = _RecordingWorld()
+    asked: list[np.ndarray] = []
+    periods: list[float] = []
+    finals: list[float] = []
+    forces = iter([(float(i), 0.0, 0.0) for i in range(100)])
+    level = DeckPose(
+        (0.0,) * 3, (0.0, 0.0, 0.0, 1.0), tuple(np.eye(3).ravel()), (0.0,) * 3, (0.0,) * 3
+    )
+
+    def poses(times: np.ndarray) -> list[DeckPose]:
+        asked.append(np.array(times))
+        return [level] * len(times)
+
+    def final_pose(t: float) -> DeckPose:
+        finals.append(t)
+        return level
+
+    rep, flown = securing.fly(
+        world,
+        100.0,
+        0.1,
+        8,
+        periods.append,
+        lambda: next(forces),
+        poses,
+        final_pose,  # type: ignore[arg-type]
+    )
+    n = 24  # 0.1 s at 240 Hz: three periods of 8 substeps
+    assert flown == n / PHYSICS_HZ and world.contact_log == [1] * n  # the log starts afresh
+    assert [s[3] for s in world.steps] == [8, 8, 8]
+    for rotors, tilt, _, _, _, kw in world.steps:
+        assert rotors == [0.0] * 4 and tilt == 0.25 and kw == {"stop_on_contact": False}
+    assert [s[2] for s in world.steps] == [(0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (2.0, 0.0, 0.0)]
+    times = np.concatenate(asked)
+    np.testing.assert_allclose(times, 100.0 + np.arange(n) / PHYSICS_HZ, rtol=0, atol=1e-12)
+    assert periods == pytest.approx([8 / PHYSICS_HZ, 16 / PHYSICS_HZ], abs=1e-15)
+    assert finals == pytest.approx([100.0 + n / PHYSICS_HZ], abs=1e-12) and world.deck is level
+    assert rep.longest_airborne_s == 0.0 and rep.final_miss_m == 0.0
 
 
 # --- flown on Landing-v1 ----------------------------------------------------------------

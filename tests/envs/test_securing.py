@@ -304,6 +304,13 @@ def test_fly_cuts_the_motors_drives_the_deck_every_substep_and_calls_back_per_pe
     assert periods == pytest.approx([8 / PHYSICS_HZ, 16 / PHYSICS_HZ], abs=1e-15)
     assert finals == pytest.approx([100.0 + n / PHYSICS_HZ], abs=1e-12) and world.deck is level
     assert rep.longest_airborne_s == 0.0 and rep.final_miss_m == 0.0
+    # one substep past whole periods: a last period of 1 substep, called back before it
+    world, periods[:] = _RecordingWorld(), []
+    securing.fly(
+        world, 0.0, 25 / PHYSICS_HZ, 8, periods.append, lambda: next(forces), poses, final_pose
+    )  # type: ignore[arg-type]
+    assert [s[3] for s in world.steps] == [8, 8, 8, 1]
+    assert periods == pytest.approx([8 / PHYSICS_HZ, 16 / PHYSICS_HZ, 24 / PHYSICS_HZ], abs=1e-15)
 
 
 # --- flown on Landing-v1 ----------------------------------------------------------------

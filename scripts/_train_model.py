@@ -92,14 +92,19 @@ def init_files(
     observation has the wind block that the saved agent's lacks, a widened copy of
     them in ``out/init_widened`` (:mod:`agents.training.transfer`; the new entries'
     statistics from 64 resets of ``probe_env()``, an env of this run's id with its
-    full episodes). Also returns the inserted block."""
-    import pickle
+    full episodes). Also returns the inserted block.
 
+    The files are unpickled, which can run code: a zip or statistics file that is not
+    shipped gets the one-line :class:`~agents.policies.trust.UntrustedFileWarning`
+    first (``SHIP_LANDING_TRUST_AGENT_FILES=1`` silences it), and the zip must inflate
+    within the saved-agent bound."""
+    from agents.policies.trust import check_zip, load_pickle, warn_untrusted
     from agents.training.transfer import inserted_block, widen_agent
 
     zip_path, stats_path = init_paths(args)
-    with open(stats_path, "rb") as f:
-        old_space = pickle.load(f).observation_space  # the run's own saved statistics
+    warn_untrusted([zip_path, stats_path])
+    check_zip(zip_path)
+    old_space = load_pickle(stats_path).observation_space
     new_space = raw.observation_space
     if old_space.shape == new_space.shape:
         return zip_path, stats_path, None

@@ -119,13 +119,18 @@ def widen_agent(
 ) -> tuple[Path, Path]:
     """Write ``out/model.zip`` and ``out/model_vecnormalize.pkl``: the saved PPO agent
     and its statistics on ``new_space`` (:func:`widen_policy`,
-    :func:`widen_statistics`). Returns the two paths."""
+    :func:`widen_statistics`). Returns the two paths. Both files are unpickled, which
+    can run code: files that are not shipped get the one-line
+    :class:`~agents.policies.trust.UntrustedFileWarning` first (once per process)."""
     from stable_baselines3 import PPO
 
+    from agents.policies.trust import check_zip, load_pickle, warn_untrusted
+
+    warn_untrusted([model_zip, stats_pkl])
+    check_zip(Path(model_zip))
     model = PPO.load(str(model_zip), device="cpu")
     widen_policy(model, new_space, block)
-    with open(stats_pkl, "rb") as f:
-        stats = pickle.load(f)  # the caller's own saved statistics (as VecNormalize.load)
+    stats = load_pickle(Path(stats_pkl))  # the caller's own saved statistics
     widen_statistics(stats, new_space, block, samples)
     out.mkdir(parents=True, exist_ok=True)
     zip_out, stats_out = out / "model.zip", out / "model_vecnormalize.pkl"

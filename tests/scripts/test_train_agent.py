@@ -165,3 +165,61 @@ def test_every_rl_zoo3_entry_builds_its_env_and_its_agent(algo: str) -> None:
         action, _ = model.predict(obs, deterministic=True)
         assert env.action_space.contains(action[0]), env_id
         env.close()
+
+
+def test_init_from_a_file_not_shipped_warns_before_unpickling(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """``--init-from`` unpickles the zip and its statistics: a copy outside the
+    package's assets gets the one-line warning first; the shipped file does not."""
+    import shutil
+    import warnings
+
+    from agents.policies.trust import TRUST_ENV, WARNED_ENV, UntrustedFileWarning, load_pickle
+
+    monkeypatch.delenv(TRUST_ENV, raising=False)
+    monkeypatch.delenv(WARNED_ENV, raising=False)
+    from assets import asset_path
+    from scripts._train_model import init_files
+
+    shipped = asset_path("policies", "e2e_bc_landing_v1.zip")
+    stats = asset_path("policies", "e2e_bc_landing_v1_vecnormalize.pkl")
+
+    class Raw:
+        observation_space = load_pickle(stats).observation_space
+
+    def never() -> None:
+        raise AssertionError("the shapes match: no probe env is needed")
+
+    for src, stats_src, warned in ((shipped, stats, False), (tmp_path / "m.zip", None, True)):
+        if warned:
+            shutil.copy(shipped, src)
+            shutil.copy(stats, tmp_path / "m_vecnormalize.pkl")
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            zip_path, stats_path, block = init_files(
+                Args(init_from=str(src)), Raw(), tmp_path, never
+            )
+        got = [w for w in caught if issubclass(w.category, UntrustedFileWarning)]
+        assert (zip_path, block) == (Path(src), None)
+        assert stats_path == (stats_src or tmp_path / "m_vecnormalize.pkl")
+        assert len(got) == (1 if warned else 0), [str(w.message) for w in caught]
+        if warned:
+            assert str(got[0].message).startswith(f"loading {Path(src).resolve()} and ")
+
+
+def test_init_from_a_damaged_statistics_file_is_one_line_naming_it(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import shutil
+
+    from agents.policies.trust import TRUST_ENV
+    from assets import asset_path
+    from scripts._train_model import init_files
+
+    monkeypatch.setenv(TRUST_ENV, "1")  # the warning is the test above's
+
+    shutil.copy(asset_path("policies", "e2e_bc_landing_v1.zip"), tmp_path / "m.zip")
+    (tmp_path / "m_vecnormalize.pkl").write_bytes(b"not a pickle")
+    with pytest.raises(ValueError, match=r"m_vecnormalize.pkl is not readable VecNormalize"):
+        init_files(Args(init_from=str(tmp_path / "m.zip")), object(), tmp_path, lambda: None)

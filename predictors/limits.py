@@ -26,6 +26,7 @@ field                    allowed              why
 ``bands``                2 … 4,096            spectral summary bands
 ``experts``              1 … 64               highway heads
 ``context``              window … 100,000     rows of the long-history summary
+``context_every``        1 … 100,000          histories one summary is reused for
 weights                  finite, ≤ 1e6        float32 observation
 ``.npz`` inflated size   ≤ 256 MiB            read before anything is unpacked
 =======================  ===================  ====================================

@@ -45,6 +45,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from predictors._validation import ArgumentTypeError, check_integer, describe
 from predictors.base import check_history
+from predictors.limits import WINDOW_MAX
 from predictors.lstm_batch1 import BatchOnePlan
 from predictors.lstm_context import (
     _BAND_FLOOR,
@@ -129,7 +130,7 @@ class LSTMForecaster:
         context_every: int = 1,
     ) -> None:
         cfg = check_config(config)
-        self.context_every = check_integer("context_every", context_every, 1)
+        self.context_every = check_integer("context_every", context_every, 1, WINDOW_MAX)
         self.dtype = np.dtype(dtype)
         self.config = cfg
         self.dt, self.window, self.horizon = cfg["dt"], cfg["window"], cfg["horizon"]

@@ -245,3 +245,14 @@ def test_a_urdf_pybullet_cannot_load_is_named(
     with pytest.raises(ValueError, match="pybullet cannot load this URDF") as err:
         gym.make("ShipLanding/Timing-v0")
     assert str(bad) in str(err.value)
+
+
+def test_the_lstm_context_reuse_is_bounded_like_a_window() -> None:
+    from predictors.lstm import load_lstm_sea_long
+
+    assert load_lstm_sea_long(context_every=100_000).context_every == 100_000
+    for bad in (100_001, 10**9, 0):
+        with pytest.raises(
+            ValueError, match=rf"^context_every: must be an integer in 1..100000, got {bad}$"
+        ):
+            load_lstm_sea_long(context_every=bad)

@@ -157,8 +157,8 @@ def _run(args: Args) -> int:
     print("|---|---:|---:|---:|---:|---:|")
     for module, *counts in rows:
         print(f"| `{module}` | " + " | ".join(str(c) for c in counts) + " |")
-    total = [sum(r[i] for r in rows) for i in range(1, 6)]  # type: ignore[misc]
-    print("| **total** | " + " | ".join(f"**{v}**" for v in total) + " |")
+    totals = [sum(column) for column in zip(*(r[1:] for r in rows))] or [0] * 5
+    print("| **total** | " + " | ".join(f"**{v}**" for v in totals) + " |")
     if failed:
         print(f"mutmut failed on: {', '.join(failed)}", file=sys.stderr)
         return 2

@@ -41,11 +41,7 @@ ROLLING = np.tile([0.0, 0.0, 0.2], (20, 1))
 """A forecast of a deck rolled 0.2 rad (11°) throughout: never at rest."""
 
 
-def _facts(env_id: str) -> EnvFacts:
-    return _facts_kw(env_id)
-
-
-def _facts_kw(env_id: str, **kwargs: Any) -> EnvFacts:
+def _facts(env_id: str, **kwargs: Any) -> EnvFacts:
     env = gym.make(env_id, **kwargs)
     try:
         return env_facts(env)
@@ -318,7 +314,7 @@ def test_the_rules_margins_reach_the_forecast_test(landing: EnvFacts) -> None:
 
 
 def test_the_spread_aware_rule_reads_the_forecast_spread() -> None:
-    spread = _facts_kw("ShipLanding/Landing-v1", forecaster="lstm_sea_long", forecast_spread=True)
+    spread = _facts("ShipLanding/Landing-v1", forecaster="lstm_sea_long", forecast_spread=True)
     p = ScriptedPolicy("forecast", spread, margins=RestMargins(spread_z=1.0))
     assert p.allows_landing(obs(std=np.zeros((20, 3))), 3.0)
     wide = np.tile([0.0, 0.0, 0.2], (20, 1))  # a roll spread of 0.2 rad

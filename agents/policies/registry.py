@@ -452,3 +452,10 @@ register_policy(
     description="the forecast rule on the true future motion (evaluation only)",
     env_kwargs={"forecaster": "oracle"},
 )
+register_policy(
+    "lpd",
+    _scripted("lpd"),
+    family="scripted",
+    description="the classical quiescent-period baseline: descend when the Energy Index of "
+    "the measured deck motion is low (no forecast)",
+)

@@ -22,7 +22,9 @@ Rules:
 * ``forecast`` — descend when the forecast has the deck at rest at the predicted
   touchdown time and for the securing time after it (with safety margins);
 * ``oracle`` — the forecast rule on the env built with ``forecaster="oracle"``
-  (true future motion), with small margins.
+  (true future motion), with small margins;
+* ``lpd`` — the classical quiescent-period baseline: descend when the Energy Index of
+  the measured deck motion is low (:mod:`agents.policies.lpd`); no forecast.
 
 The margins of a rule (:class:`~agents.policies.rest_forecast.RestMargins`) come from
 the tables of :mod:`~agents.policies.margins` by env id version, forecaster and spread
@@ -44,6 +46,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from agents.envinfo import EnvFacts
+from agents.policies.lpd import EnergyIndexParams, energy_index
 from agents.policies.margins import (
     DEFAULT_MARGINS,
     FORECASTER_MARGINS,
@@ -85,7 +88,7 @@ __all__ = [
     "margins_tuning",
 ]
 
-RULES = ("naive", "reactive", "forecast", "oracle")
+RULES = ("naive", "reactive", "forecast", "oracle", "lpd")
 
 STATION_HEIGHT_TOL_M = 0.2
 """Timing-v2: largest height error on station from which the rules commit (m)."""
@@ -175,6 +178,7 @@ class ScriptedPolicy:
         facts: EnvFacts,
         margins: RestMargins | None = None,
         flight: LandingFlight | None = None,
+        lpd: EnergyIndexParams | None = None,
     ) -> None:
         if rule not in RULES:
             raise ValueError(f"rule: unknown scripted policy {rule!r}; allowed: {', '.join(RULES)}")
@@ -192,6 +196,8 @@ class ScriptedPolicy:
             plain = rule == "naive" and env_version(facts.env_id) >= 1
             flight = LandingFlight(follow_deck=not plain)
         self.flight = flight
+        self.lpd = lpd or EnergyIndexParams()
+        """The ``lpd`` rule's periods and threshold (read by no other rule)."""
 
     def __repr__(self) -> str:
         return f"ScriptedPolicy({self.rule!r}, env={self.facts.env_id!r})"
@@ -285,6 +291,11 @@ class ScriptedPolicy:
         f = self.facts
         if self.rule == "reactive":
             return self._at_rest_now(o)
+        if self.rule == "lpd":
+            index = energy_index(
+                o.deck_measured, o.deck_rates_measured, f.lever_arm, f.criteria, self.lpd
+            )
+            return index <= self.lpd.threshold
         if f.layout.horizon == 0:
             raise ValueError(f"{self.rule}: the env has no forecast in its observation")
         return bool(

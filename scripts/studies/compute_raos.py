@@ -54,8 +54,12 @@ RHO, G = 1025.0, 9.81
 
 @dataclass
 class Args:
-    """Compute the frigate's RAO table with capytaine."""
+    """Compute a ship's RAO table with capytaine (default: the frigate)."""
 
+    ship: str = "frigate"
+    """Ship class name: the files are ``<ship>_raos.npz`` and ``<ship>_raos.json``."""
+    description: str = "Knox-like frigate (Wigley hull)"
+    """What the hull stands for, first words of the JSON's description."""
     length_m: float = 134.0
     """Waterline length L of the Wigley hull (m)."""
     beam_m: float = 14.0
@@ -85,7 +89,7 @@ class Args:
     yaw_gyradius_frac: float = 0.25
     """Yaw radius of gyration as a fraction of L."""
     out_dir: Path = field(default_factory=lambda: ROOT / "assets" / "ship")
-    """Folder for frigate_raos.npz and frigate_raos.json."""
+    """Folder for the ``<ship>_raos.npz`` and ``<ship>_raos.json`` files."""
 
 
 def wigley_half_mesh(args: Args) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
@@ -118,10 +122,12 @@ def build_body(args: Args) -> tuple[Any, dict[str, Any]]:
 
     verts, faces = wigley_half_mesh(args)
     half = cpt.Mesh(verts, faces, name="wigley_half")
-    hull = cpt.ReflectionSymmetricMesh(half, plane="xOz", name="wigley_frigate")
+    hull = cpt.ReflectionSymmetricMesh(half, plane="xOz", name=f"wigley_{args.ship}")
     if np.mean(hull.faces_normals[:, 1] * np.sign(hull.faces_centers[:, 1] + 1e-12)) < 0:
         hull = cpt.ReflectionSymmetricMesh(
-            cpt.Mesh(verts, faces[:, ::-1], name="wigley_half"), plane="xOz", name="wigley_frigate"
+            cpt.Mesh(verts, faces[:, ::-1], name="wigley_half"),
+            plane="xOz",
+            name=f"wigley_{args.ship}",
         )
     lid = hull.generate_lid(z=-0.02 * args.draft_m)
     probe = cpt.FloatingBody(mesh=hull, name="probe")
@@ -139,7 +145,7 @@ def build_body(args: Args) -> tuple[Any, dict[str, Any]]:
         dofs=cpt.rigid_body_dofs(rotation_center=cog),
         center_of_mass=cog,
         mass=mass,
-        name="wigley_frigate",
+        name=f"wigley_{args.ship}",
     )
     props = {
         "displacement_m3": volume,
@@ -151,6 +157,7 @@ def build_body(args: Args) -> tuple[Any, dict[str, Any]]:
         "waterplane_area_m2": float(probe.waterplane_area),
         "hull_panels": int(hull.nb_faces),
         "lid_panels": int(lid.nb_faces),
+        "largest_panel_radius_m": float(np.max(hull.faces_radiuses)),
     }
     return body, props
 
@@ -234,6 +241,25 @@ def natural_period(ds: Any, dof: str, inertia: float, stiffness: float) -> float
     return 2 * math.pi / w_n
 
 
+_MESH_KEYS = ("hull_panels", "lid_panels", "largest_panel_radius_m")
+
+
+def _resolution_note(args: Args, radius_m: float) -> str:
+    """What the mesh resolves: eight panels per wavelength (λ ≥ 8 r), as deep-water ω."""
+    if args.ship == "frigate":  # the shipped table's note, checked by hand on its RAOs
+        return (
+            "panels up to ~2.8 m radius resolve λ/8 down to λ ≈ 23 m (ω ≈ 1.65 rad/s); "
+            "above that, where sea states ≥ 3 hold little energy, heave is below 0.5 m/m "
+            "(beam seas; below 0.02 head and following), pitch below 2.3 % of the wave "
+            "slope and roll below 1.1 deg/m"
+        )
+    lam = 8.0 * radius_m
+    return (
+        f"panels up to {radius_m:.1f} m radius resolve λ/8 down to λ ≈ {lam:.0f} m "
+        f"(ω ≈ {math.sqrt(2.0 * math.pi * G / lam):.2f} rad/s)"
+    )
+
+
 def main(args: Args) -> dict[str, Any]:
     import capytaine as cpt
 
@@ -274,7 +300,9 @@ def main(args: Args) -> dict[str, Any]:
         "roll": natural_period(ds, "Roll", i44, c44),
     }
     args.out_dir.mkdir(parents=True, exist_ok=True)
-    npz = args.out_dir / "frigate_raos.npz"
+    if not args.ship.isidentifier():
+        raise SystemExit(f"--ship: a name of letters, digits and _, got {args.ship!r}")
+    npz = args.out_dir / f"{args.ship}_raos.npz"
     np.savez_compressed(
         npz,
         omega=ds.omega.values.astype(np.float64),
@@ -289,7 +317,7 @@ def main(args: Args) -> dict[str, Any]:
         rao=np.asarray(rao.values.squeeze(), dtype=np.complex128),
     )
     meta = {
-        "description": "Knox-like frigate (Wigley hull) hydrodynamics by capytaine; "
+        "description": f"{args.description} hydrodynamics by capytaine; "
         "zero speed, deep water, dofs about the centre of gravity; "
         "see scripts/studies/compute_raos.py",
         "capytaine_version": cpt.__version__,
@@ -311,13 +339,10 @@ def main(args: Args) -> dict[str, Any]:
             "symmetry_cleanup": "couplings between symmetric (surge, heave, pitch) and "
             "antisymmetric (sway, roll, yaw) dofs, and antisymmetric excitation at 0 and 180 "
             "deg, set to zero (BEM residue ~1e-4 from non-planar quads)",
-            "resolution_note": "panels up to ~2.8 m radius resolve λ/8 down to λ ≈ 23 m "
-            "(ω ≈ 1.65 rad/s); above that, where sea states ≥ 3 hold little energy, heave is "
-            "below 0.5 m/m (beam seas; below 0.02 head and following), pitch below 2.3 % of "
-            "the wave slope and roll below 1.1 deg/m",
+            "resolution_note": _resolution_note(args, props["largest_panel_radius_m"]),
         },
         "mass_properties": {
-            **{k: v for k, v in props.items() if k not in ("hull_panels", "lid_panels")},
+            **{k: v for k, v in props.items() if k not in _MESH_KEYS},
             "displacement_t": props["mass_kg"] / 1000.0,
             "roll_gyradius_m": math.sqrt(i44 / mass),
             "roll_gyradius_over_beam": math.sqrt(i44 / mass) / args.beam_m,
@@ -345,7 +370,7 @@ def main(args: Args) -> dict[str, Any]:
         "args": {k: str(v) if isinstance(v, Path) else v for k, v in asdict(args).items()},
     }
     meta["args"]["out_dir"] = "assets/ship"
-    (args.out_dir / "frigate_raos.json").write_text(json.dumps(meta, indent=2) + "\n")
+    (args.out_dir / f"{args.ship}_raos.json").write_text(json.dumps(meta, indent=2) + "\n")
     print(json.dumps({k: meta[k] for k in ("natural_periods_s", "damping", "compute_seconds")}))
     return meta
 

@@ -36,6 +36,7 @@ import numpy as np
 from gymnasium.utils import EzPickle
 from numpy.typing import NDArray
 
+from ship_landing_env import FLIGHT_DECK_LEVER_ARM
 from ship_landing_env.deck import deck_model, preset_options
 from ship_landing_env.deck.kinematics import DeckKinematics, DeckPose, deck_pose
 from ship_landing_env.envs import config as cfg
@@ -48,6 +49,7 @@ from ship_landing_env.envs.sensing_v2 import AutopilotSensing
 from ship_landing_env.envs.timing import MAX_STATION_SPEED_MPS, POSITION_GAIN, TimingEnv
 from ship_landing_env.obs import ObservationLayout
 from ship_landing_env.seas.ship_sea import ShipSeaDeck
+from ship_landing_env.seas.ships import DEFAULT_SHIP, SHIP_CLASSES, ShipClass, ship_class
 from ship_landing_env.sim.autopilot import AutopilotController
 from ship_landing_env.sim.descent import CappedDescent, CappedDescentParams
 from ship_landing_env.sim.marine_wind import MarineWind, MarineWindSpec
@@ -97,6 +99,11 @@ class ShipLandingV2(ShipLandingBase):
     ) -> None:
         self.gear = _gear(gear)
         criteria = _criteria(landing_criteria, self.gear)
+        self.ship = _sea_ship(kwargs.get("sea"), kwargs.get("sea_options"))
+        if self.ship is not None and self.ship.name != DEFAULT_SHIP:
+            # the registered pad (the frigate's flight deck) stands for "the ship's flight deck"
+            if tuple(kwargs.get("lever_arm", ())) == FLIGHT_DECK_LEVER_ARM:
+                kwargs["lever_arm"] = self.ship.flight_deck_lever_arm_m
         super().__init__(wind=None, landing_criteria=criteria, **kwargs)
         EzPickle.__init__(self, wind=wind, gear=gear, landing_criteria=landing_criteria, **kwargs)
         self.wind = MarineWind(MarineWindSpec.from_spec(wind))
@@ -133,7 +140,11 @@ class ShipLandingV2(ShipLandingBase):
         else:
             self.model = model = self.sea_source.draw(rng)
         if isinstance(model, ShipSeaDeck):
-            self.kin = ShipKinematics(model, self.lever_arm)
+            hull = SHIP_CLASSES[model.ship.ship] if model.ship is not None else None
+            if hull is None or hull.name == DEFAULT_SHIP:
+                self.kin = ShipKinematics(model, self.lever_arm)
+            else:
+                self.kin = ShipKinematics(model, self.lever_arm, hull.deck_height_above_g_m)
         else:
             self.kin = _PlanarKinematics(model, self.lever_arm)
         self.t0 = float(rng.uniform(0.0, 1000.0))
@@ -243,6 +254,18 @@ class _PlanarKinematics:
 
     def poses(self, times: NDArray[np.float64]) -> list[DeckPose]:
         return [deck_pose(s, self._lever) for s in self._kin.states(times)]
+
+
+def _sea_ship(sea: Any, options: Any) -> ShipClass | None:
+    """The ship class of a ``ship_sea`` preset's options (None for any other sea); a bad
+    ``sea_options["ship"]`` raises ``ValueError`` naming the field, at make."""
+    if sea != "ship_sea":
+        return None
+    name = options.get("ship", DEFAULT_SHIP) if isinstance(options, dict) else DEFAULT_SHIP
+    try:
+        return ship_class(name)
+    except ValueError as err:
+        raise ValueError(f"sea_options: {err}") from None
 
 
 def _gear(value: Any) -> GearDesign:

@@ -133,13 +133,16 @@ def _bracket(grid: NDArray[np.float64], x: NDArray[np.float64]) -> tuple[NDArray
     return i, frac
 
 
-@lru_cache(maxsize=1)
-def load_rao_table() -> RaoTable:
-    """The shipped frigate table (loaded once; numpy only)."""
+@lru_cache(maxsize=8)
+def load_rao_table(ship: str = "frigate") -> RaoTable:
+    """The shipped table of a ship class (:data:`~ship_landing_env.seas.ships.SHIP_CLASSES`;
+    default the frigate), loaded once; numpy only."""
     from assets import asset_path
+    from ship_landing_env.seas.ships import ship_class
 
+    stem = ship_class(ship).name
     return read_rao_table(
-        asset_path("ship", "frigate_raos.npz"), asset_path("ship", "frigate_raos.json")
+        asset_path("ship", f"{stem}_raos.npz"), asset_path("ship", f"{stem}_raos.json")
     )
 
 

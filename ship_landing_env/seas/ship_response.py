@@ -1,4 +1,4 @@
-"""The frigate's six-degree-of-freedom motion per wave component, with the heading
+"""A ship's six-degree-of-freedom motion per wave component, with the heading
 autopilot of the ``-v2`` sea (:mod:`~ship_landing_env.seas.ship_sea`).
 
 Each component's motion solves the six coupled equations of the capytaine table
@@ -63,9 +63,12 @@ def autopilot_gains(
 
 
 @lru_cache(maxsize=16)
-def table_gains(period_s: float, damping_ratio: float) -> tuple[float, float]:
-    """:func:`autopilot_gains` of the shipped table (computed once per gain choice)."""
-    return autopilot_gains(period_s, damping_ratio)
+def table_gains(
+    period_s: float, damping_ratio: float, ship: str = "frigate"
+) -> tuple[float, float]:
+    """:func:`autopilot_gains` of a shipped ship class's table (default the frigate),
+    computed once per ship and gain choice."""
+    return autopilot_gains(period_s, damping_ratio, load_rao_table(ship))
 
 
 _BLOCKS = ((0, 2, 4), (1, 3, 5))
@@ -81,7 +84,9 @@ _FINE_MAX = 9.0
 
 
 @lru_cache(maxsize=8)
-def _inverse_impedance(gains: tuple[float, float]) -> tuple[NDArray[np.complex128], ...]:
+def _inverse_impedance(
+    gains: tuple[float, float], ship: str = "frigate"
+) -> tuple[NDArray[np.complex128], ...]:
     """``H(ω)⁻¹`` per block, (G, 9) row-major, on the grid ``0.2 + k·_FINE_DW`` rad/s.
 
     ``H = C − ω²(M + A(ω)) − iω(B(ω) + B_visc)`` with A and B linear between the table's
@@ -89,8 +94,9 @@ def _inverse_impedance(gains: tuple[float, float]) -> tuple[NDArray[np.complex12
     row: exactly the equations of :meth:`RaoTable.response`, inverted once per gain
     pair. Between grid points the inverse is interpolated linearly: the narrowest
     feature, the roll resonance (half-width ζω ≈ 0.04 rad/s), spans 40 grid steps, so
-    the interpolation is within 0.1 % of the exact solve."""
-    tab = load_rao_table()
+    the interpolation is within 0.1 % of the exact solve (the frigate; every shipped
+    class's roll damping is 7 % of critical, so its resonance is as wide)."""
+    tab = load_rao_table(ship)
     w = tab.omega[0] + _FINE_DW * np.arange(int(round((_FINE_MAX - tab.omega[0]) / _FINE_DW)) + 1)
     wc = np.clip(w, tab.omega[0], tab.omega[-1])
     i = np.clip(np.searchsorted(tab.omega, wc, side="right") - 1, 0, len(tab.omega) - 2)
@@ -126,15 +132,15 @@ def block_columns(dofs: Sequence[str]) -> list[int]:
     return [_BLOCK_ORDER.index(_DOF_OF[name]) for name in dofs]
 
 
-@lru_cache(maxsize=1)
-def _excitation_corners() -> tuple[NDArray[np.float64], ...]:
+@lru_cache(maxsize=4)
+def _excitation_corners(ship: str = "frigate") -> tuple[NDArray[np.float64], ...]:
     """The table's excitation at the four corners of every (frequency, heading) cell,
     (ω_i, μ_j), (ω_{i+1}, μ_j), (ω_i, μ_{j+1}), (ω_{i+1}, μ_{j+1}): four arrays of
     ``(4·C, 12)`` rows (the real and imaginary parts of the six dofs in block order) for
     the ``C = (W − 1)(H − 1)`` cells as tabulated, mirrored (sway, roll and yaw negated:
     waves from the other side), conjugated (met with ω_e < 0) and both: one gather per
     corner and component gives the interpolation's ends with the signs already applied."""
-    f = load_rao_table().excitation[:, :, list(_BLOCK_ORDER)]
+    f = load_rao_table(ship).excitation[:, :, list(_BLOCK_ORDER)]
     sign = np.array([1.0, 1.0, 1.0, -1.0, -1.0, -1.0])
     out = []
     for corner in (f[:-1, :-1], f[1:, :-1], f[:-1, 1:], f[1:, 1:]):
@@ -147,10 +153,12 @@ def _excitation_corners() -> tuple[NDArray[np.float64], ...]:
 
 
 @lru_cache(maxsize=8)
-def _inverse_ends(gains: tuple[float, float]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+def _inverse_ends(
+    gains: tuple[float, float], ship: str = "frigate"
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Both blocks' inverses of :func:`_inverse_impedance` as (G − 1, 36) real rows at grid
     points ``g`` and at ``g + 1``: the two ends of an interpolation, one gather each."""
-    inv = np.concatenate(_inverse_impedance(gains), axis=1).view(np.float64)  # (G, 36)
+    inv = np.concatenate(_inverse_impedance(gains, ship), axis=1).view(np.float64)  # (G, 36)
     lo, hi = np.ascontiguousarray(inv[:-1]), np.ascontiguousarray(inv[1:])
     lo.setflags(write=False)
     hi.setflags(write=False)
@@ -163,12 +171,14 @@ def wave_response(
     heading: NDArray[np.float64],
     omega_e: NDArray[np.float64],
     gains: tuple[float, float],
+    ship: str = "frigate",
 ) -> NDArray[np.complex128]:
     """Six-dof motion (N, 6) per metre of wave amplitude at |ω_e|, dofs in block order
     (:data:`_BLOCK_ORDER`): the equations of :meth:`RaoTable.response` (the excitation
     bilinear in (ω, μ) exactly as :meth:`RaoTable.excitation_at` gives it, conjugated
     where ω_e < 0; the radiation coefficients at |ω_e|) with the autopilot in the yaw
-    row, through the tabulated inverse of :func:`_inverse_impedance`."""
+    row, through the tabulated inverse of :func:`_inverse_impedance`. ``table`` is
+    ``load_rao_table(ship)``: ``ship`` keys the tabulated corners and inverses."""
     n, n_cells = len(omega), (len(table.omega) - 1) * (len(table.heading_deg) - 1)
     mu = np.mod(heading, 2.0 * np.pi)
     mirrored = mu > np.pi
@@ -179,7 +189,7 @@ def wave_response(
     cell += n_cells * (mirrored + 2 * (omega_e < 0))
     gw, gh = (1 - fw)[:, None], (1 - fh)[:, None]
     fw, fh = fw[:, None], fh[:, None]
-    c00, c10, c01, c11 = (c.take(cell, axis=0) for c in _excitation_corners())
+    c00, c10, c01, c11 = (c.take(cell, axis=0) for c in _excitation_corners(ship))
     c00 *= gw * gh
     c10 *= fw * gh
     c01 *= gw * fh
@@ -189,7 +199,7 @@ def wave_response(
     c00 += c11
     force = c00.view(np.complex128).reshape(n, 2, 3)
     pos = (np.abs(omega_e) - table.omega[0]) / _FINE_DW
-    lo, hi = _inverse_ends(gains)
+    lo, hi = _inverse_ends(gains, ship)
     i = np.clip(pos.astype(np.int64), 0, len(lo) - 1)
     fr = np.clip(pos - i, 0.0, 1.0)[:, None]
     inv = lo.take(i, axis=0)

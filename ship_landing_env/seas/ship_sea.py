@@ -81,6 +81,7 @@ from ship_landing_env.seas.ship_waves import (
     draw_components,
     torsethaugen_partitions,
 )
+from ship_landing_env.seas.ships import DEFAULT_SHIP, ship_class
 from ship_landing_env.seas.spectrum import KNOT, draw_hs_tp, encounter_frequency
 from ship_landing_env.validation import check_number
 
@@ -121,6 +122,7 @@ SHIP_SEA_OPTIONS: tuple[str, ...] = (
     "n_components",
     "autopilot_period_s",
     "autopilot_damping_ratio",
+    "ship",
 )
 """Keyword options of :func:`ship_sea_deck` besides ``rng`` (``sea_options`` keys)."""
 
@@ -156,6 +158,8 @@ class ShipSeaInfo:
     kept: NDArray[np.bool_]
     dropped_variance_fraction: float
     autopilot_gains: tuple[float, float]
+    ship: str = DEFAULT_SHIP
+    """The ship class (:data:`~ship_landing_env.seas.ships.SHIP_CLASSES`)."""
 
     @property
     def heading_deg(self) -> float:
@@ -276,8 +280,9 @@ def ship_sea_deck(
     n_components: int = SHIP_SEA_DEFAULT_N_COMPONENTS,
     autopilot_period_s: float = AUTOPILOT_PERIOD_S,
     autopilot_damping_ratio: float = AUTOPILOT_DAMPING_RATIO,
+    ship: str = DEFAULT_SHIP,
 ) -> ShipSeaDeck:
-    """Six-dof deck motion of the frigate on its recovery course.
+    """Six-dof deck motion of a ship (default the frigate) on its recovery course.
 
     Parameters
     ----------
@@ -304,6 +309,9 @@ def ship_sea_deck(
     autopilot_period_s, autopilot_damping_ratio : float
         Yaw autopilot's closed-loop natural period (5–200 s, default 30) and damping
         ratio (0.1–2, default 0.7).
+    ship : str
+        Ship class, a name of :data:`~ship_landing_env.seas.ships.SHIP_CLASSES`
+        (``"opv"``, ``"frigate"``, ``"destroyer"``; default ``"frigate"``).
 
     Returns
     -------
@@ -316,6 +324,7 @@ def ship_sea_deck(
         Naming the field and its allowed range, for any bad option.
     """
     gen = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
+    hull = ship_class(ship).name
     state = check_sea_state(sea_state, hs_m, tp_s)
     wind_from = check_real("wind_from_deg", wind_from_deg, -360.0, 360.0, "in [-360, 360] deg")
     swell_on, swell_from_opt, swell_s = _swell_options(swell)
@@ -337,8 +346,8 @@ def ship_sea_deck(
         parts = torsethaugen_partitions(hs, tp, wind_from, swell_from, s_wind, swell_s)
     else:
         parts = [Partition("wind", hs, tp, 3.3, "jonswap", wind_from, s_wind)]
-    gains = table_gains(t_ap, z_ap)
-    return _build(state, hs, tp, wind_from, swell_from, speed, parts, n, gains, gen)
+    gains = table_gains(t_ap, z_ap, hull)
+    return _build(state, hs, tp, wind_from, swell_from, speed, parts, n, gains, gen, hull)
 
 
 def _build(
@@ -352,8 +361,9 @@ def _build(
     n: int,
     gains: tuple[float, float],
     gen: np.random.Generator,
+    ship: str = DEFAULT_SHIP,
 ) -> ShipSeaDeck:
-    table = load_rao_table()
+    table = load_rao_table(ship)
     w_min, w_max = float(table.omega[0]), float(table.omega[-1])
     omega, direction, coef, pidx = draw_components(parts, n, w_min, w_max, gen)
     omega_e = encounter_frequency(omega, direction, speed * KNOT)
@@ -364,7 +374,7 @@ def _build(
         om, mu, om_e, c = omega, direction, omega_e, coef
     else:
         om, mu, om_e, c = omega[kept], direction[kept], omega_e[kept], coef[kept]
-    x = wave_response(table, om, mu, om_e, gains)
+    x = wave_response(table, om, mu, om_e, gains, ship)
     wave = np.where(om_e < 0, np.conj(c), c)
     motion = x.T[_CHANNEL_COLUMNS] * wave  # (6, N), the channels' order
     freq = np.abs(om_e)
@@ -384,8 +394,11 @@ def _build(
         kept=kept,
         dropped_variance_fraction=dropped,
         autopilot_gains=gains,
+        ship=ship,
     )
     label = f"ship sea SS{state}" if state is not None else "ship sea"
+    if ship != DEFAULT_SHIP:
+        label = f"{label} ({ship})"
     swell_txt = "" if swell_from is None else f" swell from {swell_from:.0f} deg"
     name = (
         f"{label} Hs {hs:.2f} m Tp {tp:.1f} s wind from {wind_from:.0f} deg{swell_txt} "

@@ -36,6 +36,7 @@ __all__ = [
     "median_stats",
     "preset_stats",
     "sea_state_stats",
+    "ship_sea_stats",
 ]
 
 LONG_REST_S = 3.0
@@ -137,6 +138,41 @@ def sea_state_stats(
         if progress is not None:
             progress(i)
     return median_stats(f"irregular SS{sea_state} (median of {n_seas})", rows)
+
+
+def ship_sea_stats(
+    ship: str,
+    sea_state: int,
+    n_seas: int = 60,
+    seed: int = 0,
+    criteria: RestCriteria | None = None,
+    duration_s: float = 300.0,
+    progress: Callable[[int], None] | None = None,
+    dt: float = 0.1,
+    **sea_options: object,
+) -> DeckStats:
+    """Median statistics of ``n_seas`` ``-v2`` ship seas of one ship class and sea state,
+    at that class's flight-deck pad.
+
+    Sea ``i`` is ``deck_model("ship_sea", ship=ship, sea_state=…, wind_from_deg=w,
+    rng=g)`` with ``g = default_rng([seed, sea_state, i])`` and the wind ``w`` drawn from
+    ``g`` first, uniform within 30° of the bow (the recovery course of the ``-v2`` ids):
+    every class meets the same waves, sea for sea. Sampled every ``dt`` (0.1 s: the
+    2,000 components make a 0.05-s record four times as long to evaluate)."""
+    from ship_landing_env.seas.ships import ship_class
+
+    hull = ship_class(ship)
+    rows = []
+    for i in range(n_seas):
+        rng = np.random.default_rng([seed, sea_state, i])
+        wind = float(rng.uniform(-30.0, 30.0))
+        model = deck_model(
+            "ship_sea", rng=rng, ship=ship, sea_state=sea_state, wind_from_deg=wind, **sea_options
+        )
+        rows.append(deck_stats(model, hull.flight_deck_lever_arm_m, criteria, duration_s, dt))
+        if progress is not None:
+            progress(i)
+    return median_stats(f"{ship} SS{sea_state} (median of {n_seas})", rows)
 
 
 def preset_stats(

@@ -95,8 +95,8 @@ def obs(
 
 
 def test_an_unknown_rule_is_refused_with_the_allowed_ones(landing: EnvFacts) -> None:
-    assert RULES == ("naive", "reactive", "forecast", "oracle")
-    allowed = "naive, reactive, forecast, oracle"
+    assert RULES == ("naive", "reactive", "forecast", "oracle", "lpd")
+    allowed = "naive, reactive, forecast, oracle, lpd"
     with pytest.raises(
         ValueError, match=rf"^rule: unknown scripted policy 'pilot'; allowed: {allowed}$"
     ):
@@ -481,3 +481,62 @@ def test_predict_takes_one_observation_or_a_batch(landing: EnvFacts) -> None:
     np.testing.assert_array_equal(a, acts[0])
     assert d == 1
     assert p.reset() is None
+
+
+# --- the lpd rule (Energy Index) -------------------------------------------------
+
+
+def test_energy_index_is_the_envelope_against_the_limit() -> None:
+    """On a sine at the index's own frequency each channel's energy is (A / L)² at every
+    phase: the potential and kinetic parts trade, their sum does not."""
+    from agents.policies.lpd import EnergyIndexParams, energy_index
+
+    c, p = RestCriteria(), EnergyIndexParams(roll_period_s=10.0, period_s=8.0)
+    w_roll = 2.0 * math.pi / 10.0
+    for phase in np.linspace(0.0, 2.0 * math.pi, 7):
+        a = 0.5 * c.max_roll_rad
+        roll, rate = a * math.sin(phase), a * w_roll * math.cos(phase)
+        e = energy_index((0.0, 0.0, roll), (0.0, 0.0, rate), (0.0, 0.0), c, p)
+        assert e == pytest.approx(0.25, rel=1e-12)
+    # the pad channel: heave z = A sin, v = A ω cos, lever arm 0 -> (A ω / L_v)²
+    w = 2.0 * math.pi / 8.0
+    a = 0.8 * c.max_pad_vertical_speed_mps / w
+    for phase in (0.3, 1.9, 4.0):
+        e = energy_index(
+            (a * math.sin(phase), 0.0, 0.0), (a * w * math.cos(phase), 0.0, 0.0), (0.0, 0.0), c, p
+        )
+        assert e == pytest.approx(0.64, rel=1e-12)
+    # the largest channel sets the index; pitch at its limit gives 1
+    e = energy_index((0.0, c.max_pitch_rad, 0.1 * c.max_roll_rad), (0.0,) * 3, (0.0, 0.0), c, p)
+    assert e == pytest.approx(1.0, rel=1e-12)
+
+
+def test_energy_index_params_name_the_field() -> None:
+    from agents.policies.lpd import EnergyIndexParams
+
+    with pytest.raises(ValueError, match=r"period_s: a period in \[1, 60\] s, got 0.5"):
+        EnergyIndexParams(period_s=0.5)
+    with pytest.raises(ValueError, match=r"roll_period_s: a period"):
+        EnergyIndexParams(roll_period_s=float("nan"))
+    with pytest.raises(ValueError, match=r"threshold: a number in \(0, 4\], got 0"):
+        EnergyIndexParams(threshold=0)
+
+
+def test_lpd_commits_on_a_quiet_deck_only(timing2: EnvFacts) -> None:
+    """The lpd rule reads the measured deck now, never the forecast, and neither waves
+    off nor commits away from station."""
+    from agents.policies.lpd import EnergyIndexParams
+
+    p = ScriptedPolicy("lpd", timing2, lpd=EnergyIndexParams(threshold=0.5))
+    station = (0.0, 0.0, timing2.hold_height_m)
+    assert p._decision(obs(pos=station, forecast=ROLLING)) == 1  # a rolling forecast: ignored
+    lim = timing2.criteria.max_roll_rad
+    assert p._decision(obs(pos=station, deck=(0.0, 0.0, 0.6 * lim))) == 1  # 0.36 <= 0.5
+    assert p._decision(obs(pos=station, deck=(0.0, 0.0, 0.8 * lim))) == 0  # 0.64 > 0.5
+    w = 2.0 * math.pi / p.lpd.roll_period_s
+    assert p._decision(obs(pos=station, rates=(0.0, 0.0, 0.8 * lim * w))) == 0  # kinetic part
+    high = (0.0, 0.0, timing2.hold_height_m + 2.0 * STATION_HEIGHT_TOL_M)
+    assert p._decision(obs(pos=high)) == 0  # not on station
+    rolled = obs(pos=(0.0, 0.0, timing2.hold_height_m - 1.0), deck=(0.0, 0.0, 0.2),
+                 committed=True, elapsed=1.0)  # fmt: skip
+    assert p._decision(rolled) == 1  # no wave-off: it cannot see the touchdown's deck

@@ -25,9 +25,21 @@ from predictors.registry import (
     register_forecaster,
     unregister_forecaster,
 )
+from predictors.window import (
+    DEFAULT_WINDOW_PREDICTOR,
+    PathWindowPredictor,
+    WindowLimits,
+    load_window_predictor,
+    window_predictor_names,
+)
 
 __all__ = [
     "DEFAULT_AR_ORDER",
+    "DEFAULT_WINDOW_PREDICTOR",
+    "PathWindowPredictor",
+    "WindowLimits",
+    "load_window_predictor",
+    "window_predictor_names",
     "AutoRegressive",
     "Forecaster",
     "HarmonicKalman",

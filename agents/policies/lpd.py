@@ -25,7 +25,7 @@ that an envelope at the limit gives 1). The channels are roll and pitch (angle a
 rate) and the pad's vertical speed (its speed ``v`` and ``ω z`` from the pad's height
 ``z`` as the other quadrature). The index is the largest ``e_c``; the rule commits
 when it is at most ``threshold``. The periods and the threshold are chosen on
-validation seas only (``results/eval/v2/validation/lpd.json``).
+validation seas only (:class:`EnergyIndexParams`).
 """
 
 from __future__ import annotations
@@ -50,12 +50,19 @@ __all__ = ["EnergyIndexParams", "energy_index"]
 class EnergyIndexParams:
     """Characteristic periods of the Energy Index and the commit threshold."""
 
-    roll_period_s: float = 10.0
-    """Period whose frequency weighs the roll rate (s): near the ship's roll period."""
-    period_s: float = 8.0
-    """Period of the pitch and pad channels (s): near the encounter period of the waves."""
-    threshold: float = 0.5
-    """Largest index at which the rule commits (1: an envelope at the deck limit)."""
+    roll_period_s: float = 10.5
+    """Period whose frequency weighs the roll rate (s): the frigate's roll period."""
+    period_s: float = 6.0
+    """Period of the pitch and pad channels (s), near the encounter period of the waves."""
+    threshold: float = 0.25
+    """Largest index at which the rule commits (1: an envelope at the deck limit).
+
+    Chosen on the validation seed (313, ``TimingIrregular-v2``, 40 episodes per
+    setting, ``results/eval/v2/validation/lpd.json`` and ``lpd_round2.json``):
+    thresholds 0.1 / 0.15 / 0.25 / 0.5 / 0.75 landed 20 / 25 / 30 / 26 / 22 with the
+    6-s period and 20 / 28 / 30 / 19 / 23 with 9 s (stricter waits time out, laxer
+    ones land outside rest periods); 0.25 is best at both, and 6 s is kept for the
+    larger sum over the thresholds (123 against 120)."""
 
     def __post_init__(self) -> None:
         for name in ("roll_period_s", "period_s"):

@@ -459,3 +459,11 @@ register_policy(
     description="the classical quiescent-period baseline: descend when the Energy Index of "
     "the measured deck motion is low (no forecast)",
 )
+register_policy(
+    "window",
+    _scripted("window"),
+    family="scripted",
+    description="descend when the landing-window probability of ar_long's forecast "
+    "distribution clears its threshold (no margin table)",
+    env_kwargs={"forecaster": "ar_long", "forecast_spread": True},
+)

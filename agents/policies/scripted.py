@@ -24,7 +24,12 @@ Rules:
 * ``oracle`` — the forecast rule on the env built with ``forecaster="oracle"``
   (true future motion), with small margins;
 * ``lpd`` — the classical quiescent-period baseline: descend when the Energy Index of
-  the measured deck motion is low (:mod:`agents.policies.lpd`); no forecast.
+  the measured deck motion is low (:mod:`agents.policies.lpd`); no forecast;
+* ``window`` — descend when the landing-window probability (the share of joint paths of
+  the forecast's distribution at rest through the touchdown's securing time,
+  :mod:`predictors.window`) clears :data:`WINDOW_THRESHOLD`: no margin table. Needs the
+  env built with ``forecaster="ar_long", forecast_spread=True`` (what the registry's
+  ``window`` entry makes).
 
 The margins of a rule (:class:`~agents.policies.rest_forecast.RestMargins`) come from
 the tables of :mod:`~agents.policies.margins` by env id version, forecaster and spread
@@ -88,7 +93,14 @@ __all__ = [
     "margins_tuning",
 ]
 
-RULES = ("naive", "reactive", "forecast", "oracle", "lpd")
+RULES = ("naive", "reactive", "forecast", "oracle", "lpd", "window")
+
+WINDOW_THRESHOLD = 0.8
+"""Probability of a rest window at which the ``window`` rule commits. Chosen on the
+validation seed 313 on the training families (``Timing-v2``, ``wind=None``, the ship
+sea of the frigate and of the destroyer, 24 episodes each:
+``results/eval/v2/validation/window_threshold_frigate.json`` and ``…_destroyer.json``):
+0.5 / 0.65 / 0.8 / 0.9 landed 45 / 42 / 48 / 47 of 48 (0.9 timed out once)."""
 
 STATION_HEIGHT_TOL_M = 0.2
 """Timing-v2: largest height error on station from which the rules commit (m)."""
@@ -179,6 +191,7 @@ class ScriptedPolicy:
         margins: RestMargins | None = None,
         flight: LandingFlight | None = None,
         lpd: EnergyIndexParams | None = None,
+        window_threshold: float = WINDOW_THRESHOLD,
     ) -> None:
         if rule not in RULES:
             raise ValueError(f"rule: unknown scripted policy {rule!r}; allowed: {', '.join(RULES)}")
@@ -198,6 +211,10 @@ class ScriptedPolicy:
         self.flight = flight
         self.lpd = lpd or EnergyIndexParams()
         """The ``lpd`` rule's periods and threshold (read by no other rule)."""
+        self.window_threshold = check_window_threshold(window_threshold)
+        self._window: Any = None
+        if rule == "window":
+            self._window = _window_predictor(facts)
 
     def __repr__(self) -> str:
         return f"ScriptedPolicy({self.rule!r}, env={self.facts.env_id!r})"
@@ -277,7 +294,7 @@ class ScriptedPolicy:
         commit, the forecast no longer allows, while the gear is still above the
         final-phase height; below it the descent always continues."""
         f = self.facts
-        if f.wave_off_height_m <= 0.0 or self.rule not in ("forecast", "oracle"):
+        if f.wave_off_height_m <= 0.0 or self.rule not in ("forecast", "oracle", "window"):
             return False
         if float(o.pos_rel_pad_m[2]) - f.touchdown_height_m <= f.wave_off_height_m:
             return False
@@ -296,6 +313,10 @@ class ScriptedPolicy:
                 o.deck_measured, o.deck_rates_measured, f.lever_arm, f.criteria, self.lpd
             )
             return index <= self.lpd.threshold
+        if self.rule == "window":
+            lead = touchdown_in_s + float(o.forecast_age_s)
+            p = self._window.probability_from_distribution(o.forecast, o.forecast_std, lead)
+            return bool(p >= self.window_threshold)
         if f.layout.horizon == 0:
             raise ValueError(f"{self.rule}: the env has no forecast in its observation")
         return bool(
@@ -316,6 +337,44 @@ class ScriptedPolicy:
         f = self.facts
         vz = pad_vertical_velocity_from_motion(o.deck_measured, o.deck_rates_measured, f.lever_arm)
         return bool(at_rest(o.deck_measured, vz, f.criteria, self.margins.scale))
+
+
+def check_window_threshold(value: Any) -> float:
+    """The ``window`` rule's threshold, a probability in (0, 1); ``ValueError`` naming it."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ValueError(f"window_threshold: a probability in (0, 1), got {value!r}")
+    if not (math.isfinite(value) and 0.0 < value < 1.0):
+        raise ValueError(f"window_threshold: a probability in (0, 1), got {value!r}")
+    return float(value)
+
+
+def _window_predictor(facts: EnvFacts) -> Any:
+    """The landing-window probability for an env: the shipped ``ar_long`` paths at the
+    env's pad and rest criteria; ``ValueError`` when the observation lacks what it reads
+    (the ``ar_long`` forecast and its spread)."""
+    from predictors import load_window_predictor
+
+    if not facts.layout.spread or facts.forecaster != "ar_long":
+        raise ValueError(
+            f"window: {facts.env_id} must be built with forecaster='ar_long' and "
+            f"forecast_spread=True (got forecaster {facts.forecaster!r}, "
+            f"forecast_spread={facts.layout.spread})"
+        )
+    c = facts.criteria
+    wp = load_window_predictor(
+        lever_arm=facts.lever_arm,
+        max_roll_rad=c.max_roll_rad,
+        max_pitch_rad=c.max_pitch_rad,
+        max_pad_vertical_speed_mps=c.max_pad_vertical_speed_mps,
+        securing_time_s=c.securing_time_s,
+    )
+    if abs(wp.dt - facts.forecast_dt_s) > 1e-9 or wp.horizon != facts.layout.horizon:
+        raise ValueError(
+            f"window: the env's forecast (dt {facts.forecast_dt_s:g} s, horizon "
+            f"{facts.layout.horizon}) is not the window predictor's (dt {wp.dt:g} s, "
+            f"horizon {wp.horizon})"
+        )
+    return wp
 
 
 def descent_touchdown_in_s(o: Any, facts: EnvFacts, flight: LandingFlight | None = None) -> float:

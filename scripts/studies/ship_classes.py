@@ -1,6 +1,6 @@
 """The ship classes of the ``-v2`` sea: their hulls and their deck statistics by sea state.
 
-Writes ``docs/ships.md``: one row per class from its table's metadata
+Writes ``docs/ship/classes.md``: one row per class from its table's metadata
 (``assets/ship/<name>_raos.json``: hull, displacement, GM, natural periods) and the
 flight deck of :data:`ship_landing_env.seas.ships.SHIP_CLASSES`; then, per class and
 sea state, the medians over ``n_seas`` ship seas of one 300-s episode each at that
@@ -49,7 +49,7 @@ class Args:
     """Seed of the sea draws (sea i of state s uses default_rng([seed, s, i]))."""
     sea_states: tuple[int, ...] = (3, 4, 5, 6)
     """Sea states to summarise."""
-    out: Path = field(default_factory=lambda: ROOT / "docs" / "ships.md")
+    out: Path = field(default_factory=lambda: ROOT / "docs" / "ship" / "classes.md")
     """Markdown file to write."""
 
 
@@ -109,7 +109,7 @@ def main(args: Args) -> list[DeckStats]:
             "ship speed 5–15 kn; every class meets the same waves sea for sea. Statistics "
             "at each class's pad with `RestCriteria()` (roll 3°, pitch 2°, pad vertical "
             "speed 1 m/s, securing time 2 s); columns as in "
-            "[deck_statistics.md](deck_statistics.md).",
+            "[deck_statistics.md](../deck_statistics.md).",
             "",
             format_stats_table(rows),
             "",

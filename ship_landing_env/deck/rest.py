@@ -192,8 +192,21 @@ def model_at_rest(
     criteria: RestCriteria | None = None,
     lever_arm: Sequence[float] = (0.0, 0.0),
 ) -> NDArray[np.bool_]:
-    """At-rest mask of a deck model at time(s) ``t``."""
-    return at_rest(model.motion(t), model.pad_vertical_velocity(t, lever_arm), criteria)
+    """At-rest mask of a deck model at time(s) ``t`` (its motion evaluated once: what
+    ``model.pad_vertical_velocity`` computes from it, bit for bit)."""
+    from ship_landing_env.deck.models import CompositeSineDeck
+
+    motion = model.motion(t)
+    arm = tuple(float(v) for v in np.asarray(lever_arm, dtype=float).ravel())
+    plain = (
+        getattr(type(model), "pad_vertical_velocity", None)
+        is CompositeSineDeck.pad_vertical_velocity
+    )
+    if not plain or len(arm) != 2 or not all(math.isfinite(v) for v in arm):
+        # another model's own pad velocity, or a bad lever arm (its own error)
+        return at_rest(motion, model.pad_vertical_velocity(t, lever_arm), criteria)
+    vz = pad_vertical_velocity_from_motion(motion, model.rates(t), arm)
+    return at_rest(motion, vz, criteria)
 
 
 def rest_window_ok(
@@ -245,8 +258,25 @@ def first_usable_rest(
     """Earliest touchdown time in ``[t0, t0 + duration_s]`` that lies inside a rest
     period (at rest for the whole securing time), or None if the sea offers none."""
     c = criteria or RestCriteria()
-    _, _, periods = model_rest_periods(model, duration_s + c.securing_time_s, c, lever_arm, dt, t0)
-    for start, end in periods:
-        if end - start >= c.securing_time_s and start <= t0 + duration_s:
-            return start
+    span = duration_s + c.securing_time_s
+    if not (math.isfinite(span) and span > 0):
+        raise ValueError(f"duration_s: must be a finite number > 0, got {duration_s!r}")
+    if not (math.isfinite(dt) and dt > 0):
+        raise ValueError(f"dt: must be a finite number > 0, got {dt!r}")
+    times = np.asarray(t0 + np.arange(int(round(span / dt)) + 1) * dt, dtype=np.float64)
+    mask = np.zeros(len(times), dtype=bool)
+    # sampled a block at a time, stopping at the first usable rest: the runs found so
+    # far keep their starts as more samples come, so the first run that is long enough
+    # is the one a whole record gives (each sample's motion to round-off: a block's
+    # matrix product may sum in another order than the whole record's)
+    for lo in range(0, len(times), _USABLE_REST_BLOCK):
+        hi = min(lo + _USABLE_REST_BLOCK, len(times))
+        mask[lo:hi] = model_at_rest(model, times[lo:hi], c, lever_arm)
+        for start, end in rest_periods(times[:hi], mask[:hi]):
+            if end - start >= c.securing_time_s and start <= t0 + duration_s:
+                return start
     return None
+
+
+_USABLE_REST_BLOCK = 200
+"""Samples per block of :func:`first_usable_rest` (10 s at its 0.05-s default)."""

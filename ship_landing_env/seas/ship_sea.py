@@ -123,6 +123,7 @@ SHIP_SEA_OPTIONS: tuple[str, ...] = (
     "autopilot_period_s",
     "autopilot_damping_ratio",
     "ship",
+    "gamma",
 )
 """Keyword options of :func:`ship_sea_deck` besides ``rng`` (``sea_options`` keys)."""
 
@@ -281,6 +282,7 @@ def ship_sea_deck(
     autopilot_period_s: float = AUTOPILOT_PERIOD_S,
     autopilot_damping_ratio: float = AUTOPILOT_DAMPING_RATIO,
     ship: str = DEFAULT_SHIP,
+    gamma: float = 3.3,
 ) -> ShipSeaDeck:
     """Six-dof deck motion of a ship (default the frigate) on its recovery course.
 
@@ -312,6 +314,10 @@ def ship_sea_deck(
     ship : str
         Ship class, a name of :data:`~ship_landing_env.seas.ships.SHIP_CLASSES`
         (``"opv"``, ``"frigate"``, ``"destroyer"``; default ``"frigate"``).
+    gamma : float
+        Peak enhancement γ of the JONSWAP wind sea with ``swell=False``, 1–10 (default
+        3.3; 1 is a Pierson–Moskowitz sea, 7 a very peaked young sea). The Torsethaugen
+        sea (``swell`` on) sets its own γ, so it refuses another value.
 
     Returns
     -------
@@ -325,6 +331,7 @@ def ship_sea_deck(
     """
     gen = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
     hull = ship_class(ship).name
+    g_jonswap = check_real("gamma", gamma, 1.0, 10.0, "in [1, 10]")
     state = check_sea_state(sea_state, hs_m, tp_s)
     wind_from = check_real("wind_from_deg", wind_from_deg, -360.0, 360.0, "in [-360, 360] deg")
     swell_on, swell_from_opt, swell_s = _swell_options(swell)
@@ -339,13 +346,17 @@ def ship_sea_deck(
     tp = tp if tp_fix is None else tp_fix
     speed = value_or_range("speed_kn", speed_kn, SHIP_SEA_SPEED_RANGE_KN, 0.0, 30.0, "kn", gen)
     swell_from: float | None = None
+    if swell_on and g_jonswap != 3.3:
+        raise fail(
+            "gamma", "3.3 (the default) with swell on: the Torsethaugen sea sets its own γ", gamma
+        )
     if swell_on:
         swell_from = value_or_range(
             "swell.from_deg", swell_from_opt, (-180.0, 180.0), -360.0, 360.0, "deg", gen
         )
         parts = torsethaugen_partitions(hs, tp, wind_from, swell_from, s_wind, swell_s)
     else:
-        parts = [Partition("wind", hs, tp, 3.3, "jonswap", wind_from, s_wind)]
+        parts = [Partition("wind", hs, tp, g_jonswap, "jonswap", wind_from, s_wind)]
     gains = table_gains(t_ap, z_ap, hull)
     return _build(state, hs, tp, wind_from, swell_from, speed, parts, n, gains, gen, hull)
 
@@ -400,6 +411,8 @@ def _build(
     if ship != DEFAULT_SHIP:
         label = f"{label} ({ship})"
     swell_txt = "" if swell_from is None else f" swell from {swell_from:.0f} deg"
+    if swell_from is None and parts[0].gamma != 3.3:
+        swell_txt = f" gamma {parts[0].gamma:g}"
     name = (
         f"{label} Hs {hs:.2f} m Tp {tp:.1f} s wind from {wind_from:.0f} deg{swell_txt} "
         f"U {speed:.1f} kn"

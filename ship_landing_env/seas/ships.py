@@ -27,7 +27,7 @@ What follows the class: the wave response (every component through that hull's
 table), the pad's lever arm and height (the pad's motion, the rest rules, the
 sensors' pad state). What does not: the PyBullet deck body and the near-ship gate
 keep the frigate's box, and the wind and airwake keep the frigate's deck height and
-hangar (``docs/ships.md``).
+hangar (``docs/ship/classes.md``).
 """
 
 from __future__ import annotations

@@ -540,3 +540,40 @@ def test_lpd_commits_on_a_quiet_deck_only(timing2: EnvFacts) -> None:
     rolled = obs(pos=(0.0, 0.0, timing2.hold_height_m - 1.0), deck=(0.0, 0.0, 0.2),
                  committed=True, elapsed=1.0)  # fmt: skip
     assert p._decision(rolled) == 1  # no wave-off: it cannot see the touchdown's deck
+
+
+# --- the window rule (landing-window probability) ------------------------------------
+
+
+def test_window_rule_needs_the_ar_long_spread(timing2: EnvFacts) -> None:
+    with pytest.raises(ValueError, match=r"window: .* forecaster='ar_long' and forecast_spread"):
+        ScriptedPolicy("window", timing2)
+    with pytest.raises(ValueError, match=r"window_threshold: a probability in \(0, 1\), got 1"):
+        ScriptedPolicy("naive", timing2, window_threshold=1)
+
+
+def test_window_rule_commits_on_a_probable_window() -> None:
+    """The window rule commits when the share of joint paths at rest through the
+    touchdown window clears its threshold: a still forecast with a small spread does, a
+    forecast rolling past the limit or one with a wide spread does not; it reads the
+    window at the descent time plus the forecast's age."""
+    from agents.policies.scripted import WINDOW_THRESHOLD
+
+    facts = _facts("ShipLanding/Timing-v2", forecaster="ar_long", forecast_spread=True)
+    p = ScriptedPolicy("window", facts)
+    station = (0.0, 0.0, facts.hold_height_m)
+    still = np.zeros((20, 3))
+    small, wide = np.full((20, 3), 1e-4), np.full((20, 3), 0.05)
+    assert p._decision(obs(pos=station, forecast=still, std=small)) == 1
+    assert p._decision(obs(pos=station, forecast=ROLLING, std=small)) == 0
+    assert p._decision(obs(pos=station, forecast=still, std=wide)) == 0
+    lead = facts.descent_duration_s
+    late = still.copy()
+    late[int(lead / 0.5) + 1 :, 2] = 0.2  # rolled from just after the touchdown on
+    assert p._decision(obs(pos=station, forecast=late, std=small)) == 0
+    mid = np.full((20, 3), 0.02)
+    prob = p._window.probability_from_distribution(still, mid, lead + 0.1)
+    assert 0.0 < prob < 1.0 and WINDOW_THRESHOLD > 0.0
+    for t, expected in ((0.5 * prob, 1), (min(1.5 * prob, 0.999), 0)):
+        rule = ScriptedPolicy("window", facts, window_threshold=t)
+        assert rule._decision(obs(pos=station, forecast=still, std=mid, age=0.1)) == expected

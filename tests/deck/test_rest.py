@@ -414,3 +414,34 @@ def test_first_usable_rest_edges() -> None:
     # the default grid (0.05 s) finds the start within a sample
     got = first_usable_rest(_TWO_SECOND_REST, 5.0, c)
     assert got is not None and 0.8 <= got <= 0.85
+
+
+def test_first_usable_rest_in_blocks_is_the_whole_records() -> None:
+    """Sampled a block at a time with an early stop, the first usable rest is the one
+    the whole record's rest periods give: on ship seas (often early), a rough sea (late
+    or never, so runs cross the blocks' edges) and a sine sea."""
+    from ship_landing_env.deck import deck_model
+    from ship_landing_env.deck.rest import model_rest_periods
+
+    c = RestCriteria()
+
+    def whole(model, duration, arm, t0):
+        _, _, periods = model_rest_periods(model, duration + c.securing_time_s, c, arm, 0.05, t0)
+        return next(
+            (s for s, e in periods if e - s >= c.securing_time_s and s <= t0 + duration), None
+        )
+
+    seas = [deck_model("ship_sea", rng=k) for k in range(3)]
+    seas += [deck_model("ship_sea", rng=k, sea_state=7) for k in range(3)]
+    seas.append(deck_model("sea_state_5_paper"))
+    found = []
+    for k, model in enumerate(seas):
+        for arm in ((-55.0, 0.0), (0.0, 0.0)):
+            t0 = 41.7 * k
+            got = first_usable_rest(model, 120.0, c, arm, t0=t0)
+            assert got == whole(model, 120.0, arm, t0)
+            found.append(None if got is None else got - t0)
+    # the cases reach past the first block (10 s): a run from 9.95 s across its edge,
+    # starts after it, and seas with none (every block sampled)
+    assert None in found and any(f is not None and f > 10.0 for f in found)
+    assert any(f is not None and 9.0 < f < 10.0 for f in found)

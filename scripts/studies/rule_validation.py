@@ -1,0 +1,127 @@
+"""A scripted rule's settings, chosen on the validation seed (313) only.
+
+Flies one rule of :class:`~agents.policies.scripted.ScriptedPolicy` with each setting of
+a grid over the same validation episodes (:func:`agents.evaluation.run.episode_seed` of
+the seed, as ``ship-landing evaluate --seed 313`` does) and writes one JSON with
+per-episode records and provenance:
+
+* ``--rule lpd``: the Energy Index's ``--periods-s`` (pitch and pad channels) ×
+  ``--thresholds``, the roll period fixed by ``--roll-period-s``;
+* ``--rule window``: the landing-window probability's ``--thresholds`` (the env built
+  with the rule's ``forecaster="ar_long", forecast_spread=True``).
+
+Examples::
+
+    python -m scripts.studies.rule_validation --rule lpd --episodes 40 \\
+        --json results/eval/v2/validation/lpd.json
+    python -m scripts.studies.rule_validation --rule window --thresholds 0.6 0.7 0.8 0.9 \\
+        --episodes 60 --json results/eval/v2/validation/window_threshold.json
+"""
+
+from __future__ import annotations
+
+import json
+import multiprocessing as mp
+from collections import Counter
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import tyro
+
+from agents.evaluation.provenance import provenance
+from agents.jsontext import json_text
+from scripts._records import write_text
+
+VALIDATION_SEED = 313
+REPORTING_SEED = 4099
+WINDOW_ENV = {"forecaster": "ar_long", "forecast_spread": True}
+
+
+@dataclass
+class Args:
+    """Choose a scripted rule's settings on the validation seed."""
+
+    rule: Literal["lpd", "window"] = "lpd"
+    """The rule."""
+    env: str = "ShipLanding/TimingIrregular-v2"
+    """Env id."""
+    periods_s: tuple[float, ...] = (6.0, 9.0)
+    """lpd: periods of the pitch and pad channels to try (s)."""
+    roll_period_s: float = 10.5
+    """lpd: period of the roll channel (s): the frigate's roll period."""
+    thresholds: tuple[float, ...] = (0.25, 0.5, 0.75)
+    """Commit thresholds to try (lpd: the index; window: the probability)."""
+    episodes: int = 40
+    """Episodes per setting."""
+    seed: int = VALIDATION_SEED
+    """The validation seed; never the reporting seed."""
+    workers: int = 2
+    """Processes."""
+    env_kwargs: str = "{}"
+    """JSON of further ``gym.make`` keywords (for example ``{"wind": null}``)."""
+    json: str | None = None
+    """Write the records here."""
+
+
+def _job(job: tuple[str, str, float, float, float, int, int, str]) -> dict[str, Any]:
+    rule, env_id, period, roll_period, threshold, seed, episode, extra = job
+    import gymnasium as gym
+
+    import ship_landing_env  # noqa: F401
+    from agents.envinfo import env_facts
+    from agents.evaluation.run import episode_seed, run_episode
+    from agents.policies.lpd import EnergyIndexParams
+    from agents.policies.scripted import ScriptedPolicy
+
+    kwargs = json.loads(extra)
+    if rule == "window":
+        kwargs = {**WINDOW_ENV, **kwargs}
+    env = gym.make(env_id, **kwargs)
+    facts = env_facts(env)
+    if rule == "lpd":
+        params = EnergyIndexParams(roll_period_s=roll_period, period_s=period, threshold=threshold)
+        pol = ScriptedPolicy("lpd", facts, lpd=params)
+    else:
+        pol = ScriptedPolicy("window", facts, window_threshold=threshold)
+    res = run_episode(env, pol, episode, episode_seed(seed, episode))
+    env.close()
+    return {"period_s": period, "threshold": threshold, **res.record()}
+
+
+def main(args: Args) -> dict[str, Any]:
+    if args.seed == REPORTING_SEED:
+        raise ValueError("--seed: 4099 is the v2 reporting seed; choose on the validation seed")
+    periods = args.periods_s if args.rule == "lpd" else (0.0,)
+    jobs = [
+        (args.rule, args.env, p, args.roll_period_s, t, args.seed, i, args.env_kwargs)
+        for p in periods
+        for t in args.thresholds
+        for i in range(args.episodes)
+    ]
+    ctx = mp.get_context("spawn")
+    with ctx.Pool(args.workers, maxtasksperchild=20) as pool:
+        records = []
+        for k, rec in enumerate(pool.imap(_job, jobs)):
+            records.append(rec)
+            if (k + 1) % 20 == 0:
+                print(f"[{k + 1}/{len(jobs)}]", flush=True)
+    summary = {}
+    for p in periods:
+        for t in args.thresholds:
+            rows = [r for r in records if r["period_s"] == p and r["threshold"] == t]
+            counts = Counter(r["outcome"] for r in rows)
+            label = f"period {p:g} s / threshold {t:g}" if args.rule == "lpd" else f"{t:g}"
+            summary[label] = {
+                "episodes": len(rows),
+                "success_rate": counts["success"] / len(rows) if rows else None,
+                "outcomes": dict(counts),
+            }
+            print(f"{args.rule} {label}: {counts['success']}/{len(rows)} {dict(counts)}")
+    out = {"args": vars(args), "summary": summary, "records": records, "provenance": provenance()}
+    if args.json:
+        write_text(args.json, json_text(out, indent=1))
+    return out
+
+
+if __name__ == "__main__":
+    main(tyro.cli(Args))

@@ -1,0 +1,143 @@
+"""The landing-window probability: its spline, its paths, its file and its errors."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from predictors import load_window_predictor, window_predictor_names
+from predictors.window import PathWindowPredictor, WindowLimits, spline_operators
+
+
+class _Stub:
+    """A forecaster of the right shape (only what the predictor reads)."""
+
+    dt, window, horizon = 0.5, 40, 20
+
+    def predict_distribution(self, history: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        h = np.asarray(history)
+        lead = np.zeros(h.shape[:-2] + (self.horizon, 3))
+        return lead + h[..., -1:, :], np.full_like(lead, 0.01)
+
+
+def _identity(horizon: int = 20) -> np.ndarray:
+    return np.eye(3 * horizon)
+
+
+def test_spline_is_the_rules_spline() -> None:
+    """The natural cubic spline equals the one the scripted forecast rule reads a
+    forecast with (values and slopes), and interpolates its knots."""
+    from agents.policies.rest_forecast import _spline_operators
+
+    for n, dt in ((20, 0.5), (7, 0.3)):
+        tau, val, slope = spline_operators(n, dt, 0.05)
+        ref_tau, ref_val, ref_slope = _spline_operators(n, dt, 0.05)
+        np.testing.assert_allclose(tau, ref_tau, atol=1e-12)
+        np.testing.assert_allclose(val, ref_val, atol=1e-12)
+        np.testing.assert_allclose(slope, ref_slope, atol=1e-12)
+        y = np.random.default_rng(n).normal(size=n)
+        knots = np.round(np.arange(n) * dt / 0.05).astype(int)
+        np.testing.assert_allclose(val[knots] @ y, y, atol=1e-12)
+    with pytest.raises(ValueError, match="at least 3 values"):
+        spline_operators(2, 0.5, 0.05)
+
+
+def test_a_certain_forecast_gives_the_deterministic_answer() -> None:
+    """With (almost) no spread the probability is 1 where the mean is at rest through
+    the window and 0 where it is not, as the deterministic rule reads it."""
+    from agents.policies.rest_forecast import forecast_rest_ok
+    from ship_landing_env.deck.rest import RestCriteria
+
+    wp = PathWindowPredictor(_Stub(), _identity(), WindowLimits(lever_arm=(-55.0, 0.0)))
+    t = 0.5 * np.arange(1, 21)
+    mean = np.zeros((20, 3))
+    mean[:, 2] = math.radians(4.0) * np.sin(2 * math.pi * t / 10.0)  # rolls past 3°
+    tiny = np.full((20, 3), 1e-9)
+    for lead in (1.0, 2.0, 4.0, 6.5, 7.0):
+        p = wp.probability_from_distribution(mean, tiny, lead)
+        ok = forecast_rest_ok(mean, 0.5, lead, RestCriteria(), (-55.0, 0.0))
+        assert p == (1.0 if ok else 0.0)
+    assert {wp.probability_from_distribution(mean, tiny, x) for x in (1.0, 4.0)} == {0.0, 1.0}
+
+
+def test_spread_lowers_the_probability_and_the_window_must_lie_in_the_horizon() -> None:
+    wp = PathWindowPredictor(_Stub(), _identity(), paths=512)
+    mean = np.zeros((20, 3))
+    probs = [
+        wp.probability_from_distribution(mean, np.full((20, 3), s), 3.0)
+        for s in (1e-4, 0.004, 0.01, 0.03)
+    ]
+    assert probs[0] == 1.0 and probs[-1] < 0.05
+    assert all(a >= b for a, b in zip(probs, probs[1:])) and 0.0 < probs[2] < 1.0
+    assert wp.probability_from_distribution(mean, np.full((20, 3), 1e-4), 0.2) == 0.0  # < dt
+    assert wp.probability_from_distribution(mean, np.full((20, 3), 1e-4), 8.5) == 0.0  # > end
+
+
+def test_correlated_leads_move_together() -> None:
+    """Errors perfectly correlated across leads shift a whole path: a pad speed
+    that needs differences between leads then never exceeds its limit, unlike
+    independent errors of the same size."""
+    h = 20
+    lead_corr = np.ones((h, h))
+    corr = np.kron(lead_corr, np.eye(3)) + 1e-6 * np.eye(3 * h)
+    corr /= np.sqrt(np.outer(np.diag(corr), np.diag(corr)))
+    mean, std = np.zeros((h, 3)), np.zeros((h, 3))
+    std[:, 0] = 0.4  # heave only: a rigid shift moves no pad speed
+    together = PathWindowPredictor(_Stub(), corr).probability_from_distribution(mean, std, 3.0)
+    apart = PathWindowPredictor(_Stub(), _identity()).probability_from_distribution(mean, std, 3.0)
+    assert together == 1.0 and apart < 0.5
+
+
+def test_batches_are_rows_and_history_goes_through_the_forecaster() -> None:
+    wp = PathWindowPredictor(_Stub(), _identity())
+    rng = np.random.default_rng(3)
+    means = rng.normal(scale=0.01, size=(4, 20, 3))
+    stds = np.full((4, 20, 3), 0.01)
+    batch = wp.probability_from_distribution(means, stds, 3.0)
+    assert batch.shape == (4,)
+    for k in range(4):
+        assert batch[k] == wp.probability_from_distribution(means[k], stds[k], 3.0)
+    hist = np.zeros((40, 3))
+    assert wp.probability(hist, 3.0) == wp.probability_from_distribution(
+        np.zeros((20, 3)), np.full((20, 3), 0.01), 3.0
+    )
+
+
+def test_bad_input_names_the_field() -> None:
+    with pytest.raises(
+        ValueError, match=r"correlation: expected finite numbers of shape \(60, 60\)"
+    ):
+        PathWindowPredictor(_Stub(), np.eye(3))
+    with pytest.raises(ValueError, match="symmetric with a unit diagonal"):
+        PathWindowPredictor(_Stub(), 2 * np.eye(60))
+    bad = np.eye(60)
+    bad[0, 1] = bad[1, 0] = 1.5
+    with pytest.raises(ValueError, match="positive definite"):
+        PathWindowPredictor(_Stub(), bad)
+    with pytest.raises(ValueError, match="paths"):
+        PathWindowPredictor(_Stub(), _identity(), paths=4)
+    with pytest.raises(ValueError, match="spread_scale"):
+        PathWindowPredictor(_Stub(), _identity(), spread_scale=0.0)
+    with pytest.raises(ValueError, match="max_roll_rad"):
+        WindowLimits(max_roll_rad=-1.0)
+    wp = PathWindowPredictor(_Stub(), _identity())
+    with pytest.raises(ValueError, match="mean/std"):
+        wp.probability_from_distribution(np.zeros((19, 3)), np.zeros((19, 3)), 3.0)
+    with pytest.raises(ValueError, match="lead_s"):
+        wp.probability_from_distribution(np.zeros((20, 3)), np.zeros((20, 3)), float("nan"))
+
+
+def test_the_shipped_predictor_loads_by_name() -> None:
+    assert "ar_long" in window_predictor_names()
+    wp = load_window_predictor()
+    assert wp.forecaster.__class__.__name__ == "LongAutoRegressive"
+    assert wp.horizon == 20 and wp.dt == 0.5 and wp.limits.lever_arm == (-55.0, 0.0)
+    assert 0.2 <= wp.spread_scale <= 3.0
+    opv = load_window_predictor("ar_long", lever_arm=(-35.0, 0.0), securing_time_s=3.0)
+    assert opv.limits.lever_arm == (-35.0, 0.0) and opv.limits.securing_time_s == 3.0
+    with pytest.raises(ValueError, match="no window predictor 'lstm'; allowed: ar_long"):
+        load_window_predictor("lstm")
+    with pytest.raises(ValueError, match="unknown keyword"):
+        load_window_predictor(max_heave=2.0)

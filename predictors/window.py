@@ -131,6 +131,11 @@ _STEP_S = 0.05
 """Spacing of the spline times the window is read at (s), as the forecast rule reads."""
 
 
+_AHEAD_S = 0.6
+"""Window starts tabulated past the one asked (s): a forecast's age grows by up to
+its ``dt`` (0.5 s) before the next one arrives."""
+
+
 class PathWindowPredictor:
     """Probability of a landing window from joint paths of a forecaster's distribution.
 
@@ -189,7 +194,8 @@ class PathWindowPredictor:
         self._val_t, self._slope_t = np.ascontiguousarray(val.T), np.ascontiguousarray(slope.T)
         self._span = min(int(round(self.limits.securing_time_s / _STEP_S)) + 1, len(self._tau))
         """Spline times in a window of the securing time (both ends)."""
-        self._last: tuple[bytes, NDArray[np.float64], list[float]] | None = None
+        self._ahead = int(round(_AHEAD_S / _STEP_S))
+        self._last: list[Any] | None = None  # [forecast key, channels, first start, tables]
 
     def __getstate__(self) -> dict[str, Any]:
         state = self.__dict__.copy()
@@ -244,11 +250,12 @@ class PathWindowPredictor:
     ) -> float:
         """The probability of one forecast over the spline times ``[lo, hi)``.
 
-        Per forecast the paths are drawn once and every path's worst normalised rest
-        ratio (roll, pitch, pad speed) is computed at every spline time; the share of
-        paths at rest through a window of the usual length is then tabulated for every
-        start (a running maximum by doubling), so a call with the same forecast and a
-        new lead (the env's forecast stays the same for a few steps) is a look-up."""
+        Per forecast the paths are drawn once; every path's worst normalised rest ratio
+        (roll, pitch, pad speed) is computed at the window's spline times and those of
+        the next :data:`_AHEAD_S` (the env's forecast stays the same for a few steps
+        while the lead moves on), and the share of paths at rest through a window of
+        the usual length is tabulated for each start there (a running maximum by
+        doubling), so a later call with the same forecast is a look-up."""
         key = mean.tobytes() + std.tobytes()
         last = self._last
         if last is None or last[0] != key:
@@ -257,17 +264,35 @@ class PathWindowPredictor:
             path = mean + (self.spread_scale * std) * self._unit  # (P, H, 3)
             pitch, roll = path[..., 1], path[..., 2]
             z = path[..., 0] - x * np.sin(pitch) + y * np.cos(pitch) * np.sin(roll)
-            worst = np.abs(roll @ self._val_t) * (1.0 / lim.max_roll_rad)
-            np.maximum(worst, np.abs(pitch @ self._val_t) * (1.0 / lim.max_pitch_rad), out=worst)
-            vz = np.abs(z @ self._slope_t) * (1.0 / lim.max_pad_vertical_speed_mps)
-            np.maximum(worst, vz, out=worst)
-            run = _running_max(worst, self._span)  # (P, F − span + 1)
-            table = (np.count_nonzero(run <= 1.0, axis=0) / self.paths).tolist()
-            last = self._last = (key, worst, table)
+            chans = (roll * (1.0 / lim.max_roll_rad), pitch * (1.0 / lim.max_pitch_rad),
+                     z * (1.0 / lim.max_pad_vertical_speed_mps))  # fmt: skip
+            last = self._last = [key, chans, 0, {}]
         lo, hi = cols
-        if hi - lo == self._span:
-            return float(last[2][lo])
-        return float(np.count_nonzero(last[1][:, lo:hi].max(axis=1) <= 1.0) / self.paths)
+        width = hi - lo
+        tables = last[3]
+        first = last[2]
+        if width in tables and first <= lo < first + len(tables[width]):
+            return float(tables[width][lo - first])
+        usual = width in (self._span, self._span - 1)
+        end = min(hi + self._ahead, len(self._tau)) if usual else hi
+        chans = last[1]
+        val, slope = self._val_t[:, lo:end], self._slope_t[:, lo:end]
+        worst = np.abs(chans[0] @ val)
+        np.maximum(worst, np.abs(chans[1] @ val), out=worst)
+        np.maximum(worst, np.abs(chans[2] @ slope), out=worst)
+        if not usual:  # a short window at the horizon's end
+            return float(np.count_nonzero(worst.max(axis=1) <= 1.0) / self.paths)
+        # windows of both lengths a window of the securing time covers (its ends on the
+        # 0.05-s grid or between two of its times), for every start from lo on
+        last[2], last[3] = (
+            lo,
+            {
+                w: (np.count_nonzero(_running_max(worst, w) <= 1.0, axis=0) / self.paths).tolist()
+                for w in (self._span, self._span - 1)
+                if 0 < w <= worst.shape[1]
+            },
+        )
+        return float(last[3][width][0])
 
     def probability(self, history: ArrayLike, lead_s: float) -> float | NDArray[np.float64]:
         """The probability that the deck is at rest at the pad throughout

@@ -141,3 +141,20 @@ def test_the_shipped_predictor_loads_by_name() -> None:
         load_window_predictor("lstm")
     with pytest.raises(ValueError, match="unknown keyword"):
         load_window_predictor(max_heave=2.0)
+
+
+def test_the_tabulated_windows_are_the_direct_ones() -> None:
+    """Calls with one forecast and a moving lead read a table of window starts; each
+    answer is the one a fresh predictor computes for that lead alone."""
+    rng = np.random.default_rng(5)
+    mean = rng.normal(scale=0.01, size=(20, 3))
+    std = np.full((20, 3), 0.012)
+    cached = PathWindowPredictor(_Stub(), _identity())
+    leads = [3.0 + k / 30.0 for k in range(16)] + [2.2, 6.9, 7.4, 0.8]
+    for lead in leads:
+        fresh = PathWindowPredictor(_Stub(), _identity())
+        assert cached.probability_from_distribution(mean, std, lead) == (
+            fresh.probability_from_distribution(mean, std, lead)
+        )
+    values = {cached.probability_from_distribution(mean, std, x) for x in leads}
+    assert len(values) > 2  # the leads see different windows

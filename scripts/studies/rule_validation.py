@@ -21,19 +21,16 @@ Examples::
 from __future__ import annotations
 
 import json
-import multiprocessing as mp
-from collections import Counter
 from dataclasses import dataclass
 from typing import Any, Literal
 
 import tyro
 
-from agents.evaluation.provenance import provenance
-from agents.jsontext import json_text
-from scripts._records import write_text
+from scripts.studies.v2_validation import fly, outcome_row, write_records
 
 VALIDATION_SEED = 313
-REPORTING_SEED = 4099
+REPORTING_SEEDS = (4099, 6151)
+"""The v2 reporting seed and the held-out families' (README): never a choice's."""
 WINDOW_ENV = {"forecaster": "ar_long", "forecast_spread": True}
 
 
@@ -89,8 +86,10 @@ def _job(job: tuple[str, str, float, float, float, int, int, str]) -> dict[str, 
 
 
 def main(args: Args) -> dict[str, Any]:
-    if args.seed == REPORTING_SEED:
-        raise ValueError("--seed: 4099 is the v2 reporting seed; choose on the validation seed")
+    if args.seed in REPORTING_SEEDS:
+        raise ValueError(
+            f"--seed: {args.seed} is a reporting seed (4099, 6151); choose on the validation seed"
+        )
     periods = args.periods_s if args.rule == "lpd" else (0.0,)
     jobs = [
         (args.rule, args.env, p, args.roll_period_s, t, args.seed, i, args.env_kwargs)
@@ -98,29 +97,16 @@ def main(args: Args) -> dict[str, Any]:
         for t in args.thresholds
         for i in range(args.episodes)
     ]
-    ctx = mp.get_context("spawn")
-    with ctx.Pool(args.workers, maxtasksperchild=20) as pool:
-        records = []
-        for k, rec in enumerate(pool.imap(_job, jobs)):
-            records.append(rec)
-            if (k + 1) % 20 == 0:
-                print(f"[{k + 1}/{len(jobs)}]", flush=True)
+    records = fly(_job, jobs, args.workers)
     summary = {}
     for p in periods:
         for t in args.thresholds:
-            rows = [r for r in records if r["period_s"] == p and r["threshold"] == t]
-            counts = Counter(r["outcome"] for r in rows)
             label = f"period {p:g} s / threshold {t:g}" if args.rule == "lpd" else f"{t:g}"
-            summary[label] = {
-                "episodes": len(rows),
-                "success_rate": counts["success"] / len(rows) if rows else None,
-                "outcomes": dict(counts),
-            }
-            print(f"{args.rule} {label}: {counts['success']}/{len(rows)} {dict(counts)}")
-    out = {"args": vars(args), "summary": summary, "records": records, "provenance": provenance()}
-    if args.json:
-        write_text(args.json, json_text(out, indent=1))
-    return out
+            row = summary[label] = outcome_row(
+                [r for r in records if r["period_s"] == p and r["threshold"] == t]
+            )
+            print(f"{args.rule} {label}: {row['line']}")
+    return write_records(args, summary, records)
 
 
 if __name__ == "__main__":

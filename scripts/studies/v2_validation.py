@@ -97,6 +97,21 @@ def _job(job: tuple[str, str, str, int, int, str]) -> dict[str, Any]:
     return {"variant": variant, "policy": policy, **res.record()}
 
 
+def fly(
+    job: Callable[[Any], dict[str, Any]], jobs: list[Any], workers: int
+) -> list[dict[str, Any]]:
+    """``job`` of every entry of ``jobs`` in ``workers`` spawned processes, in order
+    (a worker is replaced every 20 jobs), printing the count every 20."""
+    ctx = mp.get_context("spawn")
+    with ctx.Pool(workers, maxtasksperchild=20) as pool:
+        records = []
+        for k, rec in enumerate(pool.imap(job, jobs)):
+            records.append(rec)
+            if (k + 1) % 20 == 0:
+                print(f"[{k + 1}/{len(jobs)}]", flush=True)
+    return records
+
+
 def main(args: Args) -> dict[str, Any]:
     if args.seed == 4099:
         raise ValueError("--seed: 4099 is the v2 reporting seed; choose on the validation seed")
@@ -109,25 +124,32 @@ def main(args: Args) -> dict[str, Any]:
         for p in args.policy
         for i in range(args.episodes)
     ]
-    ctx = mp.get_context("spawn")
-    with ctx.Pool(args.workers, maxtasksperchild=20) as pool:
-        records = []
-        for k, rec in enumerate(pool.imap(_job, jobs)):
-            records.append(rec)
-            if (k + 1) % 20 == 0:
-                print(f"[{k + 1}/{len(jobs)}]", flush=True)
+    records = fly(_job, jobs, args.workers)
     summary = {}
     for v in args.variant:
         for p in args.policy:
-            rows = [r for r in records if r["variant"] == v and r["policy"] == p]
-            n = len(rows)
-            counts = Counter(r["outcome"] for r in rows)
-            summary[f"{v}/{p}"] = {
-                "episodes": n,
-                "success_rate": counts["success"] / n if n else None,
-                "outcomes": dict(counts),
-            }
-            print(f"{v:12s} {p:9s} {counts['success']}/{n}  {dict(counts)}")
+            row = summary[f"{v}/{p}"] = outcome_row(
+                [r for r in records if r["variant"] == v and r["policy"] == p]
+            )
+            print(f"{v:12s} {p:9s} {row['line']}")
+    return write_records(args, summary, records)
+
+
+def outcome_row(rows: list[dict[str, Any]]) -> dict[str, Any]:
+    """Episodes, success rate and outcome counts of some episode records (and a ``line``
+    saying them: successes of episodes, then the counts)."""
+    counts = Counter(r["outcome"] for r in rows)
+    return {
+        "episodes": len(rows),
+        "success_rate": counts["success"] / len(rows) if rows else None,
+        "outcomes": dict(counts),
+        "line": f"{counts['success']}/{len(rows)} {dict(counts)}",
+    }
+
+
+def write_records(args: Any, summary: dict[str, Any], records: list[Any]) -> dict[str, Any]:
+    """The study's JSON (its arguments, summary, per-episode records and provenance),
+    written to ``args.json`` when that is set."""
     out = {"args": vars(args), "summary": summary, "records": records, "provenance": provenance()}
     if args.json:
         write_text(args.json, json_text(out, indent=1))

@@ -59,7 +59,11 @@ FAMILIES: dict[str, dict[str, Any]] = {
 TRAINING = ("frigate", "destroyer")
 HELD_OUT = ("opv", "peaked")
 SEED0 = {"train": 7_000_000, "val": 7_100_000, "report": 7_200_000}
-"""First seed of each split; sea i of state s in family f: SEED0 + 100_000·k_f + 1_000·s + i."""
+"""First seed of each split; sea i of state s in family f: SEED0 + 100_000·k_f + 1_000·s + i.
+The family offset equals the split offset, so the frigate's validation seeds are the
+destroyer's fitting seeds (the same waves through another hull): a flaw found after the
+fit, kept so that the shipped fit reproduces; the held-out families' report seeds are none
+of the training families' seeds (``tests/scripts/test_window_calibration.py``)."""
 ORIGIN_SPACING_S = 15.0
 
 

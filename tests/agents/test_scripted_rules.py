@@ -95,8 +95,8 @@ def obs(
 
 
 def test_an_unknown_rule_is_refused_with_the_allowed_ones(landing: EnvFacts) -> None:
-    assert RULES == ("naive", "reactive", "forecast", "oracle", "lpd")
-    allowed = "naive, reactive, forecast, oracle, lpd"
+    assert RULES == ("naive", "reactive", "forecast", "oracle", "lpd", "window")
+    allowed = "naive, reactive, forecast, oracle, lpd, window"
     with pytest.raises(
         ValueError, match=rf"^rule: unknown scripted policy 'pilot'; allowed: {allowed}$"
     ):
@@ -131,6 +131,8 @@ def test_given_margins_are_kept_and_the_defaults_are_the_rule_s(landing: EnvFact
     m = RestMargins(scale=0.5)
     assert ScriptedPolicy("forecast", landing, margins=m).margins is m
     for rule in RULES:
+        if rule == "window":  # needs the ar_long spread: its own tests below
+            continue
         assert ScriptedPolicy(rule, landing).margins == margins_for(rule, landing)
     assert ScriptedPolicy("forecast", landing).margins != RestMargins()
 

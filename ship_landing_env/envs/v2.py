@@ -140,11 +140,8 @@ class ShipLandingV2(ShipLandingBase):
         else:
             self.model = model = self.sea_source.draw(rng)
         if isinstance(model, ShipSeaDeck):
-            hull = SHIP_CLASSES[model.ship.ship] if model.ship is not None else None
-            if hull is None or hull.name == DEFAULT_SHIP:
-                self.kin = ShipKinematics(model, self.lever_arm)
-            else:
-                self.kin = ShipKinematics(model, self.lever_arm, hull.deck_height_above_g_m)
+            hull = SHIP_CLASSES[model.ship.ship if model.ship is not None else DEFAULT_SHIP]
+            self.kin = ShipKinematics(model, self.lever_arm, hull.deck_height_above_g_m)
         else:
             self.kin = _PlanarKinematics(model, self.lever_arm)
         self.t0 = float(rng.uniform(0.0, 1000.0))

@@ -101,11 +101,21 @@ class Args:
     algo: str = "ppo"
     """ppo or sac (SAC needs a continuous action space)."""
     wrapper: str = "auto"
-    """Decision wrapper: timing_decisions, landing_decisions, end_to_end, none or auto."""
+    """Decision wrapper: timing_decisions, landing_decisions, end_to_end, vertical,
+    residual (agents.features.pilot), none or auto."""
     decision_interval_s: float = 0.5
     """Simulated seconds per agent decision (the decision wrappers)."""
     decision_hz: float = 5.0
-    """Agent decisions per simulated second (end_to_end; must divide the control rate)."""
+    """Agent decisions per simulated second (end_to_end, vertical, residual; must divide
+    the control rate)."""
+    stack: int = 4
+    """Decisions in the pilot designs' frame stack (vertical, residual; 1: none)."""
+    max_sink_mps: float = 1.0
+    """Sink rate relative to the pad at action -1 (vertical), 0.1-2 m/s."""
+    authority: float = 0.25
+    """Residual's share of the command range (residual), in (0, 1]."""
+    rule: str = "forecast"
+    """Scripted rule under the residual (residual)."""
     features: str = "touchdown_margins"
     """Rest features of the wrapper (decisions: touchdown_margins…; end_to_end: obs…)."""
     time_cost: float = 0.0
@@ -209,6 +219,7 @@ def make_env(args: Args, rank: int, seed: int, full_episodes: bool = False) -> C
         import ship_landing_env  # noqa: F401
         from agents.features.decisions import resolve_wrapper
         from agents.features.end_to_end import EndToEnd
+        from agents.features.pilot import ResidualOnRule, VerticalOnly
 
         kwargs = dict(args.env_kwargs)
         if args.episode_seconds is not None and not full_episodes:
@@ -222,6 +233,14 @@ def make_env(args: Args, rank: int, seed: int, full_episodes: bool = False) -> C
                 features=args.features,
                 time_cost=cost,
                 action_scale=args.action_scale,
+            )
+        elif args.wrapper in ("vertical", "residual"):
+            cost = 0.0 if full_episodes else args.time_cost
+            hz, stack = args.decision_hz, args.stack
+            env = (
+                VerticalOnly(env, hz, stack, max_sink_mps=args.max_sink_mps, time_cost=cost)
+                if args.wrapper == "vertical"
+                else ResidualOnRule(env, hz, stack, args.authority, args.rule, time_cost=cost)
             )
         else:
             wrap = resolve_wrapper(args.wrapper, args.env_id)
@@ -394,7 +413,7 @@ def _curve_callback(args: Args, out: Path, t0: float) -> Any:
     thunk = make_env(args, 0, args.curve_seed, full_episodes=True)
     probe = thunk()
     per_decision = int(getattr(probe.unwrapped, "control_hz", 1) / args.decision_hz)
-    per_decision = per_decision if args.wrapper == "end_to_end" else 1
+    per_decision = per_decision if args.wrapper in _RATE_WRAPPERS else 1
     probe.close()
     seeds = range(args.curve_seed, args.curve_seed + args.curve_episodes)
     return FixedSeedEvaluation(
@@ -409,14 +428,22 @@ def _git_commit() -> str | None:
     return git_commit()[0]
 
 
+_RATE_WRAPPERS = ("end_to_end", "vertical", "residual")
+"""Wrappers that decide at ``decision_hz`` (the others every ``decision_interval_s``)."""
+
+
 def _decision_rate(args: Args) -> dict[str, Any]:
-    if args.wrapper == "end_to_end":
-        return {
+    if args.wrapper in _RATE_WRAPPERS:
+        rate = {
             "decision_hz": args.decision_hz,
             "decision_interval_s": 1.0 / args.decision_hz,
             "time_cost": args.time_cost,
-            "action_scale": list(args.action_scale),
         }
+        if args.wrapper == "end_to_end":
+            return {**rate, "action_scale": list(args.action_scale)}
+        if args.wrapper == "vertical":
+            return {**rate, "stack": args.stack, "max_sink_mps": args.max_sink_mps}
+        return {**rate, "stack": args.stack, "authority": args.authority, "rule": args.rule}
     return {"decision_interval_s": args.decision_interval_s}
 
 
@@ -445,8 +472,8 @@ def _warm_start(args: Args, model: Any, venv: Any) -> dict[str, float]:
 def _wrapper_name(args: Args) -> str:
     from agents.features.decisions import WRAPPERS, resolve_wrapper
 
-    if args.wrapper == "end_to_end":
-        return "end_to_end"
+    if args.wrapper in _RATE_WRAPPERS:
+        return args.wrapper
     cls = resolve_wrapper(args.wrapper, args.env_id)
     return next(k for k, v in WRAPPERS.items() if v is cls)
 

@@ -57,11 +57,20 @@ class Args:
     env_id: str = "ShipLanding/Timing-v1"
     """Gymnasium id of the environment (the ship_landing_env: prefix is added)."""
     wrapper: str = "auto"
-    """Decision wrapper: timing_decisions, landing_decisions, none, or auto (made for env_id)."""
+    """Decision wrapper: timing_decisions, landing_decisions, none, or auto (made for env_id);
+    or a pilot design (agents.features.pilot): vertical or residual."""
     decision_interval_s: float = 0.5
     """Simulated seconds per agent decision (wrappers only)."""
     features: str = "touchdown_margins"
     """Rest features the wrappers give (agents.features.decisions.FEATURE_SETS)."""
+    decision_hz: float = 5.0
+    """Agent decisions per simulated second (vertical, residual)."""
+    stack: int = 4
+    """Decisions in the pilot designs' frame stack (vertical, residual; 1: none)."""
+    max_sink_mps: float = 1.0
+    """Sink rate relative to the pad at action -1 (vertical)."""
+    authority: float = 0.25
+    """Residual's share of the command range (residual)."""
     episode_seconds: float | None = None
     """Simulated seconds per episode (None: the env's default)."""
     env_kwargs: JsonObject = field(default_factory=dict)
@@ -114,6 +123,13 @@ def build_config(args: Args) -> Any:
         "decision_interval_s": args.decision_interval_s,
         "features": args.features,
     }
+    if args.wrapper in ("vertical", "residual"):
+        pilot: dict[str, Any] = {"decision_hz": args.decision_hz, "stack": args.stack}
+        if args.wrapper == "vertical":
+            pilot["max_sink_mps"] = args.max_sink_mps
+        else:
+            pilot["authority"] = args.authority
+        env_config["pilot"] = pilot
     if args.episode_seconds is not None:
         env_config["episode_seconds"] = args.episode_seconds
     return (

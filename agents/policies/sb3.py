@@ -20,18 +20,15 @@ it), and a zip is checked against
 
 from __future__ import annotations
 
-import inspect
 import json
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 from numpy.typing import NDArray
 
 from agents.envinfo import EnvFacts
 from agents.features.decisions import (
-    WRAPPERS,
     feature_observation,
     feature_set,
     feature_size,
@@ -39,16 +36,18 @@ from agents.features.decisions import (
 )
 from agents.features.end_to_end import (
     DEFAULT_DECISION_HZ,
-    EndToEnd,
     check_action_scale,
     end_to_end_observation,
     end_to_end_size,
     steps_per_decision,
 )
+from agents.features.pilot import PILOT_WRAPPERS
+from agents.policies.pilot_replay import PilotReplay
 from agents.policies.registry import policy_metadata as registry_metadata
 from agents.policies.scripted import LandingFlight, landing_command
 from agents.policies.sidecar import DECISION_INTERVAL_MAX_S, decision_interval, flight_keywords
 from agents.policies.trust import check_zip, load_pickle, warn_untrusted
+from agents.policies.zoo_files import zoo_metadata, zoo_params_dir
 from ship_landing_env.obs import unpack_observation
 
 __all__ = [
@@ -62,16 +61,6 @@ __all__ = [
 
 ALGOS: tuple[str, ...] = ("a2c", "ddpg", "dqn", "ppo", "sac", "td3")
 """``algo`` values a saved agent may name (the Stable-Baselines3 algorithms)."""
-
-_ZOO_WRAPPERS: dict[str, str] = {
-    f"{cls.__module__}.{cls.__qualname__}": name for name, cls in WRAPPERS.items() if cls
-}
-_ZOO_WRAPPERS[f"{EndToEnd.__module__}.{EndToEnd.__qualname__}"] = "end_to_end"
-"""rl-zoo3 ``env_wrapper`` entries that :class:`SB3Policy` can replay, by wrapper name."""
-_ZOO_TRAINING_ONLY: frozenset[str] = frozenset(
-    f"agents.training.curriculum.{name}" for name in ("SeaCurriculum", "StartCurriculum")
-)
-"""rl-zoo3 ``env_wrapper`` entries that only shape training (curricula): skipped on replay."""
 
 
 def _sidecar(zip_path: Path, suffix: str, generic: str) -> Path | None:
@@ -100,118 +89,6 @@ def saved_agent_zip(folder: Path) -> Path:
     )
 
 
-def _zoo_params_dir(zip_path: Path) -> Path | None:
-    """rl-zoo3's folder of saved hyperparameters for a model zip of its run folder:
-    ``ENV/`` beside ``ENV.zip`` (also for ``best_model.zip`` and checkpoints)."""
-    own = zip_path.with_suffix("")
-    if (own / "config.yml").is_file():
-        return own
-    dirs = [d for d in zip_path.parent.iterdir() if d.is_dir() and (d / "config.yml").is_file()]
-    return dirs[0] if len(dirs) == 1 and (dirs[0] / "args.yml").is_file() else None
-
-
-class _ZooLoader(yaml.SafeLoader):
-    """Safe YAML plus the two Python tags rl-zoo3 writes (OrderedDict, tuple);
-    any other Python tag stays an error, so reading the files runs no code."""
-
-
-def _ordered_dict(loader: yaml.SafeLoader, node: yaml.Node) -> dict[Any, Any]:
-    (pairs,) = loader.construct_sequence(node, deep=True)
-    return {k: v for k, v in pairs}
-
-
-def _tuple(loader: yaml.SafeLoader, node: yaml.Node) -> tuple[Any, ...]:
-    return tuple(loader.construct_sequence(node, deep=True))
-
-
-_ZooLoader.add_constructor(
-    "tag:yaml.org,2002:python/object/apply:collections.OrderedDict", _ordered_dict
-)
-_ZooLoader.add_constructor("tag:yaml.org,2002:python/tuple", _tuple)
-
-
-def _read_zoo_yaml(path: Path) -> dict[str, Any]:
-    try:
-        doc = yaml.load(path.read_text(), Loader=_ZooLoader)  # noqa: S506 (safe loader)
-    except (yaml.YAMLError, ValueError, TypeError) as err:  # malformed OrderedDict too
-        raise ValueError(f"policy: cannot read rl-zoo3's {path} ({err})") from None
-    if not isinstance(doc, dict):
-        raise ValueError(f"policy: rl-zoo3's {path} is not a mapping")
-    return doc
-
-
-def _zoo_name(item: Any) -> Any:
-    """The wrapper name of one rl-zoo3 ``env_wrapper`` item (a name or ``{name: kwargs}``)."""
-    return next(iter(item)) if isinstance(item, dict) and item else item
-
-
-def _zoo_wrapper(entry: Any, where: Path) -> dict[str, Any]:
-    """Map rl-zoo3's ``env_wrapper`` onto the sidecar keys (``wrapper``,
-    ``decision_interval_s``, ``features``, ``flight``); the curricula of
-    :mod:`agents.training.curriculum` only shape training and are skipped."""
-    if entry is None:
-        return {"wrapper": "none"}
-    entries = entry if isinstance(entry, list) else [entry]
-    entries = [e for e in entries if _zoo_name(e) not in _ZOO_TRAINING_ONLY]
-    if not entries:
-        return {"wrapper": "none"}
-    allowed = ", ".join(_ZOO_WRAPPERS)
-    if len(entries) != 1:
-        raise ValueError(
-            f"policy: {where}: env_wrapper lists {len(entries)} wrappers; "
-            f"only one of {allowed} can be replayed"
-        )
-    (item,) = entries
-    name, kwargs = next(iter(item.items())) if isinstance(item, dict) else (item, None)
-    if name not in _ZOO_WRAPPERS:
-        raise ValueError(
-            f"policy: {where}: env_wrapper {name!r} cannot be replayed on the raw env; "
-            f"allowed: {allowed}"
-        )
-    wrapper = _ZOO_WRAPPERS[name]
-    cls: Any = EndToEnd if wrapper == "end_to_end" else WRAPPERS[wrapper]
-    params = {k: v for k, v in inspect.signature(cls).parameters.items() if k != "env"}
-    kwargs = dict(kwargs or {})
-    unknown = sorted(set(kwargs) - set(params))
-    if unknown:
-        raise ValueError(
-            f"policy: {where}: {name} has no argument {', '.join(unknown)}; "
-            f"allowed: {', '.join(params)}"
-        )
-    meta = {k: p.default for k, p in params.items() if p.default is not inspect.Parameter.empty}
-    meta.update(kwargs)
-    if meta.get("flight") is None:
-        meta["flight"] = {}
-    return {"wrapper": wrapper, **meta}
-
-
-def _zoo_metadata(params: Path) -> dict[str, Any]:
-    """rl-zoo3's ``config.yml`` / ``args.yml`` as the sidecar's keys."""
-    config = _read_zoo_yaml(params / "config.yml")
-    args = _read_zoo_yaml(params / "args.yml") if (params / "args.yml").is_file() else {}
-    where = params / "config.yml"
-    for key in ("frame_stack", "vec_env_wrapper"):
-        if config.get(key):
-            raise ValueError(f"policy: {where}: {key} is not supported when replaying an agent")
-    meta: dict[str, Any] = {
-        "source": "rl-zoo3",
-        "algo": str(args.get("algo", "ppo")),
-        **_zoo_wrapper(config.get("env_wrapper"), where),
-        "normalize": config.get("normalize", False),
-        "env_kwargs": args.get("env_kwargs") or {},
-        "seed": args.get("seed"),
-    }
-    if args.get("env"):
-        meta["env_id"] = str(args["env"])
-    if (params / "command.txt").is_file():
-        meta["command"] = (params / "command.txt").read_text().strip()
-    if meta["normalize"] and not (params / "vecnormalize.pkl").is_file():
-        raise FileNotFoundError(
-            f"policy: {where} says normalize but {params / 'vecnormalize.pkl'} is missing"
-        )
-    return meta
-
-
 def policy_metadata(zip_path: Path) -> dict[str, Any]:
     """How the agent in ``zip_path`` was trained (:func:`zip_metadata`); for an
     ensemble manifest (:mod:`agents.policies.ensemble`), the manifest with its
@@ -235,8 +112,8 @@ def zip_metadata(zip_path: Path) -> dict[str, Any]:
         if not isinstance(meta, dict):
             raise ValueError(f"policy: {meta_path}: must be a JSON object")
         return meta
-    params = _zoo_params_dir(zip_path)
-    return _zoo_metadata(params) if params is not None else {}
+    params = zoo_params_dir(zip_path)
+    return zoo_metadata(params) if params is not None else {}
 
 
 def vecnormalize_path(zip_path: Path) -> Path | None:
@@ -253,7 +130,7 @@ def vecnormalize_path(zip_path: Path) -> Path | None:
     for cand in cands:
         if cand.is_file():
             return cand
-    params = _zoo_params_dir(zip_path)
+    params = zoo_params_dir(zip_path)
     if params is not None and (params / "vecnormalize.pkl").is_file():
         return params / "vecnormalize.pkl"
     return None
@@ -287,7 +164,9 @@ class SB3Policy:
       ``"landing_decisions"`` (:class:`~agents.features.decisions.LandingDecisions`),
       ``"auto"`` (either, by env id), ``"end_to_end"``
       (:class:`~agents.features.end_to_end.EndToEnd`: the agent's action is the
-      Landing env's velocity command, held for one decision) or ``"none"``
+      Landing env's velocity command, held for one decision), ``"vertical"`` or
+      ``"residual"`` (the pilot designs of :mod:`agents.features.pilot`, with the
+      keys of :data:`~agents.policies.pilot_replay.PILOT_KEYS`) or ``"none"``
       (default: the raw observation, one action per control step);
     * ``decision_interval_s``: seconds per decision with a wrapper, in ``(0, 60]``
       (:data:`DECISION_INTERVAL_MAX_S`; default 0.5);
@@ -356,7 +235,11 @@ class SB3Policy:
             self.vecnorm.training = False
         self.end_to_end = str(meta.get("wrapper", "none")) == "end_to_end"
         self._held: NDArray[np.float32] = np.zeros((0, 4), dtype=np.float32)
-        if self.end_to_end:
+        self.pilot: PilotReplay | None = None
+        if str(meta.get("wrapper")) in PILOT_WRAPPERS:
+            self.pilot = PilotReplay(path, facts, meta)
+            expected = self.pilot.size
+        elif self.end_to_end:
             expected = self._init_end_to_end(path, facts, meta)
         else:
             expected = self._init_decisions(path, facts, meta)
@@ -419,6 +302,8 @@ class SB3Policy:
 
     def reset(self) -> None:
         self._count = np.zeros(0, dtype=np.int64)
+        if self.pilot is not None:
+            self.pilot.reset()
 
     def _model_action(self, rows: NDArray[np.float64]) -> NDArray[Any]:
         x: NDArray[Any]
@@ -428,6 +313,10 @@ class SB3Policy:
             x = np.stack([feature_observation(r, self.facts, self.features) for r in rows])
         else:
             x = rows
+        return self._predict(x)
+
+    def _predict(self, x: NDArray[Any]) -> NDArray[Any]:
+        """The model's deterministic action on its observations (normalised here)."""
         if self.vecnorm is not None:
             x = self.vecnorm.normalize_obs(x.astype(np.float32))
         act, _ = self.model.predict(x, deterministic=True)
@@ -444,6 +333,9 @@ class SB3Policy:
         batched = obs.ndim == 2
         rows = obs if batched else obs[None]
         n = rows.shape[0]
+        if self.pilot is not None:
+            act = self.pilot.actions(rows, episode_start, self._predict)
+            return (act if batched else act[0]), state
         if self.end_to_end:
             act = self._end_to_end_action(rows, episode_start)
             return (act if batched else act[0]), state

@@ -76,9 +76,12 @@ def make_env(env_config: Mapping[str, Any]) -> Any:
     """One env from RLlib's ``env_config`` (an ``EnvContext``, a ``dict``).
 
     Keys: ``env_id`` (default ``ShipLanding/Timing-v1``), optional ``wrapper``
-    (``none``, ``auto``, ``timing_decisions``, ``landing_decisions``; default
-    ``none``), ``decision_interval_s`` and ``features`` (wrappers only); every other
-    key is a ``gym.make`` keyword argument (``episode_seconds``, ``sea``, ...).
+    (``none``, ``auto``, ``timing_decisions``, ``landing_decisions``, or a pilot design
+    of :mod:`agents.features.pilot`, ``vertical`` or ``residual``; default ``none``),
+    ``decision_interval_s`` and ``features`` (decision wrappers), ``pilot`` (a dict of
+    the pilot wrapper's keyword arguments: ``decision_hz``, ``stack``,
+    ``max_sink_mps``, ``authority``, ``rule``); every other key is a ``gym.make``
+    keyword argument (``episode_seconds``, ``sea``, ...).
     """
     import gymnasium as gym
 
@@ -87,7 +90,12 @@ def make_env(env_config: Mapping[str, Any]) -> Any:
     wrapper = str(kwargs.pop("wrapper", "none"))
     interval = float(kwargs.pop("decision_interval_s", 0.5))
     features = str(kwargs.pop("features", "touchdown_margins"))
+    pilot = dict(kwargs.pop("pilot", None) or {})
     env = gym.make(env_id, **kwargs)
+    if wrapper in ("vertical", "residual"):
+        from agents.features.pilot import PILOT_WRAPPERS
+
+        return PILOT_WRAPPERS[wrapper](env, **pilot)
     if wrapper != "none":
         from agents.features.decisions import resolve_wrapper
 

@@ -1,7 +1,8 @@
 """The RLlib example (scripts/train_rllib.py, docs/rllib.md) trains PPO for two tiny
-iterations on a private 2-CPU Ray instance started here, with one remote EnvRunner
-(so the env is made by its ship_landing_env: id in another process, as on a
-cluster), and its on_episode_end callback logs the success rate of every episode."""
+iterations of the vertical-only pilot design on ``Landing-v2`` on a private 2-CPU Ray
+instance started here, with one remote EnvRunner (so the env is made by its
+ship_landing_env: id in another process, as on a cluster), and its on_episode_end
+callback logs the success rate of every episode."""
 
 from __future__ import annotations
 
@@ -24,6 +25,7 @@ from agents.training.rllib_support import (
 from scripts.train_rllib import Args, main
 
 ENV = "ShipLanding/Timing-v1"
+PILOT_ENV = "ShipLanding/Landing-v2"
 
 
 class _Episode:
@@ -70,7 +72,9 @@ def test_ppo_trains_and_logs_the_success_rate(
     local_ray: Any, tmp_path: Path, capsys: pytest.CaptureFixture
 ) -> None:
     args = Args(
-        env_id=ENV,
+        env_id=PILOT_ENV,
+        wrapper="vertical",
+        stack=2,
         episode_seconds=6.0,
         timesteps=128,
         train_batch_size=64,
@@ -92,7 +96,7 @@ def test_ppo_trains_and_logs_the_success_rate(
     assert [it["iteration"] for it in iterations] == [1, 2]
     assert iterations[-1]["env_steps"] >= 128
     for it in iterations:
-        assert it["episodes"] > 0  # every tiny iteration ends episodes (decisions of 0.5 s)
+        assert it["episodes"] > 0  # every tiny iteration ends episodes (30 decisions of 0.2 s)
         assert isinstance(it[SUCCESS_RATE], float) and 0.0 <= it[SUCCESS_RATE] <= 1.0
     final = meta["final"]
     # the callback saw every episode RLlib counted, and each had is_success
@@ -109,10 +113,14 @@ def test_ppo_trains_and_logs_the_success_rate(
     assert (checkpoint / "rllib_checkpoint.json").is_file()
     module_dir = checkpoint / "learner_group" / "learner" / "rl_module" / "default_policy"
     module = RLModule.from_checkpoint(module_dir)
-    env = make_env({"env_id": ENV, "wrapper": "auto", "episode_seconds": 6.0})
+    pilot = {"stack": 2}
+    env = make_env(
+        {"env_id": PILOT_ENV, "wrapper": "vertical", "pilot": pilot, "episode_seconds": 6.0}
+    )
+    assert type(env).__name__ == "VerticalOnly" and env.action_space.shape == (1,)
     obs, _ = env.reset(seed=0)
-    logits = module.forward_inference({"obs": torch.as_tensor(obs[None])})["action_dist_inputs"]
-    assert tuple(logits.shape) == (1, 2)
+    out = module.forward_inference({"obs": torch.as_tensor(obs[None])})["action_dist_inputs"]
+    assert tuple(out.shape) == (1, 2)  # the Gaussian's mean and log-std of the one action
     env.close()
 
 

@@ -149,3 +149,49 @@ ShipLanding/LandingIrregular-v1:
   learning_rate: !!float 3e-4
   clip_range: 0.2
   policy_kwargs: "dict(net_arch=[128, 128], log_std_init=-0.5)"
+
+# The v2 Landing ids, vertical only (agents/features/pilot.py, VerticalOnly): the agent
+# commands the descent rate relative to the pad at 5 Hz (or holds / climbs back to the
+# station height); the scripted flight holds the pad laterally. Observation: the env's
+# own, its rest margins and a stack of the last four decisions' states.
+ShipLanding/Landing-v2:
+  env_wrapper:
+    - agents.features.pilot.VerticalOnly:
+        decision_hz: 5.0
+        stack: 4
+        max_sink_mps: 1.5
+        time_cost: 0.05
+  normalize: "dict(norm_obs=True, norm_reward=True, gamma=0.997)"
+  n_envs: 2
+  n_timesteps: !!float 1.5e5
+  policy: "MlpPolicy"
+  n_steps: 512
+  batch_size: 128
+  n_epochs: 10
+  gamma: 0.997
+  gae_lambda: 0.95
+  ent_coef: 0.0
+  learning_rate: !!float 3e-4
+  clip_range: 0.2
+  policy_kwargs: "dict(net_arch=[64, 64])"
+
+ShipLanding/LandingIrregular-v2:
+  env_wrapper:
+    - agents.features.pilot.VerticalOnly:
+        decision_hz: 5.0
+        stack: 4
+        max_sink_mps: 1.5
+        time_cost: 0.05
+  normalize: "dict(norm_obs=True, norm_reward=True, gamma=0.997)"
+  n_envs: 2
+  n_timesteps: !!float 1.5e5
+  policy: "MlpPolicy"
+  n_steps: 512
+  batch_size: 128
+  n_epochs: 10
+  gamma: 0.997
+  gae_lambda: 0.95
+  ent_coef: 0.0
+  learning_rate: !!float 3e-4
+  clip_range: 0.2
+  policy_kwargs: "dict(net_arch=[64, 64])"

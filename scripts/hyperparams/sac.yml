@@ -50,3 +50,46 @@ ShipLanding/LandingIrregular-v1:
   gradient_steps: 1
   ent_coef: "auto"
   policy_kwargs: "dict(net_arch=[256, 256], log_std_init=-1.0)"
+
+# The v2 Landing ids, vertical only (agents/features/pilot.py, VerticalOnly; see ppo.yml).
+ShipLanding/Landing-v2:
+  env_wrapper:
+    - agents.features.pilot.VerticalOnly:
+        decision_hz: 5.0
+        stack: 4
+        max_sink_mps: 1.5
+        time_cost: 0.05
+  normalize: "dict(norm_obs=True, norm_reward=False)"
+  n_timesteps: !!float 1.5e5
+  policy: "MlpPolicy"
+  learning_rate: !!float 3e-4
+  buffer_size: 150000
+  batch_size: 256
+  learning_starts: 5000
+  gamma: 0.997
+  tau: 0.005
+  train_freq: 1
+  gradient_steps: 1
+  ent_coef: "auto"
+  policy_kwargs: "dict(net_arch=[256, 256])"
+
+ShipLanding/LandingIrregular-v2:
+  env_wrapper:
+    - agents.features.pilot.VerticalOnly:
+        decision_hz: 5.0
+        stack: 4
+        max_sink_mps: 1.5
+        time_cost: 0.05
+  normalize: "dict(norm_obs=True, norm_reward=False)"
+  n_timesteps: !!float 1.5e5
+  policy: "MlpPolicy"
+  learning_rate: !!float 3e-4
+  buffer_size: 150000
+  batch_size: 256
+  learning_starts: 5000
+  gamma: 0.997
+  tau: 0.005
+  train_freq: 1
+  gradient_steps: 1
+  ent_coef: "auto"
+  policy_kwargs: "dict(net_arch=[256, 256])"

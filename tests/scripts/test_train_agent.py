@@ -145,6 +145,7 @@ def test_every_rl_zoo3_entry_builds_its_env_and_its_agent(algo: str) -> None:
 
     entries = yaml.safe_load((ROOT / f"scripts/hyperparams/{algo}.yml").read_text())
     want = {"ShipLanding/Landing-v1", "ShipLanding/LandingIrregular-v1"}
+    want |= {"ShipLanding/Landing-v2", "ShipLanding/LandingIrregular-v2"}
     if algo == "ppo":
         want |= {"ShipLanding/Timing-v0", "ShipLanding/Timing-v1", "ShipLanding/TimingIrregular-v1"}
     assert want <= set(entries)

@@ -30,6 +30,7 @@ __all__ = [
     "format_table",
     "seas_report",
     "summarize",
+    "newcombe_interval",
     "wilson_interval",
     "write_json",
     "EXTRA_INFO",
@@ -134,6 +135,23 @@ def wilson_interval(successes: int, n: int, z: float = 1.959963984540054) -> tup
     centre = (p + z * z / (2 * n)) / den
     half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / den
     return (min(p, max(0.0, centre - half)), max(p, min(1.0, centre + half)))
+
+
+def newcombe_interval(
+    successes_a: int, n_a: int, successes_b: int, n_b: int, z: float = 1.959963984540054
+) -> tuple[float, float, float]:
+    """The difference of two success rates ``p_a − p_b`` and its 95 % interval by
+    Newcombe's hybrid score method (Newcombe, *Statistics in Medicine* 17:873–890,
+    1998, method 10: the two Wilson intervals combined; for 56/70 against 48/80 it gives
+    0.0524 to 0.3339, the paper's example). The samples are taken as independent, which
+    is conservative for two policies flown on the same seas."""
+    pa, pb = successes_a / max(n_a, 1), successes_b / max(n_b, 1)
+    la, ua = wilson_interval(successes_a, n_a, z)
+    lb, ub = wilson_interval(successes_b, n_b, z)
+    d = pa - pb
+    lo = d - math.sqrt((pa - la) ** 2 + (ub - pb) ** 2)
+    hi = d + math.sqrt((ua - pa) ** 2 + (pb - lb) ** 2)
+    return d, max(lo, -1.0), min(hi, 1.0)
 
 
 def _quantiles(values: Sequence[float]) -> dict[str, float | None]:

@@ -4,12 +4,12 @@ The end-to-end agent (:class:`agents.features.end_to_end.EndToEnd`) flies every
 velocity command itself and, measured on ``Landing-v1``, learns a clean touchdown but
 not its timing. The published work that beats scripted rules narrows what RL controls:
 
-* RL on the heave axis only, classical control on the others (Hennecken, *Learning
-  to land on a ship*, TU Delft / NLR MSc thesis, 2022: 86.6 % overall, landing in
-  3.3 s against PID's 11.5 s);
-* a policy whose action is only a vertical-velocity reference (WaveLander, 2026);
+* RL (SAC) on the heave axis only, classical control on the others (Hennecken, TU Delft
+  MSc thesis with NLR: 86.6 % overall, landing in 3.31 s against PID's 11.51 s);
+* a policy whose action is only a vertical-velocity reference (WaveLander, arXiv
+  2607.01281);
 * a bounded residual on a classical controller (residual PPO with 20–30 % authority on
-  an INDI baseline, MDPI *Aerospace*, 2026).
+  an INDI baseline, MDPI *Aerospace* 13(6):516, 2026).
 
 Two wrappers follow that work; both decide at ``decision_hz`` (default 5 Hz, the action
 held for six 30-Hz control steps), sum the env's rewards over a decision (and its

@@ -257,3 +257,15 @@ def test_the_json_document_whole(tmp_path: Path) -> None:
     ]
     bare = json.loads(write_json([s], tmp_path / "b.json").read_text())
     assert bare["complete"] is True and "provenance" not in bare and "episodes" not in bare
+
+
+def test_newcombe_interval_gives_the_papers_example() -> None:
+    from agents.evaluation.scoring import newcombe_interval
+
+    d, lo, hi = newcombe_interval(56, 70, 48, 80)  # Newcombe 1998, example (a), method 10
+    assert d == pytest.approx(0.2)
+    assert (round(lo, 4), round(hi, 4)) == (0.0524, 0.3339)
+    d, lo, hi = newcombe_interval(40, 40, 0, 40)
+    assert d == 1.0 and hi == 1.0 and 0.8 < lo < 1.0
+    d, lo, hi = newcombe_interval(20, 40, 20, 40)
+    assert d == 0.0 and lo == pytest.approx(-hi)

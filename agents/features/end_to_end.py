@@ -36,6 +36,7 @@ Named in an rl-zoo3 ``env_wrapper`` as ``agents.features.end_to_end.EndToEnd``.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import Any
 
 import gymnasium as gym
@@ -55,6 +56,7 @@ __all__ = [
     "check_action_scale",
     "end_to_end_observation",
     "end_to_end_size",
+    "step_decision",
     "steps_per_decision",
 ]
 
@@ -151,25 +153,10 @@ class EndToEnd(gym.Wrapper):
 
     def step(self, action: Any) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
         act = np.clip(np.asarray(action, dtype=np.float32), -1.0, 1.0) * self.action_scale
-        total = 0.0
-        terms: dict[str, float] = {}
-        obs: Any = None
-        terminated = truncated = False
-        info: dict[str, Any] = {}
-        steps = 0
-        for _ in range(self.steps_per_decision):
-            obs, r, terminated, truncated, info = self.env.step(act)
-            steps += 1
-            total += float(r)
-            for k, v in info.items():
-                if k.startswith("reward_"):
-                    terms[k] = terms.get(k, 0.0) + float(v)
-            if terminated or truncated:
-                break
-        if self.time_cost > 0.0:
-            terms["reward_time"] = -self.time_cost * steps * self.facts.control_dt_s
-            total += terms["reward_time"]
-        info = {**info, **terms}
+        obs, total, terminated, truncated, info = step_decision(
+            self.env, lambda _: act, self.last_raw_obs, self.steps_per_decision,
+            self.time_cost, self.facts.control_dt_s,
+        )  # fmt: skip
         self.last_raw_obs = obs
         return (
             end_to_end_observation(obs, self.facts, self.features),
@@ -178,3 +165,36 @@ class EndToEnd(gym.Wrapper):
             truncated,
             info,
         )
+
+
+def step_decision(
+    env: gym.Env,
+    command: Callable[[Any], Any],
+    obs: Any,
+    steps: int,
+    time_cost: float = 0.0,
+    dt: float = 0.0,
+) -> tuple[Any, float, bool, bool, dict[str, Any]]:
+    """One decision of a wrapper that holds it for ``steps`` control steps: the env
+    stepped with ``command(last raw observation)`` until the decision or the episode
+    ends; the rewards summed, and so are the ``info["reward_<term>"]`` (so the terms
+    still add up), less ``time_cost`` per simulated second, ``dt`` per step taken
+    (``info["reward_time"]``, when > 0). Returns the last raw observation, the sum,
+    the flags and the info."""
+    total, taken = 0.0, 0
+    terms: dict[str, float] = {}
+    terminated = truncated = False
+    info: dict[str, Any] = {}
+    for _ in range(steps):
+        obs, r, terminated, truncated, info = env.step(command(obs))
+        taken += 1
+        total += float(r)
+        for k, v in info.items():
+            if k.startswith("reward_"):
+                terms[k] = terms.get(k, 0.0) + float(v)
+        if terminated or truncated:
+            break
+    if time_cost > 0.0:
+        terms["reward_time"] = -time_cost * taken * dt
+        total += terms["reward_time"]
+    return obs, total, terminated, truncated, {**info, **terms}

@@ -55,6 +55,7 @@ from agents.features.end_to_end import (
     DEFAULT_DECISION_HZ,
     end_to_end_observation,
     end_to_end_size,
+    step_decision,
     steps_per_decision,
 )
 from agents.policies.scripted import (
@@ -198,12 +199,16 @@ class PilotDesign:
         return cmd
 
 
-class _PilotWrapper(gym.Wrapper):
-    """Shared machinery: decisions at ``decision_hz``, summed rewards, the observation."""
+class _PilotWrapper(gym.Wrapper, gym.utils.RecordConstructorArgs):
+    """Shared machinery: decisions at ``decision_hz``, summed rewards, the observation;
+    the constructor's arguments recorded (Gymnasium's checker remakes the env)."""
 
-    def __init__(self, env: gym.Env, design: PilotDesign, time_cost: float) -> None:
-        super().__init__(env)
-        self.design = design
+    design_name = ""
+
+    def __init__(self, env: gym.Env, time_cost: float, **kwargs: Any) -> None:
+        gym.utils.RecordConstructorArgs.__init__(self, time_cost=time_cost, **kwargs)
+        gym.Wrapper.__init__(self, env)
+        self.design = design = PilotDesign(env_facts(env), self.design_name, **kwargs)
         self.facts = design.facts
         self.time_cost = check_number("time_cost", time_cost, 0.0, 100.0)
         self.steps_per_decision = design.steps_per_decision
@@ -217,30 +222,19 @@ class _PilotWrapper(gym.Wrapper):
         return self.design.reset(obs), info
 
     def step(self, action: Any) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
-        total, steps = 0.0, 0
-        terms: dict[str, float] = {}
-        terminated = truncated = False
-        info: dict[str, Any] = {}
-        obs = self.last_raw_obs
-        for _ in range(self.steps_per_decision):
-            obs, r, terminated, truncated, info = self.env.step(self.design.command(obs, action))
-            steps += 1
-            total += float(r)
-            for k, v in info.items():
-                if k.startswith("reward_"):
-                    terms[k] = terms.get(k, 0.0) + float(v)
-            if terminated or truncated:
-                break
-        if self.time_cost > 0.0:
-            terms["reward_time"] = -self.time_cost * steps * self.facts.control_dt_s
-            total += terms["reward_time"]
+        obs, total, terminated, truncated, info = step_decision(
+            self.env, lambda o: self.design.command(o, action), self.last_raw_obs,
+            self.steps_per_decision, self.time_cost, self.facts.control_dt_s,
+        )  # fmt: skip
         self.last_raw_obs = obs
-        return self.design.observe(obs), total, terminated, truncated, {**info, **terms}
+        return self.design.observe(obs), total, terminated, truncated, info
 
 
-class VerticalOnly(_PilotWrapper, gym.utils.RecordConstructorArgs):
+class VerticalOnly(_PilotWrapper):
     """A Landing env where the agent commands only the descent rate relative to the pad
     (or holds / climbs back to the station height); see the module docstring."""
+
+    design_name = "vertical"
 
     def __init__(
         self,
@@ -250,22 +244,16 @@ class VerticalOnly(_PilotWrapper, gym.utils.RecordConstructorArgs):
         max_sink_mps: float = 1.0,
         time_cost: float = 0.0,
     ) -> None:
-        gym.utils.RecordConstructorArgs.__init__(
-            self,
-            decision_hz=decision_hz,
-            stack=stack,
-            max_sink_mps=max_sink_mps,
-            time_cost=time_cost,
+        super().__init__(
+            env, time_cost, decision_hz=decision_hz, stack=stack, max_sink_mps=max_sink_mps
         )
-        design = PilotDesign(
-            env_facts(env), "vertical", decision_hz, stack, max_sink_mps=max_sink_mps
-        )
-        _PilotWrapper.__init__(self, env, design, time_cost)
 
 
-class ResidualOnRule(_PilotWrapper, gym.utils.RecordConstructorArgs):
+class ResidualOnRule(_PilotWrapper):
     """A Landing env flown by a scripted rule plus the agent's bounded residual on its
     velocity command; see the module docstring."""
+
+    design_name = "residual"
 
     def __init__(
         self,
@@ -276,18 +264,9 @@ class ResidualOnRule(_PilotWrapper, gym.utils.RecordConstructorArgs):
         rule: str = "forecast",
         time_cost: float = 0.0,
     ) -> None:
-        gym.utils.RecordConstructorArgs.__init__(
-            self,
-            decision_hz=decision_hz,
-            stack=stack,
-            authority=authority,
-            rule=rule,
-            time_cost=time_cost,
+        super().__init__(
+            env, time_cost, decision_hz=decision_hz, stack=stack, authority=authority, rule=rule
         )
-        design = PilotDesign(
-            env_facts(env), "residual", decision_hz, stack, authority=authority, rule=rule
-        )
-        _PilotWrapper.__init__(self, env, design, time_cost)
 
 
 PILOT_WRAPPERS: dict[str, type[_PilotWrapper]] = {

@@ -73,25 +73,6 @@ class WindowLimits:
             check_number(f"lever_arm[{k}]", v, -200.0, 200.0)
 
 
-def _running_max(a: NDArray[np.float64], width: int) -> NDArray[np.float64]:
-    """``out[:, j] = a[:, j : j + width].max(axis=1)`` for every full window, by doubling:
-    maxima over 1, 2, 4, … columns, combined along the binary digits of ``width``."""
-    out: NDArray[np.float64] | None = None
-    covered, block, size = 0, a, 1
-    n = a.shape[1] - width + 1
-    while True:
-        if width & size:
-            part = block[:, covered : covered + n]
-            out = part.copy() if out is None else np.maximum(out, part)
-            covered += size
-        if 2 * size > width:
-            break
-        block = np.maximum(block[:, :-size], block[:, size:])
-        size *= 2
-    assert out is not None
-    return out
-
-
 def spline_operators(
     n: int, dt: float, step: float
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
@@ -134,6 +115,25 @@ _STEP_S = 0.05
 _AHEAD_S = 0.6
 """Window starts tabulated past the one asked (s): a forecast's age grows by up to
 its ``dt`` (0.5 s) before the next one arrives."""
+
+
+class _Paths:
+    """One forecast's paths, as later calls with the same forecast read them: the
+    forecast's bytes (the key), its normalised channels, and the tabulated windows
+    (width → shares at rest for the starts ``first``, ``first + 1``, …)."""
+
+    __slots__ = ("mean_key", "std_key", "chans", "at_rest", "first", "tables")
+
+    def __init__(
+        self,
+        mean_key: bytes,
+        std_key: bytes,
+        chans: tuple[NDArray[np.float64], ...],
+    ) -> None:
+        self.mean_key, self.std_key, self.chans = mean_key, std_key, chans
+        self.at_rest: NDArray[np.bool_] | None = None  # (times from first, paths)
+        self.first = 0
+        self.tables: dict[int, list[float]] = {}
 
 
 class PathWindowPredictor:
@@ -195,7 +195,7 @@ class PathWindowPredictor:
         self._span = min(int(round(self.limits.securing_time_s / _STEP_S)) + 1, len(self._tau))
         """Spline times in a window of the securing time (both ends)."""
         self._ahead = int(round(_AHEAD_S / _STEP_S))
-        self._last: list[Any] | None = None  # [forecast key, channels, first start, tables]
+        self._last: _Paths | None = None  # the last forecast's paths (a cache)
 
     def __getstate__(self) -> dict[str, Any]:
         state = self.__dict__.copy()
@@ -250,49 +250,75 @@ class PathWindowPredictor:
     ) -> float:
         """The probability of one forecast over the spline times ``[lo, hi)``.
 
-        Per forecast the paths are drawn once; every path's worst normalised rest ratio
-        (roll, pitch, pad speed) is computed at the window's spline times and those of
-        the next :data:`_AHEAD_S` (the env's forecast stays the same for a few steps
-        while the lead moves on), and the share of paths at rest through a window of
-        the usual length is tabulated for each start there (a running maximum by
-        doubling), so a later call with the same forecast is a look-up."""
-        key = mean.tobytes() + std.tobytes()
+        Per forecast the paths are drawn once (the last forecast's are kept, known by
+        its bytes); whether each path is at rest (roll, pitch and pad speed inside
+        their limits) is decided at the window's spline times and those of the next
+        :data:`_AHEAD_S` (the env's forecast stays the same for a few steps while the
+        lead moves on), and the share of paths at rest through a window of the asked
+        length is tabulated for every start there, so a later call with the same
+        forecast is a look-up."""
         last = self._last
-        if last is None or last[0] != key:
-            lim = self.limits
-            x, y = lim.lever_arm
-            path = mean + (self.spread_scale * std) * self._unit  # (P, H, 3)
-            pitch, roll = path[..., 1], path[..., 2]
-            z = path[..., 0] - x * np.sin(pitch) + y * np.cos(pitch) * np.sin(roll)
-            chans = (roll * (1.0 / lim.max_roll_rad), pitch * (1.0 / lim.max_pitch_rad),
-                     z * (1.0 / lim.max_pad_vertical_speed_mps))  # fmt: skip
-            last = self._last = [key, chans, 0, {}]
+        if last is None or last.mean_key != mean.tobytes() or last.std_key != std.tobytes():
+            last = self._last = _Paths(mean.tobytes(), std.tobytes(), self._channels(mean, std))
         lo, hi = cols
         width = hi - lo
-        tables = last[3]
-        first = last[2]
-        if width in tables and first <= lo < first + len(tables[width]):
-            return float(tables[width][lo - first])
-        usual = width in (self._span, self._span - 1)
-        end = min(hi + self._ahead, len(self._tau)) if usual else hi
-        chans = last[1]
+        k = lo - last.first
+        table = last.tables.get(width)
+        if table is not None and 0 <= k < len(table):
+            return table[k]
+        span = self._span
+        if width != span and width != span - 1:  # a short window at the horizon's end
+            at_rest = self._at_rest(last.chans, lo, hi)
+            return float(np.count_nonzero(at_rest.all(axis=0)) / self.paths)
+        if last.at_rest is None or k < 0 or width > len(last.at_rest) - k:
+            # the windows of both lengths a window of the securing time covers (its
+            # ends on the 0.05-s grid or between two of its times) for every start from
+            # lo on; each length's shares are counted when first asked
+            end = min(hi + self._ahead, len(self._tau))
+            last.at_rest, last.first, last.tables, k = self._at_rest(last.chans, lo, end), lo, {}, 0
+        table = last.tables[width] = self._shares(last.at_rest, width)
+        return table[k]
+
+    def _channels(
+        self, mean: NDArray[np.float64], std: NDArray[np.float64]
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """The paths' roll, pitch and pad height at the forecast's rows, each divided
+        by its limit ((paths, horizon) each)."""
+        lim = self.limits
+        x, y = lim.lever_arm
+        path = mean + (self.spread_scale * std) * self._unit  # (P, H, 3)
+        pitch, roll = path[..., 1], path[..., 2]
+        z = path[..., 0] - x * np.sin(pitch) + y * np.cos(pitch) * np.sin(roll)
+        return (roll * (1.0 / lim.max_roll_rad), pitch * (1.0 / lim.max_pitch_rad),
+                z * (1.0 / lim.max_pad_vertical_speed_mps))  # fmt: skip
+
+    def _at_rest(
+        self, chans: tuple[NDArray[np.float64], ...], lo: int, end: int
+    ) -> NDArray[np.bool_]:
+        """``out[t, p]``: path ``p`` at rest at spline time ``lo + t`` (``t < end − lo``):
+        its roll, pitch and pad speed, each divided by its limit, at most 1 in
+        magnitude."""
         val, slope = self._val_t[:, lo:end], self._slope_t[:, lo:end]
         worst = np.abs(chans[0] @ val)
-        np.maximum(worst, np.abs(chans[1] @ val), out=worst)
-        np.maximum(worst, np.abs(chans[2] @ slope), out=worst)
-        if not usual:  # a short window at the horizon's end
-            return float(np.count_nonzero(worst.max(axis=1) <= 1.0) / self.paths)
-        # windows of both lengths a window of the securing time covers (its ends on the
-        # 0.05-s grid or between two of its times), for every start from lo on
-        last[2], last[3] = (
-            lo,
-            {
-                w: (np.count_nonzero(_running_max(worst, w) <= 1.0, axis=0) / self.paths).tolist()
-                for w in (self._span, self._span - 1)
-                if 0 < w <= worst.shape[1]
-            },
-        )
-        return float(last[3][width][0])
+        part = np.empty_like(worst)
+        np.matmul(chans[1], val, out=part)
+        np.maximum(worst, np.abs(part, out=part), out=worst)
+        np.matmul(chans[2], slope, out=part)
+        np.maximum(worst, np.abs(part, out=part), out=worst)
+        return np.ascontiguousarray((worst <= 1.0).T)
+
+    def _shares(self, at_rest: NDArray[np.bool_], width: int) -> list[float]:
+        """The share of paths at rest through ``width`` spline times from each start
+        ``0, 1, …, len(at_rest) − width``: "at rest through" tables of 1, 2, 4, …
+        times, and a window as the two tables of the largest power of two in it,
+        from its two ends."""
+        through, size = at_rest, 1
+        while 2 * size <= width:
+            through = through[:-size] & through[size:]
+            size *= 2
+        n = len(at_rest) - width + 1
+        window = through[:n] & through[width - size : width - size + n]
+        return [count / self.paths for count in window.sum(axis=1).tolist()]
 
     def probability(self, history: ArrayLike, lead_s: float) -> float | NDArray[np.float64]:
         """The probability that the deck is at rest at the pad throughout

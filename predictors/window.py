@@ -288,7 +288,11 @@ class PathWindowPredictor:
         x, y = lim.lever_arm
         path = mean + (self.spread_scale * std) * self._unit  # (P, H, 3)
         pitch, roll = path[..., 1], path[..., 2]
-        z = path[..., 0] - x * np.sin(pitch) + y * np.cos(pitch) * np.sin(roll)
+        z = path[..., 0] - x * np.sin(pitch)
+        if y != 0.0 or not isinstance(y, (int, float)):
+            # with a plain y = 0 the term is ±0, or NaN where a roll is not finite (and
+            # that path is then outside the roll limit at every time): no answer changes
+            z = z + y * np.cos(pitch) * np.sin(roll)
         return (roll * (1.0 / lim.max_roll_rad), pitch * (1.0 / lim.max_pitch_rad),
                 z * (1.0 / lim.max_pad_vertical_speed_mps))  # fmt: skip
 

@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from math import ceil, floor, isfinite
 from typing import Any
 
 import numpy as np
@@ -110,6 +111,12 @@ def spline_operators(
 
 _STEP_S = 0.05
 """Spacing of the spline times the window is read at (s), as the forecast rule reads."""
+
+
+_FLOAT64 = np.dtype(np.float64)
+
+_LEADS_KEPT = 4096
+"""Leads whose spline-time range :meth:`PathWindowPredictor._columns` remembers."""
 
 
 _AHEAD_S = 0.6
@@ -195,11 +202,18 @@ class PathWindowPredictor:
         self._span = min(int(round(self.limits.securing_time_s / _STEP_S)) + 1, len(self._tau))
         """Spline times in a window of the securing time (both ends)."""
         self._ahead = int(round(_AHEAD_S / _STEP_S))
+        self._shape = (self.horizon, 3)
+        self._n = len(self._tau)
+        self._first_s = float(self._tau[0])
+        self._earliest_s = float(self._tau[0] - 1e-9)
+        self._latest_s = float(self._tau[-1] + 1e-9)
         self._last: _Paths | None = None  # the last forecast's paths (a cache)
+        self._windows: tuple[WindowLimits, dict[float, tuple[int, int] | None]] = (self.limits, {})
 
     def __getstate__(self) -> dict[str, Any]:
         state = self.__dict__.copy()
-        state["_last"] = None  # a cache, not the model
+        state["_last"] = None  # caches, not the model
+        state["_windows"] = (self.limits, {})
         return state
 
     @property
@@ -210,15 +224,36 @@ class PathWindowPredictor:
     def _columns(self, lead_s: float) -> tuple[int, int] | None:
         """The spline times inside ``[lead, lead + securing]`` as an index range
         ``[lo, hi)``, or None when the window reaches outside the forecast (its
-        probability is then 0: nothing is known there)."""
-        first, n = self._tau[0], len(self._tau)
-        lo_t, hi_t = lead_s, lead_s + self.limits.securing_time_s
-        if lo_t < first - 1e-9 or hi_t > self._tau[-1] + 1e-9:
+        probability is then 0: nothing is known there). Remembered per lead (the
+        rule's leads repeat: the observation's forecast age steps with the env)."""
+        limits, seen = self._windows
+        if limits is not self.limits or len(seen) >= _LEADS_KEPT:
+            limits, seen = self._windows = (self.limits, {})
+        try:
+            return seen[lead_s]
+        except KeyError:
+            cols = seen[lead_s] = self._find_columns(lead_s)
+            return cols
+
+    def _find_columns(self, lead_s: float) -> tuple[int, int] | None:
+        """:meth:`_columns`, computed."""
+        hi_t = lead_s + self.limits.securing_time_s
+        if type(hi_t) is float:  # plain floats: the same arithmetic as numpy's float64
+            first, earliest, latest = self._first_s, self._earliest_s, self._latest_s
+        else:  # a numpy securing time: it meets the times' float64 as it always has
+            first = self._tau[0]
+            earliest, latest = first - 1e-9, self._tau[-1] + 1e-9
+        if lead_s < earliest or hi_t > latest:
             return None
-        lo = max(int(math.ceil((lo_t - first) / _STEP_S - 1e-6)), 0)
-        hi = min(int(math.floor((hi_t - first) / _STEP_S + 1e-6)) + 1, n)
+        n = self._n
+        lo = ceil((lead_s - first) / _STEP_S - 1e-6)
+        hi = floor((hi_t - first) / _STEP_S + 1e-6) + 1
+        if lo < 0:
+            lo = 0
+        if hi > n:
+            hi = n
         if hi <= lo:  # a window shorter than the spline's step: its nearest time
-            lo = min(max(int(round((lo_t - first) / _STEP_S)), 0), n - 1)
+            lo = min(max(round((lead_s - first) / _STEP_S), 0), n - 1)
             hi = lo + 1
         return lo, hi
 
@@ -228,19 +263,19 @@ class PathWindowPredictor:
         """The probability from a forecast ``mean`` and ``std`` ((horizon, 3) or
         (B, horizon, 3), rows ``dt`` apart from ``dt`` after the last sample)."""
         lead = float(lead_s)
-        if not math.isfinite(lead):
+        m = np.asarray(mean, dtype=_FLOAT64)
+        s = np.asarray(std, dtype=_FLOAT64)
+        if m.shape == self._shape == s.shape and isfinite(lead):
+            cols = self._columns(lead)  # one forecast: the rule's call, every env step
+            return 0.0 if cols is None else self._one(m, s, cols)
+        if not isfinite(lead):
             raise ValueError(f"lead_s: must be a finite number of seconds, got {lead_s!r}")
-        m = np.asarray(mean, dtype=np.float64)
-        s = np.asarray(std, dtype=np.float64)
-        batched = m.ndim == 3
-        if m.shape[-2:] != (self.horizon, 3) or s.shape != m.shape or m.ndim not in (2, 3):
+        if m.shape[-2:] != self._shape or s.shape != m.shape or m.ndim != 3:
             raise ValueError(
                 f"mean/std: expected (horizon, 3) or (B, horizon, 3) with horizon "
                 f"{self.horizon}, got {m.shape} and {s.shape}"
             )
         cols = self._columns(lead)
-        if not batched:
-            return 0.0 if cols is None else self._one(m, s, cols)
         if cols is None:
             return np.zeros(len(m))
         return np.array([self._one(m[b], s[b], cols) for b in range(len(m))])

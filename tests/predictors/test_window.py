@@ -158,3 +158,95 @@ def test_the_tabulated_windows_are_the_direct_ones() -> None:
         )
     values = {cached.probability_from_distribution(mean, std, x) for x in leads}
     assert len(values) > 2  # the leads see different windows
+
+
+def _sea_forecasts(count: int, seed: int) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Forecasts shaped like ``ar_long``'s on the ship seas: swell-period means and a
+    spread growing with the lead (heave m, pitch and roll rad)."""
+    rng = np.random.default_rng(seed)
+    t = 0.5 * np.arange(1, 21)[:, None]
+    out = []
+    for _ in range(count):
+        amp = rng.uniform(0.3, 1.3, size=3) * np.array([0.3, 0.015, 0.02])
+        period = rng.uniform(7.0, 11.0, size=3)
+        mean = amp * np.sin(2 * np.pi * t / period + rng.uniform(0, 2 * np.pi, size=3))
+        std = np.array([0.07, 0.0009, 0.0011]) * (1.0 + 0.8 * t) * rng.uniform(0.6, 1.6)
+        out.append((mean, std))
+    return out
+
+
+def _direct(wp: PathWindowPredictor, mean: np.ndarray, std: np.ndarray, lead: float) -> float:
+    """The probability computed straight from its definition, with no cache and no
+    table: every path's roll, pitch and pad speed at the window's spline times."""
+    cols = wp._columns(lead)
+    if cols is None:
+        return 0.0
+    lim = wp.limits
+    x, y = lim.lever_arm
+    path = mean + (wp.spread_scale * std) * wp._unit
+    heave, pitch, roll = path[..., 0], path[..., 1], path[..., 2]
+    z = heave - x * np.sin(pitch) + y * np.cos(pitch) * np.sin(roll)
+    _, val, slope = spline_operators(wp.horizon, wp.dt, 0.05)
+    val, slope = val.T[:, cols[0] : cols[1]], slope.T[:, cols[0] : cols[1]]
+    worst = np.abs((roll * (1.0 / lim.max_roll_rad)) @ val)
+    np.maximum(worst, np.abs((pitch * (1.0 / lim.max_pitch_rad)) @ val), out=worst)
+    np.maximum(worst, np.abs((z * (1.0 / lim.max_pad_vertical_speed_mps)) @ slope), out=worst)
+    return float(np.count_nonzero(worst.max(axis=1) <= 1.0) / wp.paths)
+
+
+@pytest.mark.parametrize("lever_arm", [(-55.0, 0.0), (-35.0, 2.5)])
+def test_a_stream_of_forecasts_gets_the_uncached_answers_exactly(
+    lever_arm: tuple[float, float],
+) -> None:
+    """As the rule asks (each forecast for 15 env steps, its lead growing by 1/30 s,
+    with wave-off leads and odd ones between): every answer is exactly the one
+    computed from the definition, with no cache, the one a predictor with its caches
+    cleared gives, and the batched call's."""
+    wp = load_window_predictor(lever_arm=lever_arm)
+    fresh = load_window_predictor(lever_arm=lever_arm)
+    rng = np.random.default_rng(9)
+    forecasts = _sea_forecasts(14, seed=3)
+    asked = []
+    for mean, std in forecasts:
+        for step in range(15):
+            asked.append((mean.copy(), std.copy(), 4.04 + step / 30.0))  # a new array each step
+            asked.append((mean, std, float(rng.uniform(0.5, 6.0))))
+        for lead in (0.5, 0.45, 7.975, 8.0, 8.02, 9.3, 10.0, 3.0, 3.025):
+            asked.append((mean, std, lead))
+    answers = []
+    for mean, std, lead in asked:
+        p = wp.probability_from_distribution(mean, std, lead)
+        fresh._last = None
+        assert p == fresh.probability_from_distribution(mean, std, lead)
+        assert p == _direct(wp, mean, std, lead)
+        answers.append(p)
+    assert len(set(answers)) > 20 and 0.0 < float(np.mean(answers)) < 1.0  # they vary
+    means = np.stack([m for m, _ in forecasts])
+    stds = np.stack([s for _, s in forecasts])
+    for lead in (4.1, 8.0, 9.9):
+        batch = wp.probability_from_distribution(means, stds, lead)
+        assert list(batch) == [_direct(wp, m, s, lead) for m, s in forecasts]
+
+
+def test_a_changed_forecast_is_not_served_from_the_cache() -> None:
+    """The last forecast is known by its contents: an equal copy is a look-up, and a
+    forecast whose mean or spread differs in one entry (or the same array changed in
+    place) gets its own answer."""
+    wp = load_window_predictor()
+    mean, std = _sea_forecasts(1, seed=12)[0]
+    lead = 4.2
+    p = wp.probability_from_distribution(mean, std, lead)
+    kept = wp._last
+    assert wp.probability_from_distribution(mean.copy(), std.copy(), lead) == p
+    assert wp._last is kept  # served from the cache
+    rolled = mean.copy()
+    rolled[8:11, 2] += 0.06  # a roll past the 3° limit in the window
+    spread = std.copy()
+    spread[9, 0] *= 6.0  # the heave spread inside the window
+    for m, s in ((rolled, std), (mean, spread)):
+        q = wp.probability_from_distribution(m, s, lead)
+        assert q == _direct(wp, m, s, lead) and q != p
+    mutable = mean.copy()
+    assert wp.probability_from_distribution(mutable, std, lead) == p
+    mutable[8:11, 2] += 0.06
+    assert wp.probability_from_distribution(mutable, std, lead) == _direct(wp, rolled, std, lead)

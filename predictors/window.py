@@ -263,13 +263,13 @@ class PathWindowPredictor:
         """The probability from a forecast ``mean`` and ``std`` ((horizon, 3) or
         (B, horizon, 3), rows ``dt`` apart from ``dt`` after the last sample)."""
         lead = float(lead_s)
-        m = np.asarray(mean, dtype=_FLOAT64)
-        s = np.asarray(std, dtype=_FLOAT64)
-        if m.shape == self._shape == s.shape and isfinite(lead):
-            cols = self._columns(lead)  # one forecast: the rule's call, every env step
-            return 0.0 if cols is None else self._one(m, s, cols)
         if not isfinite(lead):
             raise ValueError(f"lead_s: must be a finite number of seconds, got {lead_s!r}")
+        m = np.asarray(mean, dtype=_FLOAT64)
+        s = np.asarray(std, dtype=_FLOAT64)
+        if m.shape == self._shape == s.shape:
+            cols = self._columns(lead)  # one forecast: the rule's call, every env step
+            return 0.0 if cols is None else self._one(m, s, cols)
         if m.shape[-2:] != self._shape or s.shape != m.shape or m.ndim != 3:
             raise ValueError(
                 f"mean/std: expected (horizon, 3) or (B, horizon, 3) with horizon "

@@ -328,8 +328,10 @@ class PathWindowPredictor:
             # with a plain y = 0 the term is ±0, or NaN where a roll is not finite (and
             # that path is then outside the roll limit at every time): no answer changes
             z = z + y * np.cos(pitch) * np.sin(roll)
-        return (roll * (1.0 / lim.max_roll_rad), pitch * (1.0 / lim.max_pitch_rad),
-                z * (1.0 / lim.max_pad_vertical_speed_mps))  # fmt: skip
+        speed = 1.0 / lim.max_pad_vertical_speed_mps
+        if speed != 1.0 or not isinstance(speed, float):  # z · 1.0 is z, bit for bit
+            z = z * speed
+        return roll * (1.0 / lim.max_roll_rad), pitch * (1.0 / lim.max_pitch_rad), z
 
     def _at_rest(
         self, chans: tuple[NDArray[np.float64], ...], lo: int, end: int

@@ -126,18 +126,22 @@ its ``dt`` (0.5 s) before the next one arrives."""
 
 class _Paths:
     """One forecast's paths, as later calls with the same forecast read them: the
-    forecast's bytes (the key), its normalised channels, and the tabulated windows
-    (width → shares at rest for the starts ``first``, ``first + 1``, …)."""
+    forecast's bytes (the key), the paths' errors ``scale·std ⊙ unit`` (kept for the
+    next forecast with the same spread), their normalised channels, and the tabulated
+    windows (width → shares at rest for the starts ``first``, ``first + 1``, …)."""
 
-    __slots__ = ("mean_key", "std_key", "chans", "at_rest", "first", "tables")
+    __slots__ = ("mean_key", "std_key", "scale", "errors", "chans", "at_rest", "first", "tables")
 
     def __init__(
         self,
         mean_key: bytes,
         std_key: bytes,
+        scale: float,
+        errors: NDArray[np.float64],
         chans: tuple[NDArray[np.float64], ...],
     ) -> None:
-        self.mean_key, self.std_key, self.chans = mean_key, std_key, chans
+        self.mean_key, self.std_key, self.scale = mean_key, std_key, scale
+        self.errors, self.chans = errors, chans
         self.at_rest: NDArray[np.bool_] | None = None  # (times from first, paths)
         self.first = 0
         self.tables: dict[int, list[float]] = {}
@@ -294,7 +298,13 @@ class PathWindowPredictor:
         forecast is a look-up."""
         last = self._last
         if last is None or last.mean_key != mean.tobytes() or last.std_key != std.tobytes():
-            last = self._last = _Paths(mean.tobytes(), std.tobytes(), self._channels(mean, std))
+            std_key, scale = std.tobytes(), self.spread_scale
+            if last is not None and last.std_key == std_key and last.scale == scale:
+                errors = last.errors  # a new mean with the same spread, as mostly
+            else:
+                errors = (scale * std) * self._unit
+            chans = self._channels(mean, errors)
+            last = self._last = _Paths(mean.tobytes(), std_key, scale, errors, chans)
         lo, hi = cols
         width = hi - lo
         k = lo - last.first
@@ -315,13 +325,14 @@ class PathWindowPredictor:
         return table[k]
 
     def _channels(
-        self, mean: NDArray[np.float64], std: NDArray[np.float64]
+        self, mean: NDArray[np.float64], errors: NDArray[np.float64]
     ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
         """The paths' roll, pitch and pad height at the forecast's rows, each divided
-        by its limit ((paths, horizon) each)."""
+        by its limit ((paths, horizon) each), from the forecast's ``mean`` and the
+        paths' ``errors`` (``spread_scale·std ⊙ unit``)."""
         lim = self.limits
         x, y = lim.lever_arm
-        path = mean + (self.spread_scale * std) * self._unit  # (P, H, 3)
+        path = mean + errors  # (P, H, 3)
         pitch, roll = path[..., 1], path[..., 2]
         z = path[..., 0] - x * np.sin(pitch)
         if y != 0.0 or not isinstance(y, (int, float)):

@@ -199,13 +199,15 @@ def test_a_stream_of_forecasts_gets_the_uncached_answers_exactly(
     lever_arm: tuple[float, float],
 ) -> None:
     """As the rule asks (each forecast for 15 env steps, its lead growing by 1/30 s,
-    with wave-off leads and odd ones between): every answer is exactly the one
+    with wave-off leads and odd ones between; every other forecast with the spread of
+    the one before, as the env's mostly are): every answer is exactly the one
     computed from the definition, with no cache, the one a predictor with its caches
     cleared gives, and the batched call's."""
     wp = load_window_predictor(lever_arm=lever_arm)
     fresh = load_window_predictor(lever_arm=lever_arm)
     rng = np.random.default_rng(9)
     forecasts = _sea_forecasts(14, seed=3)
+    forecasts[1::2] = [(m, s) for (m, _), (_, s) in zip(forecasts[1::2], forecasts[::2])]
     asked = []
     for mean, std in forecasts:
         for step in range(15):

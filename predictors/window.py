@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from math import ceil, floor, isfinite
 from typing import Any
 
 import numpy as np
@@ -73,25 +74,6 @@ class WindowLimits:
             check_number(f"lever_arm[{k}]", v, -200.0, 200.0)
 
 
-def _running_max(a: NDArray[np.float64], width: int) -> NDArray[np.float64]:
-    """``out[:, j] = a[:, j : j + width].max(axis=1)`` for every full window, by doubling:
-    maxima over 1, 2, 4, … columns, combined along the binary digits of ``width``."""
-    out: NDArray[np.float64] | None = None
-    covered, block, size = 0, a, 1
-    n = a.shape[1] - width + 1
-    while True:
-        if width & size:
-            part = block[:, covered : covered + n]
-            out = part.copy() if out is None else np.maximum(out, part)
-            covered += size
-        if 2 * size > width:
-            break
-        block = np.maximum(block[:, :-size], block[:, size:])
-        size *= 2
-    assert out is not None
-    return out
-
-
 def spline_operators(
     n: int, dt: float, step: float
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
@@ -131,9 +113,38 @@ _STEP_S = 0.05
 """Spacing of the spline times the window is read at (s), as the forecast rule reads."""
 
 
+_FLOAT64 = np.dtype(np.float64)
+
+_LEADS_KEPT = 4096
+"""Leads whose spline-time range :meth:`PathWindowPredictor._columns` remembers."""
+
+
 _AHEAD_S = 0.6
 """Window starts tabulated past the one asked (s): a forecast's age grows by up to
 its ``dt`` (0.5 s) before the next one arrives."""
+
+
+class _Paths:
+    """One forecast's paths, as later calls with the same forecast read them: the
+    forecast's bytes (the key), the paths' errors ``scale·std ⊙ unit`` (kept for the
+    next forecast with the same spread), their normalised channels, and the tabulated
+    windows (width → shares at rest for the starts ``first``, ``first + 1``, …)."""
+
+    __slots__ = ("mean_key", "std_key", "scale", "errors", "chans", "at_rest", "first", "tables")
+
+    def __init__(
+        self,
+        mean_key: bytes,
+        std_key: bytes,
+        scale: float,
+        errors: NDArray[np.float64],
+        chans: tuple[NDArray[np.float64], ...],
+    ) -> None:
+        self.mean_key, self.std_key, self.scale = mean_key, std_key, scale
+        self.errors, self.chans = errors, chans
+        self.at_rest: NDArray[np.bool_] | None = None  # (times from first, paths)
+        self.first = 0
+        self.tables: dict[int, list[float]] = {}
 
 
 class PathWindowPredictor:
@@ -195,11 +206,18 @@ class PathWindowPredictor:
         self._span = min(int(round(self.limits.securing_time_s / _STEP_S)) + 1, len(self._tau))
         """Spline times in a window of the securing time (both ends)."""
         self._ahead = int(round(_AHEAD_S / _STEP_S))
-        self._last: list[Any] | None = None  # [forecast key, channels, first start, tables]
+        self._shape = (self.horizon, 3)
+        self._n = len(self._tau)
+        self._first_s = float(self._tau[0])
+        self._earliest_s = float(self._tau[0] - 1e-9)
+        self._latest_s = float(self._tau[-1] + 1e-9)
+        self._last: _Paths | None = None  # the last forecast's paths (a cache)
+        self._windows: tuple[WindowLimits, dict[float, tuple[int, int] | None]] = (self.limits, {})
 
     def __getstate__(self) -> dict[str, Any]:
         state = self.__dict__.copy()
-        state["_last"] = None  # a cache, not the model
+        state["_last"] = None  # caches, not the model
+        state["_windows"] = (self.limits, {})
         return state
 
     @property
@@ -210,15 +228,36 @@ class PathWindowPredictor:
     def _columns(self, lead_s: float) -> tuple[int, int] | None:
         """The spline times inside ``[lead, lead + securing]`` as an index range
         ``[lo, hi)``, or None when the window reaches outside the forecast (its
-        probability is then 0: nothing is known there)."""
-        first, n = self._tau[0], len(self._tau)
-        lo_t, hi_t = lead_s, lead_s + self.limits.securing_time_s
-        if lo_t < first - 1e-9 or hi_t > self._tau[-1] + 1e-9:
+        probability is then 0: nothing is known there). Remembered per lead (the
+        rule's leads repeat: the observation's forecast age steps with the env)."""
+        limits, seen = self._windows
+        if limits is not self.limits or len(seen) >= _LEADS_KEPT:
+            limits, seen = self._windows = (self.limits, {})
+        try:
+            return seen[lead_s]
+        except KeyError:
+            cols = seen[lead_s] = self._find_columns(lead_s)
+            return cols
+
+    def _find_columns(self, lead_s: float) -> tuple[int, int] | None:
+        """:meth:`_columns`, computed."""
+        hi_t = lead_s + self.limits.securing_time_s
+        if type(hi_t) is float:  # plain floats: the same arithmetic as numpy's float64
+            first, earliest, latest = self._first_s, self._earliest_s, self._latest_s
+        else:  # a numpy securing time: it meets the times' float64 as it always has
+            first = self._tau[0]
+            earliest, latest = first - 1e-9, self._tau[-1] + 1e-9
+        if lead_s < earliest or hi_t > latest:
             return None
-        lo = max(int(math.ceil((lo_t - first) / _STEP_S - 1e-6)), 0)
-        hi = min(int(math.floor((hi_t - first) / _STEP_S + 1e-6)) + 1, n)
+        n = self._n
+        lo = ceil((lead_s - first) / _STEP_S - 1e-6)
+        hi = floor((hi_t - first) / _STEP_S + 1e-6) + 1
+        if lo < 0:
+            lo = 0
+        if hi > n:
+            hi = n
         if hi <= lo:  # a window shorter than the spline's step: its nearest time
-            lo = min(max(int(round((lo_t - first) / _STEP_S)), 0), n - 1)
+            lo = min(max(round((lead_s - first) / _STEP_S), 0), n - 1)
             hi = lo + 1
         return lo, hi
 
@@ -228,19 +267,19 @@ class PathWindowPredictor:
         """The probability from a forecast ``mean`` and ``std`` ((horizon, 3) or
         (B, horizon, 3), rows ``dt`` apart from ``dt`` after the last sample)."""
         lead = float(lead_s)
-        if not math.isfinite(lead):
+        if not isfinite(lead):
             raise ValueError(f"lead_s: must be a finite number of seconds, got {lead_s!r}")
-        m = np.asarray(mean, dtype=np.float64)
-        s = np.asarray(std, dtype=np.float64)
-        batched = m.ndim == 3
-        if m.shape[-2:] != (self.horizon, 3) or s.shape != m.shape or m.ndim not in (2, 3):
+        m = np.asarray(mean, dtype=_FLOAT64)
+        s = np.asarray(std, dtype=_FLOAT64)
+        if m.shape == self._shape == s.shape:
+            cols = self._columns(lead)  # one forecast: the rule's call, every env step
+            return 0.0 if cols is None else self._one(m, s, cols)
+        if m.shape[-2:] != self._shape or s.shape != m.shape or m.ndim != 3:
             raise ValueError(
                 f"mean/std: expected (horizon, 3) or (B, horizon, 3) with horizon "
                 f"{self.horizon}, got {m.shape} and {s.shape}"
             )
         cols = self._columns(lead)
-        if not batched:
-            return 0.0 if cols is None else self._one(m, s, cols)
         if cols is None:
             return np.zeros(len(m))
         return np.array([self._one(m[b], s[b], cols) for b in range(len(m))])
@@ -250,49 +289,88 @@ class PathWindowPredictor:
     ) -> float:
         """The probability of one forecast over the spline times ``[lo, hi)``.
 
-        Per forecast the paths are drawn once; every path's worst normalised rest ratio
-        (roll, pitch, pad speed) is computed at the window's spline times and those of
-        the next :data:`_AHEAD_S` (the env's forecast stays the same for a few steps
-        while the lead moves on), and the share of paths at rest through a window of
-        the usual length is tabulated for each start there (a running maximum by
-        doubling), so a later call with the same forecast is a look-up."""
-        key = mean.tobytes() + std.tobytes()
+        Per forecast the paths are drawn once (the last forecast's are kept, known by
+        its bytes); whether each path is at rest (roll, pitch and pad speed inside
+        their limits) is decided at the window's spline times and those of the next
+        :data:`_AHEAD_S` (the env's forecast stays the same for a few steps while the
+        lead moves on), and the share of paths at rest through a window of the asked
+        length is tabulated for every start there, so a later call with the same
+        forecast is a look-up."""
         last = self._last
-        if last is None or last[0] != key:
-            lim = self.limits
-            x, y = lim.lever_arm
-            path = mean + (self.spread_scale * std) * self._unit  # (P, H, 3)
-            pitch, roll = path[..., 1], path[..., 2]
-            z = path[..., 0] - x * np.sin(pitch) + y * np.cos(pitch) * np.sin(roll)
-            chans = (roll * (1.0 / lim.max_roll_rad), pitch * (1.0 / lim.max_pitch_rad),
-                     z * (1.0 / lim.max_pad_vertical_speed_mps))  # fmt: skip
-            last = self._last = [key, chans, 0, {}]
+        if last is None or last.mean_key != mean.tobytes() or last.std_key != std.tobytes():
+            std_key, scale = std.tobytes(), self.spread_scale
+            if last is not None and last.std_key == std_key and last.scale == scale:
+                errors = last.errors  # a new mean with the same spread, as mostly
+            else:
+                errors = (scale * std) * self._unit
+            chans = self._channels(mean, errors)
+            last = self._last = _Paths(mean.tobytes(), std_key, scale, errors, chans)
         lo, hi = cols
         width = hi - lo
-        tables = last[3]
-        first = last[2]
-        if width in tables and first <= lo < first + len(tables[width]):
-            return float(tables[width][lo - first])
-        usual = width in (self._span, self._span - 1)
-        end = min(hi + self._ahead, len(self._tau)) if usual else hi
-        chans = last[1]
+        k = lo - last.first
+        table = last.tables.get(width)
+        if table is not None and 0 <= k < len(table):
+            return table[k]
+        span = self._span
+        if width != span and width != span - 1:  # a short window at the horizon's end
+            at_rest = self._at_rest(last.chans, lo, hi)
+            return float(np.count_nonzero(at_rest.all(axis=0)) / self.paths)
+        if last.at_rest is None or k < 0 or width > len(last.at_rest) - k:
+            # the windows of both lengths a window of the securing time covers (its
+            # ends on the 0.05-s grid or between two of its times) for every start from
+            # lo on; each length's shares are counted when first asked
+            end = min(hi + self._ahead, len(self._tau))
+            last.at_rest, last.first, last.tables, k = self._at_rest(last.chans, lo, end), lo, {}, 0
+        table = last.tables[width] = self._shares(last.at_rest, width)
+        return table[k]
+
+    def _channels(
+        self, mean: NDArray[np.float64], errors: NDArray[np.float64]
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """The paths' roll, pitch and pad height at the forecast's rows, each divided
+        by its limit ((paths, horizon) each), from the forecast's ``mean`` and the
+        paths' ``errors`` (``spread_scale·std ⊙ unit``)."""
+        lim = self.limits
+        x, y = lim.lever_arm
+        path = mean + errors  # (P, H, 3)
+        pitch, roll = path[..., 1], path[..., 2]
+        z = path[..., 0] - x * np.sin(pitch)
+        if y != 0.0 or not isinstance(y, (int, float)):
+            # with a plain y = 0 the term is ±0, or NaN where a roll is not finite (and
+            # that path is then outside the roll limit at every time): no answer changes
+            z = z + y * np.cos(pitch) * np.sin(roll)
+        speed = 1.0 / lim.max_pad_vertical_speed_mps
+        if speed != 1.0 or not isinstance(speed, float):  # z · 1.0 is z, bit for bit
+            z = z * speed
+        return roll * (1.0 / lim.max_roll_rad), pitch * (1.0 / lim.max_pitch_rad), z
+
+    def _at_rest(
+        self, chans: tuple[NDArray[np.float64], ...], lo: int, end: int
+    ) -> NDArray[np.bool_]:
+        """``out[t, p]``: path ``p`` at rest at spline time ``lo + t`` (``t < end − lo``):
+        its roll, pitch and pad speed, each divided by its limit, at most 1 in
+        magnitude."""
         val, slope = self._val_t[:, lo:end], self._slope_t[:, lo:end]
         worst = np.abs(chans[0] @ val)
-        np.maximum(worst, np.abs(chans[1] @ val), out=worst)
-        np.maximum(worst, np.abs(chans[2] @ slope), out=worst)
-        if not usual:  # a short window at the horizon's end
-            return float(np.count_nonzero(worst.max(axis=1) <= 1.0) / self.paths)
-        # windows of both lengths a window of the securing time covers (its ends on the
-        # 0.05-s grid or between two of its times), for every start from lo on
-        last[2], last[3] = (
-            lo,
-            {
-                w: (np.count_nonzero(_running_max(worst, w) <= 1.0, axis=0) / self.paths).tolist()
-                for w in (self._span, self._span - 1)
-                if 0 < w <= worst.shape[1]
-            },
-        )
-        return float(last[3][width][0])
+        part = np.empty_like(worst)
+        np.matmul(chans[1], val, out=part)
+        np.maximum(worst, np.abs(part, out=part), out=worst)
+        np.matmul(chans[2], slope, out=part)
+        np.maximum(worst, np.abs(part, out=part), out=worst)
+        return np.ascontiguousarray((worst <= 1.0).T)
+
+    def _shares(self, at_rest: NDArray[np.bool_], width: int) -> list[float]:
+        """The share of paths at rest through ``width`` spline times from each start
+        ``0, 1, …, len(at_rest) − width``: "at rest through" tables of 1, 2, 4, …
+        times, and a window as the two tables of the largest power of two in it,
+        from its two ends."""
+        through, size = at_rest, 1
+        while 2 * size <= width:
+            through = through[:-size] & through[size:]
+            size *= 2
+        n = len(at_rest) - width + 1
+        window = through[:n] & through[width - size : width - size + n]
+        return [count / self.paths for count in window.sum(axis=1).tolist()]
 
     def probability(self, history: ArrayLike, lead_s: float) -> float | NDArray[np.float64]:
         """The probability that the deck is at rest at the pad throughout

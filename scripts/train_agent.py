@@ -101,13 +101,11 @@ class Args:
     algo: str = "ppo"
     """ppo or sac (SAC needs a continuous action space)."""
     wrapper: str = "auto"
-    """Decision wrapper: timing_decisions, landing_decisions, end_to_end, vertical,
-    residual (agents.features.pilot), none or auto."""
+    """Wrapper: timing_decisions, landing_decisions, end_to_end, vertical, residual, none, auto."""
     decision_interval_s: float = 0.5
     """Simulated seconds per agent decision (the decision wrappers)."""
     decision_hz: float = 5.0
-    """Agent decisions per simulated second (end_to_end, vertical, residual; must divide
-    the control rate)."""
+    """Decisions per simulated second (end_to_end, vertical, residual; divides the control rate)."""
     stack: int = 4
     """Decisions in the pilot designs' frame stack (vertical, residual; 1: none)."""
     max_sink_mps: float = 1.0

@@ -57,8 +57,7 @@ class Args:
     env_id: str = "ShipLanding/Timing-v1"
     """Gymnasium id of the environment (the ship_landing_env: prefix is added)."""
     wrapper: str = "auto"
-    """Decision wrapper: timing_decisions, landing_decisions, none, or auto (made for env_id);
-    or a pilot design (agents.features.pilot): vertical or residual."""
+    """Wrapper: timing_decisions, landing_decisions, vertical, residual, none, auto (by env_id)."""
     decision_interval_s: float = 0.5
     """Simulated seconds per agent decision (wrappers only)."""
     features: str = "touchdown_margins"

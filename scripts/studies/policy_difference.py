@@ -27,11 +27,11 @@ __all__ = ["Args", "differences", "main"]
 class Args:
     """Print policy A's success rate minus policy B's, with its 95 % interval."""
 
-    json: tuple[Path, ...]
-    """Results files of ship-landing evaluate."""
-    a: str
+    json: tuple[Path, ...] = ()
+    """Results files of ship-landing evaluate (at least one)."""
+    a: str = ""
     """Policy A (as named in the results' "policy" field)."""
-    b: str
+    b: str = "forecast"
     """Policy B."""
 
 
@@ -72,6 +72,10 @@ def differences(paths: tuple[Path, ...], a: str, b: str) -> list[dict[str, Any]]
 
 
 def main(args: Args) -> list[dict[str, Any]]:
+    if not args.json:
+        raise ValueError("--json: name at least one results file of ship-landing evaluate")
+    if not args.a or not args.b:
+        raise ValueError("--a, --b: name the two policies (as in the results' policy field)")
     out = differences(args.json, args.a, args.b)
     for d in out:
         lo, hi = d["ci95"]

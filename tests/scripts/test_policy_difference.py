@@ -37,3 +37,10 @@ def test_bad_files_and_no_overlap_are_named(tmp_path: Path) -> None:
     one = _file(tmp_path / "one.json", [("agent", "E", 1, 10, 5)])
     with pytest.raises(ValueError, match="no env where both"):
         main(Args(json=(one,), a="agent", b="rule"))
+
+
+def test_missing_flags_are_named() -> None:
+    with pytest.raises(ValueError, match="--json"):
+        main(Args())
+    with pytest.raises(ValueError, match="--a"):
+        main(Args(json=(Path("x.json"),)))

@@ -155,6 +155,7 @@ class PilotDesign:
         self.action_size = 1 if design == "vertical" else 4
         self._history: deque[NDArray[np.float32]] = deque(maxlen=max(self.stack - 1, 0))
         self._last_state: NDArray[np.float32] = np.zeros(STATE_SIZE, np.float32)
+        self._base: tuple[bytes, NDArray[np.float32], bool] | None = None
 
     def reset(self, obs: NDArray[np.floating]) -> NDArray[np.float32]:
         """Start an episode at its first raw observation; the agent's observation."""
@@ -177,9 +178,15 @@ class PilotDesign:
         return pilot_observation(obs, self.facts, self._history, extra)
 
     def _rule_command(self, obs: NDArray[np.floating]) -> tuple[NDArray[np.float32], bool]:
+        """The rule's command and descent flag on ``obs``; the decision's observation is
+        asked twice (for the agent's observation, then for the first control step), so
+        the last answer is kept by the observation's bytes."""
         assert self.rule is not None
-        action, _, descends = self.rule.act_decide_descend(np.asarray(obs))
-        return np.asarray(action, np.float32), descends
+        key = np.asarray(obs).tobytes()
+        if self._base is None or self._base[0] != key:
+            action, _, descends = self.rule.act_decide_descend(np.asarray(obs))
+            self._base = (key, np.asarray(action, np.float32), descends)
+        return self._base[1], self._base[2]
 
     def command(self, obs: NDArray[np.floating], action: Any) -> NDArray[np.float32]:
         """The env's action at one control step for the held agent ``action``."""

@@ -11,13 +11,13 @@ share, both success rates and ``A − B`` with Newcombe's hybrid score interval
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import tyro
 
+from agents.cli.replay import load_results
 from agents.evaluation.scoring import newcombe_interval
 
 __all__ = ["Args", "differences", "main"]
@@ -38,15 +38,11 @@ class Args:
 def _rows(paths: tuple[Path, ...]) -> list[dict[str, Any]]:
     rows: list[dict[str, Any]] = []
     for path in paths:
-        try:
-            doc = json.loads(Path(path).read_text())
-        except (OSError, json.JSONDecodeError) as err:
-            raise ValueError(f"json: cannot read {path} ({err})") from None
-        results = doc.get("results") if isinstance(doc, dict) else None
+        doc = load_results(str(path))  # errors name --json and the file
+        results = doc.get("results")
         if not isinstance(results, list):
-            raise ValueError(f"json: {path} has no 'results' list (not an evaluate file)")
-        for r in results:
-            rows.append({**r, "file": str(path)})
+            raise ValueError(f"--json: {path} has no 'results' list (not an evaluate file)")
+        rows.extend({**r, "file": str(path)} for r in results)
     return rows
 
 

@@ -16,7 +16,7 @@ def _file(path: Path, rows: list[tuple[str, str, int, int, int]]) -> Path:
         {"policy": p, "env": e, "seed": s, "episodes": n, "outcomes": {"success": k}}
         for p, e, s, n, k in rows
     ]
-    path.write_text(json.dumps({"results": results}))
+    path.write_text(json.dumps({"results": results, "episodes": []}))
     return path
 
 

@@ -114,6 +114,8 @@ class Args:
     """Residual's share of the command range (residual), in (0, 1]."""
     rule: str = "forecast"
     """Scripted rule under the residual (residual)."""
+    window_leads: int = 0
+    """Landing-window probabilities observed, touchdowns 0.5 s apart (vertical, residual; 0-16)."""
     features: str = "touchdown_margins"
     """Rest features of the wrapper (decisions: touchdown_margins…; end_to_end: obs…)."""
     time_cost: float = 0.0
@@ -235,10 +237,11 @@ def make_env(args: Args, rank: int, seed: int, full_episodes: bool = False) -> C
         elif args.wrapper in ("vertical", "residual"):
             cost = 0.0 if full_episodes else args.time_cost
             hz, stack = args.decision_hz, args.stack
+            leads = args.window_leads
             env = (
-                VerticalOnly(env, hz, stack, max_sink_mps=args.max_sink_mps, time_cost=cost)
+                VerticalOnly(env, hz, stack, args.max_sink_mps, cost, window_leads=leads)
                 if args.wrapper == "vertical"
-                else ResidualOnRule(env, hz, stack, args.authority, args.rule, time_cost=cost)
+                else ResidualOnRule(env, hz, stack, args.authority, args.rule, cost, leads)
             )
         else:
             wrap = resolve_wrapper(args.wrapper, args.env_id)
@@ -439,9 +442,10 @@ def _decision_rate(args: Args) -> dict[str, Any]:
         }
         if args.wrapper == "end_to_end":
             return {**rate, "action_scale": list(args.action_scale)}
+        pilot = {**rate, "stack": args.stack, "window_leads": args.window_leads}
         if args.wrapper == "vertical":
-            return {**rate, "stack": args.stack, "max_sink_mps": args.max_sink_mps}
-        return {**rate, "stack": args.stack, "authority": args.authority, "rule": args.rule}
+            return {**pilot, "max_sink_mps": args.max_sink_mps}
+        return {**pilot, "authority": args.authority, "rule": args.rule}
     return {"decision_interval_s": args.decision_interval_s}
 
 

@@ -70,6 +70,8 @@ class Args:
     """Sink rate relative to the pad at action -1 (vertical)."""
     authority: float = 0.25
     """Residual's share of the command range (residual)."""
+    window_leads: int = 0
+    """Landing-window probabilities observed, touchdowns 0.5 s apart (vertical, residual; 0-16)."""
     episode_seconds: float | None = None
     """Simulated seconds per episode (None: the env's default)."""
     env_kwargs: JsonObject = field(default_factory=dict)
@@ -123,7 +125,11 @@ def build_config(args: Args) -> Any:
         "features": args.features,
     }
     if args.wrapper in ("vertical", "residual"):
-        pilot: dict[str, Any] = {"decision_hz": args.decision_hz, "stack": args.stack}
+        pilot: dict[str, Any] = {
+            "decision_hz": args.decision_hz,
+            "stack": args.stack,
+            "window_leads": args.window_leads,
+        }
         if args.wrapper == "vertical":
             pilot["max_sink_mps"] = args.max_sink_mps
         else:

@@ -34,8 +34,13 @@ wind), the forecast's rest margins per row and for a descent started now
 (:func:`agents.features.decisions.rest_window_features`,
 :func:`~agents.features.decisions.touchdown_window_features`), then the first 18
 entries of the observation (UAV and deck state) at the ``stack − 1`` previous decisions,
-oldest first (a frame stack; repeated at the first decision of an episode), and with
-:class:`ResidualOnRule` the rule's command now (4) and whether it descends (1).
+oldest first (a frame stack; repeated at the first decision of an episode), with
+``window_leads`` > 0 the landing-window probability (:mod:`predictors.window`: the
+share of joint paths of ``ar_long``'s forecast at rest by the env's criteria at the
+pad throughout the securing time) for touchdowns ``0.5, 1.0, …, 0.5·window_leads`` s
+from now (the env must be built with ``forecaster="ar_long"`` and
+``forecast_spread=True``), and with :class:`ResidualOnRule` the rule's command now (4)
+and whether it descends (1).
 
 Both wrappers can be named in an rl-zoo3 ``env_wrapper``, and RLlib builds them through
 :func:`agents.training.rllib_support.make_rllib_env`.
@@ -63,6 +68,7 @@ from agents.policies.scripted import (
     LandingFlight,
     ScriptedPolicy,
     landing_command,
+    window_predictor_for,
 )
 from ship_landing_env.obs import BASE_SIZE, unpack_observation
 from ship_landing_env.validation import check_integer, check_number
@@ -86,6 +92,11 @@ PILOT_FEATURES = "obs_touchdown_margins"
 :func:`pilot_observation`."""
 RESIDUAL_EXTRA = 5
 """Entries :class:`ResidualOnRule` appends: the rule's command (4), descending (1)."""
+WINDOW_LEAD_STEP_S = 0.5
+"""Spacing of the touchdown times whose landing-window probability ``window_leads``
+adds (s from the decision)."""
+WINDOW_LEADS_MAX = 16
+"""Most window probabilities a design observes (touchdowns up to 8 s ahead)."""
 assert STATE_SIZE < BASE_SIZE
 
 
@@ -131,6 +142,7 @@ class PilotDesign:
         max_sink_mps: float = 1.0,
         authority: float = 0.25,
         rule: str = "forecast",
+        window_leads: int = 0,
         flight: LandingFlight | None = None,
     ) -> None:
         if design not in PILOT_WRAPPERS:
@@ -150,7 +162,12 @@ class PilotDesign:
             if rule not in RULES:
                 raise ValueError(f"rule: unknown {rule!r}; allowed: {', '.join(RULES)}")
             self.rule = ScriptedPolicy(rule, facts, flight=self.flight)
-        self.extra = RESIDUAL_EXTRA if design == "residual" else 0
+        self.window_leads = check_integer("window_leads", window_leads, 0, WINDOW_LEADS_MAX)
+        self._window: Any = None
+        if self.window_leads:
+            self._window = window_predictor_for(facts, who=f"{who} window_leads")
+        self._leads = WINDOW_LEAD_STEP_S * np.arange(1, self.window_leads + 1)
+        self.extra = self.window_leads + (RESIDUAL_EXTRA if design == "residual" else 0)
         self.size = pilot_size(facts, self.stack, self.extra)
         self.action_size = 1 if design == "vertical" else 4
         self._history: deque[NDArray[np.float32]] = deque(maxlen=max(self.stack - 1, 0))
@@ -171,11 +188,26 @@ class PilotDesign:
         if push and self.stack > 1:
             self._history.append(self._last_state)
         self._last_state = np.asarray(obs[:STATE_SIZE], np.float32).copy()
-        extra = None
+        extras: list[NDArray[np.float32]] = []
+        if self._window is not None:
+            extras.append(self.window_probabilities(obs))
         if self.rule is not None:
             cmd, descends = self._rule_command(obs)
-            extra = np.concatenate([cmd, [1.0 if descends else 0.0]]).astype(np.float32)
+            extras.append(np.concatenate([cmd, [1.0 if descends else 0.0]]).astype(np.float32))
+        extra = np.concatenate(extras) if extras else None
         return pilot_observation(obs, self.facts, self._history, extra)
+
+    def window_probabilities(self, obs: NDArray[np.floating]) -> NDArray[np.float32]:
+        """The landing-window probability of touchdowns at the design's leads from now
+        (the forecast's age added: its leads count from its last deck sample)."""
+        o = unpack_observation(np.asarray(obs), self.facts.layout)
+        age = float(o.forecast_age_s)
+        wp = self._window
+        return np.array(
+            [wp.probability_from_distribution(o.forecast, o.forecast_std, lead + age)
+             for lead in self._leads],
+            dtype=np.float32,
+        )  # fmt: skip
 
     def _rule_command(self, obs: NDArray[np.floating]) -> tuple[NDArray[np.float32], bool]:
         """The rule's command and descent flag on ``obs``; the decision's observation is
@@ -250,10 +282,12 @@ class VerticalOnly(_PilotWrapper):
         stack: int = 4,
         max_sink_mps: float = 1.0,
         time_cost: float = 0.0,
+        window_leads: int = 0,
     ) -> None:
         super().__init__(
-            env, time_cost, decision_hz=decision_hz, stack=stack, max_sink_mps=max_sink_mps
-        )
+            env, time_cost, decision_hz=decision_hz, stack=stack, max_sink_mps=max_sink_mps,
+            window_leads=window_leads,
+        )  # fmt: skip
 
 
 class ResidualOnRule(_PilotWrapper):
@@ -270,10 +304,12 @@ class ResidualOnRule(_PilotWrapper):
         authority: float = 0.25,
         rule: str = "forecast",
         time_cost: float = 0.0,
+        window_leads: int = 0,
     ) -> None:
         super().__init__(
-            env, time_cost, decision_hz=decision_hz, stack=stack, authority=authority, rule=rule
-        )
+            env, time_cost, decision_hz=decision_hz, stack=stack, authority=authority, rule=rule,
+            window_leads=window_leads,
+        )  # fmt: skip
 
 
 PILOT_WRAPPERS: dict[str, type[_PilotWrapper]] = {

@@ -25,8 +25,8 @@ from agents.features.pilot import PILOT_WRAPPERS, PilotDesign
 __all__ = ["PILOT_KEYS", "PilotReplay"]
 
 PILOT_KEYS: dict[str, tuple[str, ...]] = {
-    "vertical": ("decision_hz", "stack", "max_sink_mps"),
-    "residual": ("decision_hz", "stack", "authority", "rule"),
+    "vertical": ("decision_hz", "stack", "max_sink_mps", "window_leads"),
+    "residual": ("decision_hz", "stack", "authority", "rule", "window_leads"),
 }
 """The sidecar keys each design reads (the wrapper's arguments but ``time_cost``, which
 only shapes training)."""

@@ -83,6 +83,7 @@ __all__ = [
     "V1_TIMING_MARGINS",
     "LandingFlight",
     "ScriptedPolicy",
+    "window_predictor_for",
     "UntunedMarginsWarning",
     "descent_touchdown_in_s",
     "env_version",
@@ -214,7 +215,7 @@ class ScriptedPolicy:
         self.window_threshold = check_window_threshold(window_threshold)
         self._window: Any = None
         if rule == "window":
-            self._window = _window_predictor(facts)
+            self._window = window_predictor_for(facts)
 
     def __repr__(self) -> str:
         return f"ScriptedPolicy({self.rule!r}, env={self.facts.env_id!r})"
@@ -348,15 +349,15 @@ def check_window_threshold(value: Any) -> float:
     return float(value)
 
 
-def _window_predictor(facts: EnvFacts) -> Any:
+def window_predictor_for(facts: EnvFacts, who: str = "window") -> Any:
     """The landing-window probability for an env: the shipped ``ar_long`` paths at the
-    env's pad and rest criteria; ``ValueError`` when the observation lacks what it reads
-    (the ``ar_long`` forecast and its spread)."""
+    env's pad and rest criteria; ``ValueError`` (naming ``who``) when the observation
+    lacks what it reads (the ``ar_long`` forecast and its spread)."""
     from predictors import load_window_predictor
 
     if not facts.layout.spread or facts.forecaster != "ar_long":
         raise ValueError(
-            f"window: {facts.env_id} must be built with forecaster='ar_long' and "
+            f"{who}: {facts.env_id} must be built with forecaster='ar_long' and "
             f"forecast_spread=True (got forecaster {facts.forecaster!r}, "
             f"forecast_spread={facts.layout.spread})"
         )
@@ -370,7 +371,7 @@ def _window_predictor(facts: EnvFacts) -> Any:
     )
     if abs(wp.dt - facts.forecast_dt_s) > 1e-9 or wp.horizon != facts.layout.horizon:
         raise ValueError(
-            f"window: the env's forecast (dt {facts.forecast_dt_s:g} s, horizon "
+            f"{who}: the env's forecast (dt {facts.forecast_dt_s:g} s, horizon "
             f"{facts.layout.horizon}) is not the window predictor's (dt {wp.dt:g} s, "
             f"horizon {wp.horizon})"
         )

@@ -80,7 +80,7 @@ def make_env(env_config: Mapping[str, Any]) -> Any:
     of :mod:`agents.features.pilot`, ``vertical`` or ``residual``; default ``none``),
     ``decision_interval_s`` and ``features`` (decision wrappers), ``pilot`` (a dict of
     the pilot wrapper's keyword arguments: ``decision_hz``, ``stack``,
-    ``max_sink_mps``, ``authority``, ``rule``); every other key is a ``gym.make``
+    ``max_sink_mps``, ``authority``, ``rule``, ``window_leads``); every other key is a ``gym.make``
     keyword argument (``episode_seconds``, ``sea``, ...).
     """
     import gymnasium as gym

@@ -24,8 +24,12 @@ from agents.policies.scripted import ScriptedPolicy, UntunedMarginsWarning
 ENV = "ShipLanding/Landing-v2"
 
 
-def _env(seconds: float = 30.0) -> gym.Env:
-    return gym.make(ENV, episode_seconds=seconds)
+def _env(seconds: float = 30.0, **kwargs: Any) -> gym.Env:
+    return gym.make(ENV, episode_seconds=seconds, **kwargs)
+
+
+AR_SPREAD = {"forecaster": "ar_long", "forecast_spread": True}
+"""What the landing-window probability reads: ar_long's forecast and its spread."""
 
 
 @pytest.fixture(autouse=True)
@@ -120,24 +124,63 @@ def test_bad_arguments_name_the_field(kwargs: dict[str, Any], field: str) -> Non
         PilotDesign(facts, design, **kwargs)
 
 
+def test_window_leads_observe_the_window_probability_of_each_touchdown_time() -> None:
+    from agents.policies.scripted import window_predictor_for
+    from ship_landing_env.obs import unpack_observation
+
+    plain = VerticalOnly(_env(20.0, **AR_SPREAD), stack=2)
+    env = VerticalOnly(_env(20.0, **AR_SPREAD), stack=2, window_leads=6)
+    assert env.observation_space.shape[0] == plain.observation_space.shape[0] + 6
+    check_env(env, skip_render_check=True)
+    wp = window_predictor_for(env.facts)
+    obs, _ = env.reset(seed=2)  # a sea that rests within the first decisions
+    seen = []
+    for _ in range(40):
+        obs, _, te, tr, _ = env.step(np.array([1.0], np.float32))  # hold station
+        o = unpack_observation(env.last_raw_obs, env.facts.layout)
+        want = [
+            wp.probability_from_distribution(o.forecast, o.forecast_std, lead + o.forecast_age_s)
+            for lead in (0.5, 1.0, 1.5, 2.0, 2.5, 3.0)
+        ]
+        got = obs[-6:]
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-6)
+        assert np.all((got >= 0.0) & (got <= 1.0))
+        seen.append(got)
+        if te or tr:
+            break
+    assert np.ptp(np.array(seen)) > 0.0  # the probabilities move with the sea
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [({}, "window_leads: .*forecaster='ar_long'"), ({"forecaster": "ar_long"}, "forecast_spread")],
+)
+def test_window_leads_need_ar_long_and_its_spread(kwargs: dict[str, Any], match: str) -> None:
+    with pytest.raises(ValueError, match=match):
+        VerticalOnly(_env(**kwargs), window_leads=4)
+    with pytest.raises(ValueError, match="window_leads"):
+        PilotDesign(env_facts(_env(**AR_SPREAD)), "vertical", window_leads=17)
+
+
 def test_timing_ids_are_refused() -> None:
     with pytest.raises(ValueError, match="Landing ids only"):
         VerticalOnly(gym.make("ShipLanding/Timing-v2"))
 
 
-@pytest.mark.parametrize("design", ["vertical", "residual"])
+@pytest.mark.parametrize(("design", "leads"), [("vertical", 0), ("residual", 0), ("vertical", 4)])
 def test_a_saved_agent_flies_the_raw_env_as_through_its_wrapper(
-    design: str, tmp_path: Path
+    design: str, leads: int, tmp_path: Path
 ) -> None:
     from stable_baselines3 import PPO
 
     cls = VerticalOnly if design == "vertical" else ResidualOnRule
-    wrapped = cls(_env(12.0), stack=2)
+    env_kwargs = AR_SPREAD if leads else {}
+    wrapped = cls(_env(12.0, **env_kwargs), stack=2, window_leads=leads)
     model = PPO("MlpPolicy", wrapped, n_steps=64, batch_size=32, seed=3, device="cpu")
     model.policy.log_std.data[:] = -3.0  # deterministic actions are the mean anyway
     model.save(tmp_path / "model.zip")
     meta: dict[str, Any] = {"algo": "ppo", "env_id": ENV, "wrapper": design, "stack": 2}
-    meta.update({"decision_hz": 5.0})
+    meta.update({"decision_hz": 5.0, "window_leads": leads})
     (tmp_path / "train.json").write_text(json.dumps(meta))
 
     obs, _ = wrapped.reset(seed=21)
@@ -149,7 +192,7 @@ def test_a_saved_agent_flies_the_raw_env_as_through_its_wrapper(
         if te or tr:
             break
 
-    raw = _env(12.0)
+    raw = _env(12.0, **env_kwargs)
     policy = SB3Policy(tmp_path / "model.zip", env_facts(raw), trusted=True)
     raw_obs, _ = raw.reset(seed=21)
     start = np.array([True])

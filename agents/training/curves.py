@@ -28,12 +28,18 @@ __all__ = ["FixedSeedEvaluation", "evaluate_fixed_seeds"]
 
 
 def evaluate_fixed_seeds(
-    model: Any, env: Any, seeds: Sequence[int], normalize: Callable[[Any], Any] | None = None
+    model: Any,
+    env: Any,
+    seeds: Sequence[int],
+    normalize: Callable[[Any], Any] | None = None,
+    records: bool = False,
 ) -> dict[str, Any]:
     """Deterministic episodes of ``model`` on ``env`` (a wrapped, non-vector env),
-    one per seed: success rate, mean return and outcome counts."""
+    one per seed: success rate, mean return and outcome counts (with ``records``, each
+    episode's seed, outcome, return and simulated time too)."""
     outcomes: Counter[str] = Counter()
     returns: list[float] = []
+    rows: list[dict[str, Any]] = []
     for s in seeds:
         obs, _ = env.reset(seed=int(s))
         total, done = 0.0, False
@@ -46,13 +52,19 @@ def evaluate_fixed_seeds(
             done = term or trunc
         outcomes[str(info.get("outcome"))] += 1
         returns.append(total)
+        if records:
+            rows.append({"seed": int(s), "outcome": str(info.get("outcome")), "return": total,
+                         "sim_time_s": info.get("t")})  # fmt: skip
     n = max(len(returns), 1)
-    return {
+    out: dict[str, Any] = {
         "success_rate": outcomes["success"] / n,
         "mean_return": float(np.mean(returns)) if returns else 0.0,
         "episodes": len(returns),
         "outcomes": dict(sorted(outcomes.items())),
     }
+    if records:
+        out["records"] = rows
+    return out
 
 
 class FixedSeedEvaluation(BaseCallback):

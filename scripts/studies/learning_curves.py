@@ -110,22 +110,10 @@ def _curve_seeds(curves: list[dict[str, Any]]) -> tuple[str, int, int]:
 
 
 def reference(rule: str, env_id: str, first_seed: int, episodes: int) -> dict[str, Any]:
-    """The scripted rule on the curves' seas: success rate and mean return."""
-    import gymnasium as gym
+    """The scripted rule on the curves' seas (:func:`scripts.studies.curve_reference.reference`)."""
+    from scripts.studies.curve_reference import reference as rule_on_seas
 
-    import ship_landing_env  # noqa: F401
-    from agents.policies.registry import make_policy
-    from agents.training.curves import evaluate_fixed_seeds
-
-    env = gym.make(env_id)
-    policy = make_policy(rule, env)
-
-    class _Model:  # evaluate_fixed_seeds calls predict on a batch of one
-        def predict(self, x: Any, deterministic: bool = True) -> Any:
-            return policy.predict(x, deterministic=deterministic)
-
-    res = evaluate_fixed_seeds(_Model(), env, range(first_seed, first_seed + episodes))
-    return {"rule": rule, "env_id": env_id, "first_seed": first_seed, **res}
+    return rule_on_seas(rule, env_id, first_seed, episodes)
 
 
 def _aligned(curves: list[dict[str, Any]], key: str) -> tuple[np.ndarray, np.ndarray]:

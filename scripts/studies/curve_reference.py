@@ -59,10 +59,11 @@ def reference(
     import gymnasium as gym
 
     import ship_landing_env  # noqa: F401
-    from agents.policies.registry import make_policy
+    from agents.policies.registry import make_policy, policy_env_kwargs
     from agents.training.curves import evaluate_fixed_seeds
 
-    env = gym.make(env_id, **(env_kwargs or {}))
+    # what the evaluators give the rule (the oracle's true-future forecast), then the user's
+    env = gym.make(env_id, **{**policy_env_kwargs(rule), **(env_kwargs or {})})
     policy = make_policy(rule, env)
 
     class _Model:  # evaluate_fixed_seeds calls predict on a batch of one

@@ -45,3 +45,12 @@ def test_bad_arguments_name_the_flag(kw: dict[str, object], flag: str, tmp_path:
         setattr(args, k, v)
     with pytest.raises(ValueError, match=flag):
         main(args)
+
+
+def test_the_oracle_gets_its_true_future_forecast(tmp_path: Path) -> None:
+    args = Args(rule="oracle", env_id="ShipLanding/Landing-v2", episodes=1,
+                env_kwargs={"episode_seconds": 10.0}, json=str(tmp_path / "o.json"))  # fmt: skip
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        doc = main(args)
+    assert doc["episodes"] == 1

@@ -381,6 +381,8 @@ def _meta(
 ) -> dict[str, Any]:
     """The training record (``train.json``); ``wall_time_s`` None while training;
     ``init``: :func:`~scripts._train_model.init_files`' answer (a run with ``init_from``)."""
+    from agents.policies.registry import RUN_TIME_KEYS
+
     return {
         "command": "python -m scripts.train_agent " + shlex.join(_argv_of(args)),
         "seed": args.seed,
@@ -390,6 +392,7 @@ def _meta(
         **_decision_rate(args),
         "features": args.features,
         "env_kwargs": args.env_kwargs,
+        "run_time_env_kwargs": {k: v for k, v in args.env_kwargs.items() if k in RUN_TIME_KEYS},
         "episode_seconds": args.episode_seconds,
         "timesteps": args.timesteps,
         "behaviour_cloning": bc,

@@ -279,15 +279,35 @@ def policy_metadata(path: Path | str) -> dict[str, Any]:
 def _shipped_entry(name: str, path: Path) -> PolicyEntry:
     family = file_family(path)
     assert family is not None
-    trained = str(policy_metadata(path).get("env_id") or "")
+    meta = policy_metadata(path)
+    trained = str(meta.get("env_id") or "")
     return PolicyEntry(
         name,
         family.family,
         _saved(path),
         f"{family.description} (assets/policies/{path.name})",
         (trained,) if trained else (),
+        env_kwargs=run_time_env_kwargs(meta, str(path)),
         path=path,
     )
+
+
+RUN_TIME_KEYS = ("forecaster", "forecast_spread")
+"""The ``gym.make`` keywords a saved agent may need at run time (what its observation
+holds); its training record lists them under ``run_time_env_kwargs``."""
+
+
+def run_time_env_kwargs(meta: Mapping[str, Any], where: str) -> dict[str, Any]:
+    """A saved agent's ``run_time_env_kwargs`` (``{}`` without): the observation it was
+    trained on, which the evaluators build the env with. ``ValueError`` naming
+    ``where`` for a key outside :data:`RUN_TIME_KEYS` (reward shaping is training's)."""
+    kw = meta.get("run_time_env_kwargs") or {}
+    if not isinstance(kw, Mapping) or any(k not in RUN_TIME_KEYS for k in kw):
+        raise ValueError(
+            f"{where}: run_time_env_kwargs must be an object with keys among "
+            f"{', '.join(RUN_TIME_KEYS)}, got {kw!r}"
+        )
+    return dict(kw)
 
 
 def _unknown(field_name: str, name: str) -> ValueError:
@@ -357,9 +377,16 @@ def policy_env_ids(name_or_path: str, field: str = "policy") -> tuple[str, ...]:
 
 def policy_env_kwargs(name_or_path: str) -> dict[str, Any]:
     """The keyword arguments the evaluators pass to ``gym.make`` for a policy
-    (``{"forecaster": "oracle"}`` for ``oracle``; ``{}`` for saved agents)."""
+    (``{"forecaster": "oracle"}`` for ``oracle``; a saved agent's
+    ``run_time_env_kwargs``, :func:`run_time_env_kwargs`; ``{}`` otherwise)."""
     entry = _ENTRIES.get(name_or_path)
-    return dict(entry.env_kwargs) if entry is not None else {}
+    if entry is not None:
+        return dict(entry.env_kwargs)
+    try:
+        path = resolve_policy_path(name_or_path)
+    except (ValueError, FileNotFoundError):
+        return {}  # the evaluator's own check names the bad --policy
+    return run_time_env_kwargs(policy_metadata(path), str(path)) if path is not None else {}
 
 
 def needs_oracle_forecast(name: str) -> bool:

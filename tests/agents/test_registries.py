@@ -19,6 +19,7 @@ import pytest
 
 import ship_landing_env  # noqa: F401  (registers the ids)
 from agents.cli import _build_parser, main
+from agents.envinfo import env_facts
 from agents.policies import register_policy, unregister_policy
 from agents.policies.registry import PolicyEntry, make_policy, policy_entry, policy_names
 from predictors import forecaster_names, load_forecaster, register_forecaster
@@ -232,3 +233,27 @@ def test_registering_a_policy_checks_its_arguments(
     with pytest.raises(ValueError, match=match):
         register_policy(name, **given)
     assert "fresh" not in policy_names()
+
+
+def test_a_saved_agent_is_flown_on_the_env_its_observation_needs(tmp_path: Path) -> None:
+    """``run_time_env_kwargs`` of a training record (what train_agent writes for the
+    observation's forecaster and spread) reach the evaluators' gym.make; reward
+    shaping and other keys do not, and a bad record names its file."""
+    from agents.evaluation.run import EvalSpec, make_eval_env
+    from agents.policies.registry import policy_env_kwargs
+
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / "model.zip").write_bytes(b"")
+    need = {"forecaster": "ar_long", "forecast_spread": True}
+    record = {"env_id": "ShipLanding/Landing-v2", "env_kwargs": {**need, "rest_excess_scale": 0.02}}
+    (run / "train.json").write_text(json.dumps({**record, "run_time_env_kwargs": need}))
+    assert policy_env_kwargs(str(run)) == need
+    env = make_eval_env(EvalSpec(policy=str(run), env_id="ShipLanding/Landing-v2"))
+    facts = env_facts(env)
+    assert facts.forecaster == "ar_long" and facts.layout.spread
+    (run / "train.json").write_text(json.dumps({**record, "run_time_env_kwargs": {"wind": None}}))
+    with pytest.raises(ValueError, match=r"model\.zip: run_time_env_kwargs .* forecaster"):
+        policy_env_kwargs(str(run))
+    (run / "train.json").write_text(json.dumps(record))
+    assert policy_env_kwargs(str(run)) == {}

@@ -7,7 +7,7 @@ the forecast changes every ``dt``, the lead every step) and reports microseconds
 env step, amortised, with one BLAS thread. The env's own forecaster call is timed by
 ``scripts/benchmark.py`` and is not counted here.
 
-Run: ``python -m scripts.studies.window_benchmark`` (about a minute).
+Run: ``python -m scripts.studies.window_benchmark`` (about 10 s on 2 cores).
 """
 
 from __future__ import annotations

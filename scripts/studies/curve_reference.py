@@ -87,6 +87,8 @@ def main(args: Args) -> dict[str, Any]:
         raise ValueError("--json: give the file to write the reference to")
     if not 1 <= args.episodes <= 1000:
         raise ValueError(f"--episodes: 1-1000, got {args.episodes}")
+    if args.first_seed < 0:
+        raise ValueError(f"--first-seed: a seed >= 0, got {args.first_seed}")
     doc = reference(args.rule, args.env_id, args.first_seed, args.episodes, args.env_kwargs)
     doc["provenance"] = provenance()
     out = Path(args.json)

@@ -109,13 +109,6 @@ def _curve_seeds(curves: list[dict[str, Any]]) -> tuple[str, int, int]:
     return facts.pop()
 
 
-def reference(rule: str, env_id: str, first_seed: int, episodes: int) -> dict[str, Any]:
-    """The scripted rule on the curves' seas (:func:`scripts.studies.curve_reference.reference`)."""
-    from scripts.studies.curve_reference import reference as rule_on_seas
-
-    return rule_on_seas(rule, env_id, first_seed, episodes)
-
-
 def _aligned(curves: list[dict[str, Any]], key: str) -> tuple[np.ndarray, np.ndarray]:
     """The points every run has (same control steps), in order, and their values."""
     common = set.intersection(*({r["control_steps"] for r in c["rows"]} for c in curves))
@@ -184,6 +177,8 @@ def main(args: Args) -> Path:
     if args.reference_json:
         ref = json.loads(Path(args.reference_json).read_text())
     elif args.reference_rule:
+        from scripts.studies.curve_reference import reference
+
         ref = reference(args.reference_rule, env_id, first, episodes)
     stem = Path(args.out)
     stem.parent.mkdir(parents=True, exist_ok=True)

@@ -37,7 +37,12 @@ def test_the_reference_flies_the_curve_seas_with_the_given_env(tmp_path: Path) -
 
 
 @pytest.mark.parametrize(
-    ("kw", "flag"), [({"json": ""}, "--json"), ({"episodes": 0}, "--episodes")]
+    ("kw", "flag"),
+    [
+        ({"json": ""}, "--json"),
+        ({"episodes": 0}, "--episodes"),
+        ({"first_seed": -1}, "--first-seed"),
+    ],
 )
 def test_bad_arguments_name_the_flag(kw: dict[str, object], flag: str, tmp_path: Path) -> None:
     args = Args(json=str(tmp_path / "x.json"))

@@ -1,0 +1,113 @@
+"""Decisions per second of a PPO recipe, and a fingerprint of what it learned.
+
+Trains the vertical-only pilot recipe of ``docs/rl/pilot.md`` (``Landing-v2``,
+``--wrapper vertical``, the recipe's hyperparameters) for ``--timesteps`` decisions in
+this process, with one BLAS and one torch thread, and reports:
+
+- ``decisions_per_s``: decisions over the wall time of ``scripts.train_agent.main``
+  (env construction, the rollouts and the PPO updates; the interpreter's start-up
+  and imports are not counted);
+- ``policy_sha256``: a SHA-256 of the trained policy's parameters (every tensor of
+  the saved ``policy.pth``, in name order). Two commits that give the same digest
+  trained the same agent bit for bit, so a speed change that keeps it keeps the
+  learning curve exactly.
+
+Run: ``python -m scripts.studies.train_speed`` (about a minute on 2 cores; run it at two
+commits to compare, on a quiet machine).
+"""
+
+from __future__ import annotations
+
+import os
+
+for _k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_k, "1")
+
+import hashlib  # noqa: E402
+import io  # noqa: E402
+import json  # noqa: E402
+import tempfile  # noqa: E402
+import time  # noqa: E402
+import zipfile  # noqa: E402
+from dataclasses import dataclass  # noqa: E402
+from pathlib import Path  # noqa: E402
+from typing import Any  # noqa: E402
+
+import tyro  # noqa: E402
+
+from predictors._validation import check_integer  # noqa: E402
+
+RECIPE: tuple[str, ...] = (
+    "--env-id", "ShipLanding/Landing-v2", "--wrapper", "vertical", "--max-sink-mps", "1.5",
+    "--vec-env", "dummy",
+    "--env-kwargs", json.dumps({"failure_penalty": 100.0, "rest_excess_scale": 4.0}),
+    "--gamma", "0.9995", "--gae-lambda", "0.98",
+    "--ent-coef", "0.0", "--eval-freq", "0", "--curve-episodes", "0", "--no-progress",
+)  # fmt: skip
+"""``scripts.train_agent`` flags of the timed recipe (``tlast`` in ``docs/rl/pilot.md``),
+without the rollout length and minibatch (``--n-steps 1024 --batch-size 128``, from
+:class:`Args`), the budget, seed and output folder."""
+
+
+@dataclass
+class Args:
+    """Time a PPO recipe's training in decisions per second."""
+
+    timesteps: int = 4096
+    """Decisions (agent steps) to train for (a multiple of the recipe's n_steps, 1024)."""
+    seed: int = 0
+    """Training seed."""
+    n_steps: int = 1024
+    """PPO rollout length (the recipe's 1024; the minibatch is min(128, n_steps))."""
+    json_out: Path | None = None
+    """Optional JSON file for the figures."""
+
+
+def policy_digest(model_zip: Path) -> str:
+    """SHA-256 of the parameters in an SB3 ``model.zip``'s ``policy.pth`` (name order)."""
+    import torch
+
+    with zipfile.ZipFile(model_zip) as z:
+        state = torch.load(io.BytesIO(z.read("policy.pth")), map_location="cpu")
+    h = hashlib.sha256()
+    for name in sorted(state):
+        h.update(name.encode())
+        h.update(state[name].detach().cpu().contiguous().numpy().tobytes())
+    return h.hexdigest()
+
+
+def main(args: Args) -> dict[str, Any]:
+    check_integer("timesteps", args.timesteps, 1, 10**8)
+    check_integer("n_steps", args.n_steps, 2, 10**6)
+    from scripts import train_agent
+
+    with tempfile.TemporaryDirectory() as tmp:
+        argv = [
+            *RECIPE, "--n-steps", str(args.n_steps), "--batch-size", str(min(128, args.n_steps)),
+            "--timesteps", str(args.timesteps), "--seed", str(args.seed),
+        ]  # fmt: skip
+        targs = tyro.cli(train_agent.Args, args=[*argv, "--out", tmp])
+        t = time.perf_counter()
+        out = train_agent.main(targs)
+        wall = time.perf_counter() - t
+        digest = policy_digest(out / "model.zip")
+    res = {
+        "recipe": " ".join(argv),
+        "timesteps": args.timesteps,
+        "seed": args.seed,
+        "wall_s": round(wall, 2),
+        "decisions_per_s": round(args.timesteps / wall, 1),
+        "policy_sha256": digest,
+    }
+    print(
+        f"{args.timesteps} decisions in {wall:.1f} s: {res['decisions_per_s']} decisions/s; "
+        f"policy {digest[:16]}"
+    )
+    if args.json_out is not None:
+        args.json_out.parent.mkdir(parents=True, exist_ok=True)
+        args.json_out.write_text(json.dumps(res, indent=2) + "\n")
+    return res
+
+
+if __name__ == "__main__":
+    main(tyro.cli(Args))

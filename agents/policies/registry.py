@@ -494,3 +494,11 @@ register_policy(
     "distribution clears its threshold (no margin table)",
     env_kwargs={"forecaster": "ar_long", "forecast_spread": True},
 )
+register_policy(
+    "window_margin",
+    _scripted("window_margin"),
+    family="scripted",
+    description="the window rule with the touchdown's window widened for error in the "
+    "predicted touchdown time",
+    env_kwargs={"forecaster": "ar_long", "forecast_spread": True},
+)

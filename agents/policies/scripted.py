@@ -30,6 +30,11 @@ Rules:
   :mod:`predictors.window`) clears :data:`WINDOW_THRESHOLD`: no margin table. Needs the
   env built with ``forecaster="ar_long", forecast_spread=True`` (what the registry's
   ``window`` entry makes).
+* ``window_margin`` — the ``window`` rule with the touchdown's window widened by
+  :data:`WINDOW_TIMING_MARGIN_S` before and after (the window's probability over
+  ``[t − m, t + securing + m]`` for a touchdown predicted at ``t``), the allowance for
+  error in the predicted touchdown time that the ``forecast`` rule's ``lead_s`` and
+  ``lag_s`` make; the same env.
 
 The margins of a rule (:class:`~agents.policies.rest_forecast.RestMargins`) come from
 the tables of :mod:`~agents.policies.margins` by env id version, forecaster and spread
@@ -81,6 +86,8 @@ __all__ = [
     "TUNED_FORECASTER",
     "V1_LANDING_MARGINS",
     "V1_TIMING_MARGINS",
+    "WINDOW_RULES",
+    "WINDOW_TIMING_MARGIN_S",
     "LandingFlight",
     "ScriptedPolicy",
     "window_predictor_for",
@@ -94,7 +101,7 @@ __all__ = [
     "margins_tuning",
 ]
 
-RULES = ("naive", "reactive", "forecast", "oracle", "lpd", "window")
+RULES = ("naive", "reactive", "forecast", "oracle", "lpd", "window", "window_margin")
 
 WINDOW_THRESHOLD = 0.8
 """Probability of a rest window at which the ``window`` rule commits. Chosen on the
@@ -111,6 +118,14 @@ STATION_SPEED_TOL_MPS = 0.3
 seas, commits in the first seconds of an episode, before the UAV had settled over the
 moving pad, touched down up to 1.5 s off the schedule."""
 
+
+WINDOW_TIMING_MARGIN_S = 0.3
+"""Seconds the ``window_margin`` rule widens the touchdown's window by, before and
+after. Chosen on validation seas (see ``docs/forecasting/window.md``, "The timing
+margin")."""
+
+WINDOW_RULES = ("window", "window_margin")
+"""The rules that read the landing-window probability."""
 
 FORECAST_RULES = ("forecast",)
 """The rules whose margins depend on the forecaster (``oracle`` runs on the true
@@ -193,6 +208,7 @@ class ScriptedPolicy:
         flight: LandingFlight | None = None,
         lpd: EnergyIndexParams | None = None,
         window_threshold: float = WINDOW_THRESHOLD,
+        timing_margin_s: float | None = None,
     ) -> None:
         if rule not in RULES:
             raise ValueError(f"rule: unknown scripted policy {rule!r}; allowed: {', '.join(RULES)}")
@@ -214,8 +230,10 @@ class ScriptedPolicy:
         """The ``lpd`` rule's periods and threshold (read by no other rule)."""
         self.window_threshold = check_window_threshold(window_threshold)
         self._window: Any = None
-        if rule == "window":
-            self._window = window_predictor_for(facts)
+        self._timing_margin_s = check_timing_margin(rule, timing_margin_s)
+        """The ``window_margin`` rule's widening of the window, before and after (s)."""
+        if rule in WINDOW_RULES:
+            self._window = window_predictor_for(facts, rule, 2.0 * self._timing_margin_s)
 
     def __repr__(self) -> str:
         return f"ScriptedPolicy({self.rule!r}, env={self.facts.env_id!r})"
@@ -295,7 +313,7 @@ class ScriptedPolicy:
         commit, the forecast no longer allows, while the gear is still above the
         final-phase height; below it the descent always continues."""
         f = self.facts
-        if f.wave_off_height_m <= 0.0 or self.rule not in ("forecast", "oracle", "window"):
+        if f.wave_off_height_m <= 0.0 or self.rule not in ("forecast", "oracle", *WINDOW_RULES):
             return False
         if float(o.pos_rel_pad_m[2]) - f.touchdown_height_m <= f.wave_off_height_m:
             return False
@@ -314,8 +332,9 @@ class ScriptedPolicy:
                 o.deck_measured, o.deck_rates_measured, f.lever_arm, f.criteria, self.lpd
             )
             return index <= self.lpd.threshold
-        if self.rule == "window":
-            lead = touchdown_in_s + float(o.forecast_age_s)
+        if self.rule in WINDOW_RULES:
+            early = touchdown_in_s - self._timing_margin_s
+            lead = (early if early > 0.0 else 0.0) + float(o.forecast_age_s)
             p = self._window.probability_from_distribution(o.forecast, o.forecast_std, lead)
             return bool(p >= self.window_threshold)
         if f.layout.horizon == 0:
@@ -349,10 +368,28 @@ def check_window_threshold(value: Any) -> float:
     return float(value)
 
 
-def window_predictor_for(facts: EnvFacts, who: str = "window") -> Any:
+def check_timing_margin(rule: str, value: Any) -> float:
+    """The ``window_margin`` rule's timing margin: ``None`` for its default
+    :data:`WINDOW_TIMING_MARGIN_S`, else seconds in [0, 2]; 0 for every other rule, which
+    takes none (``ValueError`` naming ``timing_margin_s``)."""
+    if rule != "window_margin":
+        if value is not None:
+            raise ValueError(f"timing_margin_s: only the window_margin rule takes one, not {rule}")
+        return 0.0
+    if value is None:
+        return WINDOW_TIMING_MARGIN_S
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ValueError(f"timing_margin_s: seconds in [0, 2], got {value!r}")
+    if not (math.isfinite(value) and 0.0 <= value <= 2.0):
+        raise ValueError(f"timing_margin_s: seconds in [0, 2], got {value!r}")
+    return float(value)
+
+
+def window_predictor_for(facts: EnvFacts, who: str = "window", extra_s: float = 0.0) -> Any:
     """The landing-window probability for an env: the shipped ``ar_long`` paths at the
-    env's pad and rest criteria; ``ValueError`` (naming ``who``) when the observation
-    lacks what it reads (the ``ar_long`` forecast and its spread)."""
+    env's pad and rest criteria (the window ``extra_s`` longer than the securing time);
+    ``ValueError`` (naming ``who``) when the observation lacks what it reads (the
+    ``ar_long`` forecast and its spread)."""
     from predictors import load_window_predictor
 
     if not facts.layout.spread or facts.forecaster != "ar_long":
@@ -367,7 +404,7 @@ def window_predictor_for(facts: EnvFacts, who: str = "window") -> Any:
         max_roll_rad=c.max_roll_rad,
         max_pitch_rad=c.max_pitch_rad,
         max_pad_vertical_speed_mps=c.max_pad_vertical_speed_mps,
-        securing_time_s=c.securing_time_s,
+        securing_time_s=c.securing_time_s + extra_s,
     )
     if abs(wp.dt - facts.forecast_dt_s) > 1e-9 or wp.horizon != facts.layout.horizon:
         raise ValueError(

@@ -8,7 +8,8 @@ per-episode records and provenance:
 * ``--rule lpd``: the Energy Index's ``--periods-s`` (pitch and pad channels) ×
   ``--thresholds``, the roll period fixed by ``--roll-period-s``;
 * ``--rule window``: the landing-window probability's ``--thresholds`` (the env built
-  with the rule's ``forecaster="ar_long", forecast_spread=True``).
+  with the rule's ``forecaster="ar_long", forecast_spread=True``);
+* ``--rule window_margin``: its timing margins ``--margins-s`` × ``--thresholds``.
 
 Examples::
 
@@ -16,6 +17,9 @@ Examples::
         --json results/eval/v2/validation/lpd.json
     python -m scripts.studies.rule_validation --rule window --thresholds 0.6 0.7 0.8 0.9 \\
         --episodes 60 --json results/eval/v2/validation/window_threshold.json
+    python -m scripts.studies.rule_validation --rule window_margin --env ShipLanding/Landing-v2 \
+        --margins-s 0 0.15 0.3 0.45 --thresholds 0.8 --episodes 30 \
+        --json results/eval/v2/validation/window_margin_landing_v2.json
 """
 
 from __future__ import annotations
@@ -38,7 +42,7 @@ WINDOW_ENV = {"forecaster": "ar_long", "forecast_spread": True}
 class Args:
     """Choose a scripted rule's settings on the validation seed."""
 
-    rule: Literal["lpd", "window"] = "lpd"
+    rule: Literal["lpd", "window", "window_margin"] = "lpd"
     """The rule."""
     env: str = "ShipLanding/TimingIrregular-v2"
     """Env id."""
@@ -46,6 +50,8 @@ class Args:
     """lpd: periods of the pitch and pad channels to try (s)."""
     roll_period_s: float = 10.5
     """lpd: period of the roll channel (s): the frigate's roll period."""
+    margins_s: tuple[float, ...] = (0.0, 0.15, 0.3, 0.45)
+    """window_margin: timing margins to try (s)."""
     thresholds: tuple[float, ...] = (0.25, 0.5, 0.75)
     """Commit thresholds to try (lpd: the index; window: the probability)."""
     episodes: int = 40
@@ -71,18 +77,23 @@ def _job(job: tuple[str, str, float, float, float, int, int, str]) -> dict[str, 
     from agents.policies.scripted import ScriptedPolicy
 
     kwargs = json.loads(extra)
-    if rule == "window":
+    if rule != "lpd":
         kwargs = {**WINDOW_ENV, **kwargs}
     env = gym.make(env_id, **kwargs)
     facts = env_facts(env)
     if rule == "lpd":
         params = EnergyIndexParams(roll_period_s=roll_period, period_s=period, threshold=threshold)
         pol = ScriptedPolicy("lpd", facts, lpd=params)
-    else:
+    elif rule == "window":
         pol = ScriptedPolicy("window", facts, window_threshold=threshold)
+    else:  # the grid's "period" is the timing margin
+        pol = ScriptedPolicy(
+            "window_margin", facts, window_threshold=threshold, timing_margin_s=period
+        )
     res = run_episode(env, pol, episode, episode_seed(seed, episode))
     env.close()
-    return {"period_s": period, "threshold": threshold, **res.record()}
+    setting = "timing_margin_s" if rule == "window_margin" else "period_s"
+    return {setting: period, "threshold": threshold, **res.record()}
 
 
 def main(args: Args) -> dict[str, Any]:
@@ -90,7 +101,7 @@ def main(args: Args) -> dict[str, Any]:
         raise ValueError(
             f"--seed: {args.seed} is a reporting seed (4099, 6151); choose on the validation seed"
         )
-    periods = args.periods_s if args.rule == "lpd" else (0.0,)
+    periods = {"lpd": args.periods_s, "window_margin": args.margins_s}.get(args.rule, (0.0,))
     jobs = [
         (args.rule, args.env, p, args.roll_period_s, t, args.seed, i, args.env_kwargs)
         for p in periods
@@ -99,11 +110,15 @@ def main(args: Args) -> dict[str, Any]:
     ]
     records = fly(_job, jobs, args.workers)
     summary = {}
+    setting = "timing_margin_s" if args.rule == "window_margin" else "period_s"
     for p in periods:
         for t in args.thresholds:
-            label = f"period {p:g} s / threshold {t:g}" if args.rule == "lpd" else f"{t:g}"
+            label = {
+                "lpd": f"period {p:g} s / threshold {t:g}",
+                "window_margin": f"margin {p:g} s / threshold {t:g}",
+            }.get(args.rule, f"{t:g}")
             row = summary[label] = outcome_row(
-                [r for r in records if r["period_s"] == p and r["threshold"] == t]
+                [r for r in records if r.get(setting) == p and r["threshold"] == t]
             )
             print(f"{args.rule} {label}: {row['line']}")
     return write_records(args, summary, records)

@@ -95,8 +95,8 @@ def obs(
 
 
 def test_an_unknown_rule_is_refused_with_the_allowed_ones(landing: EnvFacts) -> None:
-    assert RULES == ("naive", "reactive", "forecast", "oracle", "lpd", "window")
-    allowed = "naive, reactive, forecast, oracle, lpd, window"
+    assert RULES == ("naive", "reactive", "forecast", "oracle", "lpd", "window", "window_margin")
+    allowed = "naive, reactive, forecast, oracle, lpd, window, window_margin"
     with pytest.raises(
         ValueError, match=rf"^rule: unknown scripted policy 'pilot'; allowed: {allowed}$"
     ):
@@ -131,7 +131,7 @@ def test_given_margins_are_kept_and_the_defaults_are_the_rule_s(landing: EnvFact
     m = RestMargins(scale=0.5)
     assert ScriptedPolicy("forecast", landing, margins=m).margins is m
     for rule in RULES:
-        if rule == "window":  # needs the ar_long spread: its own tests below
+        if rule in ("window", "window_margin"):  # need the ar_long spread: tests below
             continue
         assert ScriptedPolicy(rule, landing).margins == margins_for(rule, landing)
     assert ScriptedPolicy("forecast", landing).margins != RestMargins()
@@ -579,3 +579,32 @@ def test_window_rule_commits_on_a_probable_window() -> None:
     for t, expected in ((0.5 * prob, 1), (min(1.5 * prob, 0.999), 0)):
         rule = ScriptedPolicy("window", facts, window_threshold=t)
         assert rule._decision(obs(pos=station, forecast=still, std=mid, age=0.1)) == expected
+
+
+def test_window_margin_reads_the_window_widened_by_its_margin() -> None:
+    """``window_margin`` asks the same paths for ``[t − m, t + securing + m]``: its
+    decision is the window probability of that longer window, started ``m`` earlier,
+    against the same threshold; ``window`` itself is unchanged (no margin)."""
+    from agents.policies.scripted import WINDOW_THRESHOLD, WINDOW_TIMING_MARGIN_S
+
+    m = WINDOW_TIMING_MARGIN_S
+    facts = _facts("ShipLanding/Timing-v2", forecaster="ar_long", forecast_spread=True)
+    plain, wide = ScriptedPolicy("window", facts), ScriptedPolicy("window_margin", facts)
+    securing = facts.criteria.securing_time_s
+    assert plain._window.securing_time_s == securing
+    assert wide._window.securing_time_s == securing + 2 * m
+    station = (0.0, 0.0, facts.hold_height_m)
+    lead, age = facts.descent_duration_s, 0.1
+    small = np.full((20, 3), 1e-4)
+    seen = set()
+    for first in range(2, 20):  # the deck rolls past the limit from row `first` on
+        fc = np.zeros((20, 3))
+        fc[first:, 2] = 0.2
+        o = obs(pos=station, forecast=fc, std=small, age=age)
+        p_wide = wide._window.probability_from_distribution(fc, small, lead - m + age)
+        p_plain = plain._window.probability_from_distribution(fc, small, lead + age)
+        assert wide._decision(o) == int(p_wide >= WINDOW_THRESHOLD)
+        assert plain._decision(o) == int(p_plain >= WINDOW_THRESHOLD)
+        assert p_wide <= p_plain  # a longer window holds at most as often
+        seen.add((wide._decision(o), plain._decision(o)))
+    assert seen == {(0, 0), (0, 1), (1, 1)}  # the margin refuses a window that ends too soon

@@ -46,6 +46,7 @@ from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Protocol
 
 from agents.evaluation.workers import (
+    SignalsDeferred,
     pool_worker_init,
     quiet_parent_warnings,
     sigint_blocked,
@@ -81,6 +82,9 @@ RAY_EXTRA_HINT = "install the [ray] extra: pip install 'ship-landing-env[ray]'"
 
 Job = tuple[Hashable, tuple[Any, ...]]
 Take = Callable[[Any, Any], None]
+
+SIGNAL_POLL_S = 0.05
+"""How often the local pool's loop looks for a deferred Ctrl-C or SIGTERM (s)."""
 
 IN_FLIGHT_PER_WORKER = 4
 """Jobs submitted ahead per worker (local processes): enough to keep every worker
@@ -177,28 +181,42 @@ class LocalBackend:
             return True
 
         try:
-            with sigint_blocked():  # the workers are spawned by the first submits
-                while len(pending) < self.max_in_flight and submit():
-                    pass
-            while pending:
-                done, _ = wait(pending, return_when=FIRST_COMPLETED)
-                for fut in done:
-                    key, args = pending.pop(fut)
-                    try:
-                        out = fut.result()
-                    except BrokenProcessPool as err:
-                        detail = "a worker process died (killed, out of memory, or a crash)"
-                        others = [a for _, a in pending.values()]
-                        raise JobFailed(key, args, detail, [args, *others]) from err
-                    except Exception as err:
-                        raise JobFailed(key, args, _one_line(err)) from err
-                    take(key, out)
-                while len(pending) < self.max_in_flight and submit():
-                    pass
+            with SignalsDeferred() as signals:  # Ctrl-C lands between waits, below
+                with sigint_blocked():  # the workers are spawned by the first submits
+                    while len(pending) < self.max_in_flight and submit():
+                        pass
+                self._collect(pending, submit, take, signals)
         except BaseException:
             stop_workers(pool)
             raise
         pool.shutdown()
+
+    def _collect(
+        self,
+        pending: dict[Future[Any], Job],
+        submit: Callable[[], bool],
+        take: Take,
+        signals: SignalsDeferred,
+    ) -> None:
+        """Hand every finished job to ``take`` and submit the next, until none is left;
+        a deferred Ctrl-C or SIGTERM is raised at each wait's end."""
+        while pending:
+            signals.check()
+            done, _ = wait(pending, timeout=SIGNAL_POLL_S, return_when=FIRST_COMPLETED)
+            signals.check()
+            for fut in done:
+                key, args = pending.pop(fut)
+                try:
+                    out = fut.result()
+                except BrokenProcessPool as err:
+                    detail = "a worker process died (killed, out of memory, or a crash)"
+                    others = [a for _, a in pending.values()]
+                    raise JobFailed(key, args, detail, [args, *others]) from err
+                except Exception as err:
+                    raise JobFailed(key, args, _one_line(err)) from err
+                take(key, out)
+            while len(pending) < self.max_in_flight and submit():
+                pass
 
     def start(self) -> None:
         pass

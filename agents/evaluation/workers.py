@@ -12,12 +12,14 @@ import threading
 import time
 from collections.abc import Iterator
 from concurrent.futures import ProcessPoolExecutor
+from typing import Any
 
 __all__ = [
     "PARENT_POLL_S",
     "exit_with_parent",
     "pool_worker_init",
     "quiet_parent_warnings",
+    "SignalsDeferred",
     "sigint_blocked",
     "stop_workers",
     "worker_init",
@@ -100,6 +102,59 @@ def sigint_blocked() -> Iterator[None]:
         yield
     finally:
         signal.pthread_sigmask(signal.SIG_SETMASK, old)
+
+
+class SignalsDeferred:
+    """While in force (a context manager, main thread only), SIGINT and SIGTERM are
+    recorded instead of handled; :meth:`check` then hands the first one to the handler
+    that was in force before (Ctrl-C's ``KeyboardInterrupt``, or
+    :func:`agents.evaluation.ends.sigterm_interrupts`' ``Terminated``) at a point of the
+    caller's choosing. The pool's loop checks between waits, so the exception is never
+    raised inside ``concurrent.futures`` (a ``submit`` holding the executor's locks,
+    which ``shutdown`` then waits for) or inside the caller's per-result code. In
+    another thread it does nothing (signals reach only the main thread)."""
+
+    SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+    def __init__(self) -> None:
+        self._old: dict[int, Any] = {}
+        self._seen: list[int] = []
+
+    def _record(self, signum: int, _frame: Any) -> None:
+        self._seen.append(signum)
+
+    def __enter__(self) -> SignalsDeferred:
+        if threading.current_thread() is threading.main_thread():
+            for sig in self.SIGNALS:
+                self._old[sig] = signal.signal(sig, self._record)
+        return self
+
+    def _restore(self) -> None:
+        for sig, old in self._old.items():
+            signal.signal(sig, old)
+        self._old = {}
+
+    def __exit__(self, exc_type: object, *exc: object) -> None:
+        try:
+            if exc_type is None:
+                self.check()  # a signal that came in after the last check is not lost
+        finally:
+            self._restore()
+
+    def check(self) -> None:
+        """Handle the first signal recorded so far, as its own handler would have."""
+        if not self._seen:
+            return
+        signum, old = self._seen[0], self._old.get(self._seen[0])
+        self._seen.clear()
+        self._restore()
+        if callable(old):
+            old(signum, None)
+        elif signum == signal.SIGINT and old != signal.SIG_IGN:
+            raise KeyboardInterrupt
+        elif old == signal.SIG_DFL:  # SIGTERM at its default: end as it would have
+            signal.signal(signum, signal.SIG_DFL)
+            os.kill(os.getpid(), signum)
 
 
 def stop_workers(pool: ProcessPoolExecutor, grace_s: float = 1.0) -> None:

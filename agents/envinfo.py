@@ -60,7 +60,7 @@ class EnvFacts:
     ) -> NDArray[np.float32]:
         """SI velocity command → Landing-v0 action in [-1, 1]^4."""
         a = np.array([vx, vy, vz, yaw_rate]) / np.asarray(self.velocity_scale)
-        return np.clip(a, -1.0, 1.0).astype(np.float32)
+        return np.minimum(np.maximum(a, -1.0), 1.0).astype(np.float32)
 
 
 def env_facts(env: Any) -> EnvFacts:

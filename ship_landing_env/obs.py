@@ -192,25 +192,29 @@ class Observation:
 
 def unpack_observation(obs: NDArray[np.floating], layout: ObservationLayout) -> Observation:
     """Split a flat observation into named SI fields."""
-    o = np.asarray(obs, dtype=np.float64)
+    o = np.array(obs, dtype=np.float64)  # one private copy: the fields are views of it
     if o.shape != (layout.size,):
         raise ValueError(f"obs: expected shape ({layout.size},) for {layout}, got {o.shape}")
-    scale = np.asarray(FORECAST_SCALE)
+    scale = _FORECAST_SCALE
     forecast = o[layout.forecast].reshape(layout.horizon, 3) * scale
     std = o[layout.forecast_std].reshape(layout.horizon, 3) * scale if layout.spread else None
     committed = bool(o[layout.committed] > 0.5) if layout.timing else None
     elapsed = float(o[layout.descent_elapsed]) if layout.timing else None
     return Observation(
-        pos_rel_pad_m=o[POS].copy(),
-        vel_rel_pad_mps=o[VEL].copy(),
-        attitude_rad=o[ATT].copy(),
-        body_rates_radps=o[RATES].copy(),
-        deck_measured=o[DECK].copy(),
-        deck_rates_measured=o[DECK_RATES].copy(),
+        pos_rel_pad_m=o[POS],
+        vel_rel_pad_mps=o[VEL],
+        attitude_rad=o[ATT],
+        body_rates_radps=o[RATES],
+        deck_measured=o[DECK],
+        deck_rates_measured=o[DECK_RATES],
         forecast_age_s=float(o[FORECAST_AGE]),
         forecast=forecast,
         committed=committed,
         descent_elapsed_s=elapsed,
-        wind_over_deck=o[layout.wind_over_deck].copy() if layout.wind else None,
+        wind_over_deck=o[layout.wind_over_deck] if layout.wind else None,
         forecast_std=std,
     )
+
+
+_FORECAST_SCALE = np.asarray(FORECAST_SCALE)
+_FORECAST_SCALE.flags.writeable = False

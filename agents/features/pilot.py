@@ -222,7 +222,7 @@ class PilotDesign:
 
     def command(self, obs: NDArray[np.floating], action: Any) -> NDArray[np.float32]:
         """The env's action at one control step for the held agent ``action``."""
-        a = np.clip(np.asarray(action, dtype=np.float64).reshape(-1), -1.0, 1.0)
+        a = np.minimum(np.maximum(np.asarray(action, dtype=np.float64).reshape(-1), -1.0), 1.0)
         if a.shape != (self.action_size,) or not np.all(np.isfinite(a)):
             raise ValueError(
                 f"action: expected {self.action_size} finite number(s) in [-1, 1], got {action!r}"
@@ -233,8 +233,8 @@ class PilotDesign:
         o = unpack_observation(np.asarray(obs), self.facts.layout)
         cmd = landing_command(o, self.facts, self.flight, False)  # lateral, yaw, station
         if a[0] < 0.0:
-            vz = float(a[0]) * self.max_sink_mps  # relative to the pad
-            cmd[2] = np.float32(np.clip(vz / self.facts.velocity_scale[2], -1.0, 1.0))
+            vz = float(a[0]) * self.max_sink_mps / self.facts.velocity_scale[2]  # re the pad
+            cmd[2] = np.float32(-1.0 if vz < -1.0 else 1.0 if vz > 1.0 else vz)
         return cmd
 
 

@@ -168,14 +168,47 @@ def window_maxima(
         prof = prof[None]
     lo = np.atleast_1d(np.asarray(start_s, dtype=np.float64))
     hi = np.atleast_1d(np.asarray(end_s, dtype=np.float64))
-    b = np.broadcast_shapes(prof.shape[:1], lo.shape, hi.shape)[0]
-    prof = np.broadcast_to(prof, (b, *prof.shape[1:]))
-    lo, hi = np.broadcast_to(lo, (b,)), np.broadcast_to(hi, (b,))
-    tt = np.broadcast_to(np.asarray(t, dtype=np.float64), (b, prof.shape[-1]))
+    tt = np.asarray(t, dtype=np.float64)
+    if tt.ndim == 1:
+        tt = tt[None]
+    if len(tt) == 1 and len(prof) == 1 and lo.shape == hi.shape:
+        fast = _maxima_on_one_time_axis(tt[0], prof[0], lo, hi)
+        if fast is not None:
+            return fast
+    # (B, F) windows against (B, C, F) profiles, each side broadcast from length 1
+    # (numpy's broadcasting, without materialising the broadcast copies)
     inside = (tt >= lo[:, None] - 1e-9) & (tt <= hi[:, None] + 1e-9)
     out = np.max(np.where(inside[:, None, :], prof, -np.inf), axis=-1)
     covered = (lo >= tt[:, 0] - 1e-9) & (hi <= tt[:, -1] + 1e-9)
-    out[~covered] = np.inf
+    if not covered.all():
+        out[np.broadcast_to(~covered, out.shape[:1])] = np.inf
+    return out
+
+
+def _maxima_on_one_time_axis(
+    t: NDArray[np.float64],
+    prof: NDArray[np.float64],
+    lo: NDArray[np.float64],
+    hi: NDArray[np.float64],
+) -> NDArray[np.float64] | None:
+    """:func:`window_maxima` of windows on one increasing time axis ``t`` (F,) and one
+    forecast's ``prof`` (C, F): each window's samples are one index range, so its
+    maximum is that slice's (the same values, so the same maximum); ``None`` when a
+    window holds no sample (the general path handles it)."""
+    i0 = np.searchsorted(t, lo - 1e-9, side="left")  # first t >= lo - 1e-9
+    i1 = np.searchsorted(t, hi + 1e-9, side="right")  # first t > hi + 1e-9
+    if not np.all(i1 > i0):
+        return None
+    if len(lo) == 1:
+        out = prof[:, i0[0] : i1[0]].max(axis=-1)[None]
+    else:  # every window's range at once: reduceat over (start, end) pairs
+        padded = np.concatenate([prof, np.full((len(prof), 1), -np.inf)], axis=1)
+        bounds = np.empty(2 * len(lo), dtype=np.intp)
+        bounds[0::2], bounds[1::2] = i0, i1
+        out = np.maximum.reduceat(padded, bounds, axis=1)[:, 0::2].T.copy()
+    covered = (lo >= t[0] - 1e-9) & (hi <= t[-1] + 1e-9)
+    if not covered.all():
+        out[~covered] = np.inf
     return out
 
 

@@ -28,6 +28,11 @@ PARTS: tuple[tuple[str, str, str], ...] = (
     ("deck", "", "_move_deck"),
     ("deck", "", "_deck_poses"),
     ("observation", "", "_observe"),
+    ("command", "", "_command"),
+    ("truth", "", "_read_truth"),
+    ("episode end", "", "_episode_end"),
+    ("reward", "", "_shaped_terms"),
+    ("reward", "", "_terminal_reward"),
 )
 """``(part, owner, method)``: the bound methods timed by ``profile_parts``; owner ""
 is the unwrapped env, else the env's attribute of that name (``world.step`` is
@@ -41,7 +46,11 @@ PART_LABELS: dict[str, str] = {
     "air force": "air force (`_air_force`)",
     "deck": "deck (`_move_deck`, `_deck_poses`)",
     "observation": "observation (`_observe`)",
-    "rest": "rest of `step` (wrappers, truth, reward, episode end)",
+    "command": "command (`_command`: the action checked and scaled)",
+    "truth": "truth (`_read_truth`: the scene from the physics)",
+    "episode end": "episode end (`_episode_end`: touchdown judge, gates, securing)",
+    "reward": "reward (`_shaped_terms`, `_terminal_reward`)",
+    "rest": "rest of `step` (Gymnasium's wrappers, the reward sum, the info dict)",
 }
 
 

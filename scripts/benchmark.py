@@ -54,6 +54,7 @@ from scripts._benchmark_report import (
     parts_table,
 )
 from scripts.reference_benchmark import step_rate
+from ship_landing_env import ENV_IDS
 from ship_landing_env.envs.base import ShipLandingBase
 
 __all__ = [
@@ -131,11 +132,8 @@ class Args:
     """Resets timed per env and round."""
     peer_control_hz: int = 30
     """Peers' control Hz at 240 Hz physics (PyFlyt agent_hz, HoverAviary ctrl_freq; 0: default)."""
-    profile_parts: tuple[str, ...] = (
-        "ShipLanding/LandingIrregular-v1",
-        "ShipLanding/LandingIrregular-v2",
-    )
-    """Ids whose zero-action step is split into its parts (physics, controller, sensing, ...)."""
+    profile_parts: tuple[str, ...] = ENV_IDS
+    """Ids whose zero-action step is split into its parts (default every id)."""
     profile_steps: int = 3_000
     """Steps timed per id for the per-part breakdown."""
     out_json: Path = ROOT / "results" / "benchmark.json"

@@ -608,3 +608,95 @@ def test_window_margin_reads_the_window_widened_by_its_margin() -> None:
         assert p_wide <= p_plain  # a longer window holds at most as often
         seen.add((wide._decision(o), plain._decision(o)))
     assert seen == {(0, 0), (0, 1), (1, 1)}  # the margin refuses a window that ends too soon
+
+
+def test_the_window_rules_settings_are_checked_with_their_ranges() -> None:
+    from agents.policies.scripted import (
+        WINDOW_TIMING_MARGIN_S,
+        check_timing_margin,
+        check_window_threshold,
+    )
+
+    assert check_timing_margin("window_margin", None) == WINDOW_TIMING_MARGIN_S
+    assert check_timing_margin("window", None) == 0.0
+    for ok in (0, 1, 2, 0.25):
+        got = check_timing_margin("window_margin", ok)
+        assert got == ok and type(got) is float
+    with pytest.raises(ValueError, match="^timing_margin_s: only the window_margin rule takes one"):
+        check_timing_margin("window", 0.3)
+    for bad in (True, "0.3", -0.01, 2.01, math.nan, math.inf):
+        with pytest.raises(ValueError, match=r"^timing_margin_s: seconds in \[0, 2\], got"):
+            check_timing_margin("window_margin", bad)
+    assert check_window_threshold(0.5) == 0.5
+    for bad in (True, "0.8", 0, 0.0, 1, math.nan, math.inf):
+        with pytest.raises(ValueError, match=r"^window_threshold: a probability in \(0, 1\), got"):
+            check_window_threshold(bad)
+    facts = _facts("ShipLanding/Timing-v2", forecaster="ar_long", forecast_spread=True)
+    assert ScriptedPolicy("window_margin", facts, timing_margin_s=0.5)._timing_margin_s == 0.5
+
+
+def test_the_window_predictor_is_the_env_s_and_its_misfits_are_named() -> None:
+    from dataclasses import replace
+
+    from agents.policies.scripted import window_predictor_for
+
+    facts = _facts("ShipLanding/Timing-v2", forecaster="ar_long", forecast_spread=True)
+    crit = RestCriteria(
+        max_roll_rad=0.06, max_pitch_rad=0.03, max_pad_vertical_speed_mps=0.8, securing_time_s=1.5
+    )
+    odd = replace(facts, criteria=crit, lever_arm=(-40.0, 1.0))
+    lim = window_predictor_for(odd, "w", 0.25).limits
+    assert (lim.max_roll_rad, lim.max_pitch_rad, lim.max_pad_vertical_speed_mps) == (
+        0.06,
+        0.03,
+        0.8,
+    )
+    assert lim.securing_time_s == 1.75 and lim.lever_arm == (-40.0, 1.0)
+    with pytest.raises(
+        ValueError, match=r"^w: the env's forecast \(dt 0.25 s, horizon 20\) is not"
+    ):
+        window_predictor_for(replace(facts, forecast_dt_s=0.25), "w")
+    for forecaster, spread in (("lstm_sea_long", True), ("ar_long", False)):
+        other = _facts("ShipLanding/Timing-v2", forecaster=forecaster, forecast_spread=spread)
+        with pytest.raises(ValueError, match=rf"^w: ShipLanding/Timing-v2 must be built with .*got "
+                           rf"forecaster '{forecaster}', forecast_spread={spread}\)$"):  # fmt: skip
+            window_predictor_for(other, "w")
+
+
+def test_window_margin_starts_its_window_at_the_forecast_s_start_and_adds_the_age() -> None:
+    """A touchdown closer than the margin reads the window from the last deck sample
+    (not before it, not later); the forecast's age is added to the lead; a probability
+    equal to the threshold commits; the lpd index equal to its threshold too."""
+    facts = _facts("ShipLanding/Timing-v2", forecaster="ar_long", forecast_spread=True)
+    rule = ScriptedPolicy("window_margin", facts)
+    station = (0.0, 0.0, facts.hold_height_m)
+    small = np.full((20, 3), 1e-4)
+    late = np.zeros((20, 3))
+    late[7:, 2] = 0.2  # rolled from 4 s after the last sample on
+    assert rule.allows_landing(obs(pos=station, forecast=late, std=small, age=0.6), 0.1)
+    early = np.zeros((20, 3))
+    early[0, 2] = 0.08  # rolled at the first row only
+    assert rule.allows_landing(obs(pos=station, forecast=early, std=small, age=0.6), 1.0)
+    assert not rule.allows_landing(obs(pos=station, forecast=early, std=small, age=0.6), 0.3)
+    mid = np.full((20, 3), 0.02)
+    calm_later = np.zeros((20, 3))
+    calm_later[:3, 2] = 0.05
+    lead, m, age = facts.descent_duration_s, rule._timing_margin_s, 0.3
+    p = rule._window.probability_from_distribution(calm_later, mid, lead - m + age)
+    assert p > rule._window.probability_from_distribution(calm_later, mid, lead - m - age)
+    exact = ScriptedPolicy("window_margin", facts, window_threshold=p)
+    assert exact.allows_landing(obs(pos=station, forecast=calm_later, std=mid, age=age), lead)
+
+
+def test_the_lpd_rule_commits_at_an_index_equal_to_its_threshold(landing: EnvFacts) -> None:
+    from agents.policies.lpd import EnergyIndexParams, energy_index
+
+    deck, rates = (0.1, 0.01, 0.02), (0.05, 0.004, 0.01)
+    base = EnergyIndexParams()
+    index = energy_index(deck, rates, landing.lever_arm, landing.criteria, base)
+    assert 0.0 < index < 1.0
+    at = dataclasses.replace(base, threshold=index)
+    o = obs(deck=deck, rates=rates)
+    assert ScriptedPolicy("lpd", landing, lpd=at).allows_landing(o, 3.0)
+    below = dataclasses.replace(base, threshold=index * (1 - 1e-9))
+    assert not ScriptedPolicy("lpd", landing, lpd=below).allows_landing(o, 3.0)

@@ -77,6 +77,18 @@ EQUIVALENT: dict[str, str] = {
         "(a float64 ulp is 2^-29 of a float32 one, lost in the cast unless it falls on a "
         "rounding tie)"
     ),
+    "agents.policies.scripted.xǁScriptedPolicyǁ__init____mutmut_40": (
+        "_window = '' instead of None for a rule without a window: only the window rules "
+        "read it, and they set it"
+    ),
+    "agents.policies.scripted.xǁScriptedPolicyǁallows_landing__mutmut_32": (
+        "early >= 0 instead of early > 0 in the window's start: at early == ±0.0 both "
+        "branches give a zero start, and ±0.0 plus the forecast's age is the age"
+    ),
+    "agents.policies.scripted.x_window_predictor_for__mutmut_26": (
+        "a dt mismatch >= 1e-9 instead of > 1e-9: the forecasts' dt are 0.5 s and the "
+        "difference is 0 or at least a forecaster's other dt, never exactly 1e-9"
+    ),
 }
 """Mutant name → why it cannot change behaviour (docs/mutation.md lists them)."""
 

@@ -652,6 +652,9 @@ def test_the_window_predictor_is_the_env_s_and_its_misfits_are_named() -> None:
         0.8,
     )
     assert lim.securing_time_s == 1.75 and lim.lever_arm == (-40.0, 1.0)
+    assert window_predictor_for(facts).limits.securing_time_s == facts.criteria.securing_time_s
+    with pytest.raises(ValueError, match="^window: ShipLanding/Timing-v2 must be built with"):
+        window_predictor_for(_facts("ShipLanding/Timing-v2"))  # the default name
     with pytest.raises(
         ValueError, match=r"^w: the env's forecast \(dt 0.25 s, horizon 20\) is not"
     ):

@@ -486,19 +486,13 @@ register_policy(
     description="the classical quiescent-period baseline: descend when the Energy Index of "
     "the measured deck motion is low (no forecast)",
 )
-register_policy(
-    "window",
-    _scripted("window"),
-    family="scripted",
-    description="descend when the landing-window probability of ar_long's forecast "
-    "distribution clears its threshold (no margin table)",
-    env_kwargs={"forecaster": "ar_long", "forecast_spread": True},
-)
-register_policy(
-    "window_margin",
-    _scripted("window_margin"),
-    family="scripted",
-    description="the window rule with the touchdown's window widened for error in the "
-    "predicted touchdown time",
-    env_kwargs={"forecaster": "ar_long", "forecast_spread": True},
-)
+for _rule, _text in (
+    ("window", "descend when the landing-window probability of ar_long's forecast "
+     "distribution clears its threshold (no margin table)"),
+    ("window_margin", "the window rule with the touchdown's window widened for error in the "
+     "predicted touchdown time"),
+):  # fmt: skip
+    register_policy(
+        _rule, _scripted(_rule), family="scripted", description=_text,
+        env_kwargs={"forecaster": "ar_long", "forecast_spread": True},
+    )  # fmt: skip

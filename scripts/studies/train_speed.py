@@ -39,7 +39,6 @@ from predictors._validation import check_integer  # noqa: E402
 
 RECIPE: tuple[str, ...] = (
     "--env-id", "ShipLanding/Landing-v2", "--wrapper", "vertical", "--max-sink-mps", "1.5",
-    "--vec-env", "dummy",
     "--env-kwargs", json.dumps({"failure_penalty": 100.0, "rest_excess_scale": 4.0}),
     "--gamma", "0.9995", "--gae-lambda", "0.98",
     "--ent-coef", "0.0", "--eval-freq", "0", "--curve-episodes", "0", "--no-progress",
@@ -59,6 +58,10 @@ class Args:
     """Training seed."""
     n_steps: int = 1024
     """PPO rollout length (the recipe's 1024; the minibatch is min(128, n_steps))."""
+    n_envs: int = 2
+    """Training envs (the recipe's 2, train_agent's default; n_steps is per env)."""
+    vec_env: str = "dummy"
+    """The recipe's dummy (every env in this process) or subproc (a process per env)."""
     json_out: Path | None = None
     """Optional JSON file for the figures."""
 
@@ -79,12 +82,14 @@ def policy_digest(model_zip: Path) -> str:
 def main(args: Args) -> dict[str, Any]:
     check_integer("timesteps", args.timesteps, 1, 10**8)
     check_integer("n_steps", args.n_steps, 2, 10**6)
+    check_integer("n_envs", args.n_envs, 1, 64)
     from scripts import train_agent
 
     with tempfile.TemporaryDirectory() as tmp:
         argv = [
             *RECIPE, "--n-steps", str(args.n_steps), "--batch-size", str(min(128, args.n_steps)),
             "--timesteps", str(args.timesteps), "--seed", str(args.seed),
+            "--n-envs", str(args.n_envs), "--vec-env", args.vec_env,
         ]  # fmt: skip
         targs = tyro.cli(train_agent.Args, args=[*argv, "--out", tmp])
         t = time.perf_counter()

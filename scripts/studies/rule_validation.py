@@ -66,6 +66,11 @@ class Args:
     """Write the records here."""
 
 
+def _setting(rule: str) -> str:
+    """The record's name for the grid's first setting: the lpd period or the margin."""
+    return "timing_margin_s" if rule == "window_margin" else "period_s"
+
+
 def _job(job: tuple[str, str, float, float, float, int, int, str]) -> dict[str, Any]:
     rule, env_id, period, roll_period, threshold, seed, episode, extra = job
     import gymnasium as gym
@@ -92,8 +97,7 @@ def _job(job: tuple[str, str, float, float, float, int, int, str]) -> dict[str, 
         )
     res = run_episode(env, pol, episode, episode_seed(seed, episode))
     env.close()
-    setting = "timing_margin_s" if rule == "window_margin" else "period_s"
-    return {setting: period, "threshold": threshold, **res.record()}
+    return {_setting(rule): period, "threshold": threshold, **res.record()}
 
 
 def main(args: Args) -> dict[str, Any]:
@@ -110,7 +114,7 @@ def main(args: Args) -> dict[str, Any]:
     ]
     records = fly(_job, jobs, args.workers)
     summary = {}
-    setting = "timing_margin_s" if args.rule == "window_margin" else "period_s"
+    setting = _setting(args.rule)
     for p in periods:
         for t in args.thresholds:
             label = {

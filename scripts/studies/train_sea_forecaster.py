@@ -39,7 +39,7 @@ import shlex
 import sys
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 import tyro
@@ -64,6 +64,14 @@ class Args:
     """where the export (.npz) and metadata (.json) go"""
     name: str = "lstm_sea"
     """file stem of the outputs"""
+    data: Literal["v1", "ship"] = "v1"
+    """v1: irregular (JONSWAP x frigate) and sine seas; ship: the v2 ship sea, hulls and spectra"""
+    ships: tuple[str, ...] = ("frigate", "destroyer")
+    """data ship: hull classes of the fitting seas (training families only)"""
+    n_ship: int = 240
+    """data ship: fitting seas per hull class and sea state"""
+    val_sea_states: tuple[int, ...] = (4, 5, 6)
+    """data ship: sea states of the validation seas (window_calibration's val split)"""
     sea_states: tuple[int, ...] = (3, 4, 5, 6, 7)
     """irregular sea states trained on"""
     n_irregular: int = 1000
@@ -115,8 +123,29 @@ def _measure(truth: np.ndarray, seed: int) -> np.ndarray:
     return truth + rng.standard_normal(truth.shape) * link_noise_std(truth)
 
 
+def make_ship_data(args: Args) -> dict[str, Any]:
+    """Fitting seas of the v2 ship sea (hulls and spectra drawn, ``ship_data``) and the
+    training families' validation seas of ``window_calibration``."""
+    from scripts.studies.ship_data import fit_series, validation_series
+
+    n = int(round(args.series_s / args.dt))
+    train, records = fit_series(
+        args.ships, args.sea_states, args.n_ship, n, args.dt, progress=args.progress
+    )
+    groups = validation_series(args.ships, args.val_sea_states, args.n_val, n, args.dt)
+    return {
+        "train": train,
+        "val_inputs": np.concatenate([g[0] for g in groups.values()]),
+        "val_targets": np.concatenate([g[1] for g in groups.values()]),
+        "val_groups": groups,
+        "records": records,
+    }
+
+
 def make_data(args: Args) -> dict[str, Any]:
     """True training series and noisy validation series, sine and irregular."""
+    if args.data == "ship":
+        return make_ship_data(args)
     n = int(round(args.series_s / args.dt))
     train: list[np.ndarray] = []
     val_groups: dict[str, tuple[np.ndarray, np.ndarray]] = {}
@@ -163,6 +192,34 @@ def val_report(f: Any, groups: dict[str, tuple], args: Args) -> dict[str, Any]:
     return out
 
 
+def _description(args: Args) -> str:
+    if args.data == "ship":
+        return (
+            "composite LSTM with a Gaussian spread head, trained on the v2 ship sea of hulls "
+            f"{list(args.ships)} in sea states {list(args.sea_states)}, the spectrum drawn per "
+            "sea (Torsethaugen wind sea + swell, or JONSWAP without swell of gamma 1-5), "
+            "data-link MRU noise on inputs"
+        )
+    return (
+        "composite LSTM with a Gaussian spread head, trained on irregular seas of sea "
+        f"states {list(args.sea_states)} and Table-1 sine seas, data-link MRU noise on inputs"
+    )
+
+
+def _ship_seeds(data: dict[str, Any]) -> dict[str, Any]:
+    recs = data["records"]
+    swell = sum(1 for r in recs if r["swell"])
+    return {
+        "first_last": [recs[0]["seed"], recs[-1]["seed"]],
+        "seas": len(recs),
+        "with_swell": swell,
+        "gamma_range_drawn": [
+            round(min(r["gamma"] for r in recs if not r["swell"]), 3),
+            round(max(r["gamma"] for r in recs if not r["swell"]), 3),
+        ],
+    }
+
+
 def main(args: Args) -> dict[str, Any]:
     """Train, calibrate, export and describe the forecaster; returns the metadata written."""
     from predictors.lstm import LSTMForecaster
@@ -203,10 +260,7 @@ def main(args: Args) -> dict[str, Any]:
     f = LSTMForecaster.from_file(export)
     report = val_report(f, data["val_groups"], args)
     meta = {
-        "description": (
-            "composite LSTM with a Gaussian spread head, trained on irregular seas of sea "
-            f"states {list(args.sea_states)} and Table-1 sine seas, data-link MRU noise on inputs"
-        ),
+        "description": _description(args),
         "command": "python -m scripts.studies.train_sea_forecaster " + shlex.join(sys.argv[1:])
         if Path(sys.argv[0]).stem == "train_sea_forecaster"
         else "python -m scripts.studies.train_sea_forecaster",
@@ -215,14 +269,18 @@ def main(args: Args) -> dict[str, Any]:
         "history_s": max(args.window, args.context) * args.dt,
         "normalisation": {"mean": info["mean"].tolist(), "std": info["std"].tolist()},
         "targets": "noise-free true future motion",
-        "train_seeds": {
+        "train_seeds": _ship_seeds(data)
+        if args.data == "ship"
+        else {
             **{
                 f"irregular_ss{s}": [sea_seeds("train", s, args.n_irregular)[i] for i in (0, -1)]
                 for s in args.sea_states
             },
             "sine": [TRAIN_SEED0, TRAIN_SEED0 + args.n_sine - 1],
         },  # fmt: skip
-        "val_seeds": {
+        "val_seeds": "window_calibration val split"
+        if args.data == "ship"
+        else {
             **{
                 f"irregular_ss{s}": [sea_seeds("val", s, args.n_val)[i] for i in (0, -1)]
                 for s in args.sea_states

@@ -1,0 +1,49 @@
+"""scripts/studies/family_forecasters.py: its checks and its scores."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from scripts.studies.family_forecasters import Args, check_args, main, sea_record
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"families": ("tanker",)}, "--families: each must be one of"),
+        ({"leads_s": (0.3,)}, r"--leads-s: each must be a multiple of 0.5 s in \[0.5, 10"),
+        ({"leads_s": (12.0,)}, "--leads-s"),
+        ({"seas": 0}, "--seas: must be an integer >= 1"),
+        ({"forecasters": ()}, "--forecasters: name at least one"),
+    ],
+)
+def test_bad_flags_are_named(kwargs: dict, match: str) -> None:
+    with pytest.raises(ValueError, match=match):
+        check_args(Args(**kwargs))
+
+
+def test_records_are_the_window_studys_origins() -> None:
+    hist, fut, truth = sea_record("frigate", "val", 5, 0, 600, 3)
+    assert hist.shape == (3, 600, 3) and fut.shape == (3, 20, 3)
+    # the first future row follows the first history's last true row by one sample
+    np.testing.assert_array_equal(fut[0, 0], truth[600])
+    np.testing.assert_array_equal(fut[1, 0], truth[630])
+
+
+def test_scores_persistence_and_ar_long(tmp_path: Path) -> None:
+    out = tmp_path / "f.json"
+    doc = main(Args(forecasters=("persistence", "ar_long"), families=("frigate",),
+                    sea_states=(5,), seas=1, origins=4, out_json=out))  # fmt: skip
+    fam = json.loads(out.read_text())["families"]["frigate"]
+    assert doc["families"]["frigate"] == fam
+    for name in ("persistence", "ar_long"):
+        for lead in ("2s", "5s", "8s"):
+            assert all(np.isfinite(fam[name][lead]["nrmse"]))
+    assert all(0.0 <= c <= 1.0 for c in fam["ar_long"]["5s"]["coverage90"])
+    assert fam["persistence"]["5s"]["coverage90"] is None  # a point forecast: no interval
+    # a fitted AR beats holding the last sample at 2 s on heave
+    assert fam["ar_long"]["2s"]["nrmse"][0] < fam["persistence"]["2s"]["nrmse"][0]

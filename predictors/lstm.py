@@ -96,6 +96,13 @@ def lstm_sea_long_path() -> Path:
     return assets.asset_path("forecaster", "lstm_sea_long.npz")
 
 
+def lstm_ship_long_path() -> Path:
+    """The long-history LSTM retrained across hulls and spectra (``lstm_ship_long.npz``)."""
+    import assets
+
+    return assets.asset_path("forecaster", "lstm_ship_long.npz")
+
+
 def default_lstm_path() -> Path:
     """The shipped landing forecaster export (``assets/forecaster/lstm_ss5.npz``)."""
     # ``assets`` is a data package installed beside ``predictors``; locate it
@@ -463,3 +470,19 @@ def load_lstm_sea_long(
             except (OSError, UnicodeDecodeError, json.JSONDecodeError, AttributeError) as exc:
                 raise ValueError(f"path: unreadable sidecar {sidecar}: {exc}") from exc
     return LSTMForecaster.from_file(export, context_every=context_every)
+
+
+def load_lstm_ship_long(
+    path: str | Path | None = None, context_every: int | None = None
+) -> LSTMForecaster:
+    """Load ``lstm_sea_long``'s network retrained on the ``-v2`` ship sea across the
+    training hull classes (frigate, destroyer) and spectral shapes (Torsethaugen wind
+    sea + swell, JONSWAP of γ 1–5), by ``python -m scripts.studies.train_sea_forecaster
+    --data ship`` (the command is in its ``.json``); ``path=`` and ``context_every`` as
+    for :func:`load_lstm_sea_long` (no interval was validated for this export, so the
+    shipped file re-reads its context on every window)."""
+    if path is not None and not isinstance(path, (str, os.PathLike)):
+        raise ArgumentTypeError(f"path: expected a file path or None, got {describe(path)}")
+    return load_lstm_sea_long(
+        path=lstm_ship_long_path() if path is None else path, context_every=context_every
+    )

@@ -325,6 +325,14 @@ register_forecaster(
     long_history=True,
 )
 register_forecaster(
+    "lstm_ship_long",
+    "predictors.lstm:load_lstm_ship_long",
+    description="lstm_sea_long's network retrained on the v2 ship sea across hull classes "
+    "and spectral shapes",
+    distribution=True,
+    long_history=True,
+)
+register_forecaster(
     "lstm_ar_blend",
     "predictors.blend:load_lstm_ar_blend",
     description="a gated mix of lstm_sea_long and ar_long per lead and channel, "

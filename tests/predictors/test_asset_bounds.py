@@ -82,7 +82,7 @@ def test_the_shipped_files_are_inside_the_bounds() -> None:
     load_kalman()
     for name in ("linear_ss5.npz", "linear_irregular.npz"):
         load_linear_direct(asset_path("forecaster", name))
-    for name in ("lstm_ss5.npz", "lstm_sea.npz", "lstm_sea_long.npz"):
+    for name in ("lstm_ss5.npz", "lstm_sea.npz", "lstm_sea_long.npz", "lstm_ship_long.npz"):
         load_export(asset_path("forecaster", name))
 
 

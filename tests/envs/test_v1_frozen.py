@@ -8,9 +8,12 @@ random draws or observation layout changes them.
 
 Like ``test_v0_frozen``, the last bits depend on the CPU's BLAS kernels (the
 controller's allocation pseudo-inverse, the forecasters' matrix products): the
-digests are pinned for this project's CI machine kind, with one BLAS thread
-(``scripts/test.sh``). A digest that does not match is a change of behaviour, or
-another kind of machine: re-pin only by running 5ead268's code on that machine."""
+digests were pinned on an AVX2 machine (no AVX-512) with one BLAS thread.
+``scripts/test.sh`` pins the arithmetic to that level on any x86-64 CPU with AVX2
+(numpy's SIMD loops at X86_V3 by ``NPY_DISABLE_CPU_FEATURES``, OpenBLAS's Haswell
+kernels by ``OPENBLAS_CORETYPE``): on an AVX-512 CPU without those settings every
+case differs in its last bits. A digest that does not match under ``scripts/test.sh``
+is a change of behaviour: re-pin only by running 5ead268's code on that machine."""
 
 from __future__ import annotations
 

@@ -4,7 +4,8 @@ The same episodes and hash as ``test_v1_frozen`` (every observation and reward o
 a few scripted episodes), computed at the commit that froze the ``-v2`` ids, before
 their reporting run. Any change to a v2 component, its random draws or its
 observation layout changes them: such a change is a new id (``-v3``). Pinned, like
-the others, for this project's CI machine kind with one BLAS thread."""
+``test_v1_frozen``'s, with AVX2 arithmetic and one BLAS thread, which ``scripts/test.sh``
+sets on any x86-64 CPU with AVX2."""
 
 from __future__ import annotations
 

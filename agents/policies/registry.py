@@ -491,6 +491,8 @@ for _rule, _text in (
      "distribution clears its threshold (no margin table)"),
     ("window_margin", "the window rule with the touchdown's window widened for error in the "
      "predicted touchdown time"),
+    ("window_confirm", "the window rule committing at a lower probability and confirming "
+     "at its own threshold in the descent's last seconds (waving off otherwise)"),
 ):  # fmt: skip
     register_policy(
         _rule, _scripted(_rule), family="scripted", description=_text,

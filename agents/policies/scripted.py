@@ -30,6 +30,13 @@ Rules:
   :mod:`predictors.window`) clears :data:`WINDOW_THRESHOLD`: no margin table. Needs the
   env built with ``forecaster="ar_long", forecast_spread=True`` (what the registry's
   ``window`` entry makes).
+* ``window_confirm`` — commit early, confirm late: commit when the probability clears
+  the lower :data:`WINDOW_COMMIT_THRESHOLD`, then wave off (Timing-v2) when it falls
+  below that, or, once the touchdown is at most :data:`WINDOW_CONFIRM_LEAD_S` away, below
+  :data:`WINDOW_THRESHOLD`, while above the final-phase height: the late check reads a
+  short forecast, which is sharp where the commit's long one is not. On the Landing
+  ids the same two thresholds by the predicted time to touchdown (settings chosen on
+  ``Timing-v2`` only). The same env.
 * ``window_margin`` — the ``window`` rule with the touchdown's window widened by
   :data:`WINDOW_TIMING_MARGIN_S` before and after (the window's probability over
   ``[t − m, t + securing + m]`` for a touchdown predicted at ``t``), the allowance for
@@ -72,6 +79,7 @@ from agents.policies.margins import (
     margins_tuning,
 )
 from agents.policies.rest_forecast import RestMargins, forecast_rest_ok
+from agents.policies.window_setup import check_window_threshold, window_predictor_for
 from ship_landing_env.deck.rest import at_rest, pad_vertical_velocity_from_motion
 from ship_landing_env.obs import unpack_observation
 
@@ -101,7 +109,9 @@ __all__ = [
     "margins_tuning",
 ]
 
-RULES = ("naive", "reactive", "forecast", "oracle", "lpd", "window", "window_margin")
+RULES = (
+    "naive", "reactive", "forecast", "oracle", "lpd", "window", "window_margin", "window_confirm"
+)  # fmt: skip
 
 WINDOW_THRESHOLD = 0.8
 """Probability of a rest window at which the ``window`` rule commits. Chosen on the
@@ -124,7 +134,18 @@ WINDOW_TIMING_MARGIN_S = 0.3
 after. Chosen on validation seas (see ``docs/forecasting/window.md``, "The timing
 margin")."""
 
-WINDOW_RULES = ("window", "window_margin")
+WINDOW_COMMIT_THRESHOLD = 0.5
+"""Probability at which the ``window_confirm`` rule commits. With
+:data:`WINDOW_CONFIRM_LEAD_S`, chosen on the validation seed 313 (``Timing-v2``,
+``wind=None``, the frigate's and the destroyer's ship sea, 60-s episodes, 48 each) over
+commit 0.35 / 0.5 × confirm from 2 / 2.5 / 3 s: 82 / 85, 81 / 87, 80 / 81 of 96
+(``window`` at 0.8: 83); see ``docs/forecasting/window.md``, "Commit early, confirm
+late"."""
+WINDOW_CONFIRM_LEAD_S = 2.5
+"""Seconds before the predicted touchdown from which ``window_confirm`` asks
+:data:`WINDOW_THRESHOLD` of the window's probability to continue."""
+
+WINDOW_RULES = ("window", "window_margin", "window_confirm")
 """The rules that read the landing-window probability."""
 
 FORECAST_RULES = ("forecast",)
@@ -209,6 +230,8 @@ class ScriptedPolicy:
         lpd: EnergyIndexParams | None = None,
         window_threshold: float = WINDOW_THRESHOLD,
         timing_margin_s: float | None = None,
+        commit_threshold: float | None = None,
+        confirm_lead_s: float = WINDOW_CONFIRM_LEAD_S,
     ) -> None:
         if rule not in RULES:
             raise ValueError(f"rule: unknown scripted policy {rule!r}; allowed: {', '.join(RULES)}")
@@ -230,6 +253,20 @@ class ScriptedPolicy:
         """The ``lpd`` rule's periods and threshold (read by no other rule)."""
         self.window_threshold = check_window_threshold(window_threshold)
         self._window: Any = None
+        if commit_threshold is not None and rule != "window_confirm":
+            raise ValueError(
+                f"commit_threshold: only the window_confirm rule takes one, not {rule}"
+            )
+        self.commit_threshold = self.window_threshold
+        """The probability a commit needs (``window_confirm``: below the confirmation's)."""
+        if rule == "window_confirm":
+            self.commit_threshold = check_window_threshold(
+                WINDOW_COMMIT_THRESHOLD if commit_threshold is None else commit_threshold,
+                "commit_threshold",
+            )
+        self.confirm_lead_s = float(confirm_lead_s)
+        if not (math.isfinite(self.confirm_lead_s) and 0.0 <= self.confirm_lead_s <= 20.0):
+            raise ValueError(f"confirm_lead_s: seconds in [0, 20], got {confirm_lead_s!r}")
         self._timing_margin_s = check_timing_margin(rule, timing_margin_s)
         """The ``window_margin`` rule's widening of the window, before and after (s)."""
         if rule in WINDOW_RULES:
@@ -287,11 +324,13 @@ class ScriptedPolicy:
                 return 2 if self._waves_off(o) else 1
             if not self._on_station(o):
                 return 0
-            return int(self.allows_landing(o, self.facts.descent_duration_s))  # fixed profile
-        return int(
-            landing_centred(o, self.flight)
-            and self.allows_landing(o, descent_touchdown_in_s(o, self.facts, self.flight))
-        )
+            duration = self.facts.descent_duration_s  # the fixed profile
+            return int(self.allows_landing(o, duration, self.commit_threshold))
+        if not landing_centred(o, self.flight):
+            return 0
+        touchdown_in = descent_touchdown_in_s(o, self.facts, self.flight)
+        late = touchdown_in <= self.confirm_lead_s  # window_confirm: the confirmation
+        return int(self.allows_landing(o, touchdown_in, None if late else self.commit_threshold))
 
     def _on_station(self, o: Any) -> bool:
         """Timing-v2: commit only from a steady hover on station (height within
@@ -318,10 +357,12 @@ class ScriptedPolicy:
         if float(o.pos_rel_pad_m[2]) - f.touchdown_height_m <= f.wave_off_height_m:
             return False
         remaining = max(f.descent_duration_s - float(o.descent_elapsed_s), 0.0)
-        return not self.allows_landing(o, remaining)
+        late = remaining <= self.confirm_lead_s
+        return not self.allows_landing(o, remaining, None if late else self.commit_threshold)
 
-    def allows_landing(self, o: Any, touchdown_in_s: float) -> bool:
-        """Whether the rule lets a touchdown happen ``touchdown_in_s`` from now."""
+    def allows_landing(self, o: Any, touchdown_in_s: float, threshold: float | None = None) -> bool:
+        """Whether the rule lets a touchdown happen ``touchdown_in_s`` from now (the
+        window rules: at ``threshold``, default :attr:`window_threshold`)."""
         if self.rule == "naive":
             return True
         f = self.facts
@@ -336,7 +377,7 @@ class ScriptedPolicy:
             early = touchdown_in_s - self._timing_margin_s
             lead = (early if early > 0.0 else 0.0) + float(o.forecast_age_s)
             p = self._window.probability_from_distribution(o.forecast, o.forecast_std, lead)
-            return bool(p >= self.window_threshold)
+            return bool(p >= (self.window_threshold if threshold is None else threshold))
         if f.layout.horizon == 0:
             raise ValueError(f"{self.rule}: the env has no forecast in its observation")
         return bool(
@@ -359,15 +400,6 @@ class ScriptedPolicy:
         return bool(at_rest(o.deck_measured, vz, f.criteria, self.margins.scale))
 
 
-def check_window_threshold(value: Any) -> float:
-    """The ``window`` rule's threshold, a probability in (0, 1); ``ValueError`` naming it."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ValueError(f"window_threshold: a probability in (0, 1), got {value!r}")
-    if not (math.isfinite(value) and 0.0 < value < 1.0):
-        raise ValueError(f"window_threshold: a probability in (0, 1), got {value!r}")
-    return float(value)
-
-
 def check_timing_margin(rule: str, value: Any) -> float:
     """The ``window_margin`` rule's timing margin: ``None`` for its default
     :data:`WINDOW_TIMING_MARGIN_S`, else seconds in [0, 2]; 0 for every other rule, which
@@ -383,36 +415,6 @@ def check_timing_margin(rule: str, value: Any) -> float:
     if not (math.isfinite(value) and 0.0 <= value <= 2.0):
         raise ValueError(f"timing_margin_s: seconds in [0, 2], got {value!r}")
     return float(value)
-
-
-def window_predictor_for(facts: EnvFacts, who: str = "window", extra_s: float = 0.0) -> Any:
-    """The landing-window probability for an env: the shipped ``ar_long`` paths at the
-    env's pad and rest criteria (the window ``extra_s`` longer than the securing time);
-    ``ValueError`` (naming ``who``) when the observation lacks what it reads (the
-    ``ar_long`` forecast and its spread)."""
-    from predictors import load_window_predictor
-
-    if not facts.layout.spread or facts.forecaster != "ar_long":
-        raise ValueError(
-            f"{who}: {facts.env_id} must be built with forecaster='ar_long' and "
-            f"forecast_spread=True (got forecaster {facts.forecaster!r}, "
-            f"forecast_spread={facts.layout.spread})"
-        )
-    c = facts.criteria
-    wp = load_window_predictor(
-        lever_arm=facts.lever_arm,
-        max_roll_rad=c.max_roll_rad,
-        max_pitch_rad=c.max_pitch_rad,
-        max_pad_vertical_speed_mps=c.max_pad_vertical_speed_mps,
-        securing_time_s=c.securing_time_s + extra_s,
-    )
-    if abs(wp.dt - facts.forecast_dt_s) > 1e-9 or wp.horizon != facts.layout.horizon:
-        raise ValueError(
-            f"{who}: the env's forecast (dt {facts.forecast_dt_s:g} s, horizon "
-            f"{facts.layout.horizon}) is not the window predictor's (dt {wp.dt:g} s, "
-            f"horizon {wp.horizon})"
-        )
-    return wp
 
 
 def descent_touchdown_in_s(o: Any, facts: EnvFacts, flight: LandingFlight | None = None) -> float:

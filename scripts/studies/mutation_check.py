@@ -42,6 +42,11 @@ MUTATE: dict[str, tuple[str, ...]] = {
     "agents/policies/scripted.py": (
         "tests/agents/test_scripted_rules.py",
         "tests/agents/test_margin_warnings.py",
+        "tests/agents/test_window_confirm.py",
+    ),
+    "agents/policies/window_setup.py": (
+        "tests/agents/test_scripted_rules.py",
+        "tests/agents/test_window_confirm.py",
     ),
 }
 """The modules mutated, each with the tests run against its mutants (mutmut runs
@@ -85,7 +90,7 @@ EQUIVALENT: dict[str, str] = {
         "early >= 0 instead of early > 0 in the window's start: at early == ±0.0 both "
         "branches give a zero start, and ±0.0 plus the forecast's age is the age"
     ),
-    "agents.policies.scripted.x_window_predictor_for__mutmut_26": (
+    "agents.policies.window_setup.x_window_predictor_for__mutmut_26": (
         "a dt mismatch >= 1e-9 instead of > 1e-9: the forecasts' dt are 0.5 s and the "
         "difference is 0 or at least a forecaster's other dt, never exactly 1e-9"
     ),

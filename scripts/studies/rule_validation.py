@@ -9,7 +9,9 @@ per-episode records and provenance:
   ``--thresholds``, the roll period fixed by ``--roll-period-s``;
 * ``--rule window``: the landing-window probability's ``--thresholds`` (the env built
   with the rule's ``forecaster="ar_long", forecast_spread=True``);
-* ``--rule window_margin``: its timing margins ``--margins-s`` × ``--thresholds``.
+* ``--rule window_margin``: its timing margins ``--margins-s`` × ``--thresholds``;
+* ``--rule window_confirm``: its confirmation leads ``--confirm-leads-s`` × commit
+  ``--thresholds`` (the confirmation at the ``window`` rule's threshold).
 
 Examples::
 
@@ -33,7 +35,7 @@ import tyro
 from scripts.studies.v2_validation import fly, outcome_row, write_records
 
 VALIDATION_SEED = 313
-REPORTING_SEEDS = (4099, 6151)
+REPORTING_SEEDS = (4099, 6151, 8513)
 """The v2 reporting seed and the held-out families' (README): never a choice's."""
 WINDOW_ENV = {"forecaster": "ar_long", "forecast_spread": True}
 
@@ -42,7 +44,7 @@ WINDOW_ENV = {"forecaster": "ar_long", "forecast_spread": True}
 class Args:
     """Choose a scripted rule's settings on the validation seed."""
 
-    rule: Literal["lpd", "window", "window_margin"] = "lpd"
+    rule: Literal["lpd", "window", "window_margin", "window_confirm"] = "lpd"
     """The rule."""
     env: str = "ShipLanding/TimingIrregular-v2"
     """Env id."""
@@ -52,8 +54,10 @@ class Args:
     """lpd: period of the roll channel (s): the frigate's roll period."""
     margins_s: tuple[float, ...] = (0.0, 0.15, 0.3, 0.45)
     """window_margin: timing margins to try (s)."""
+    confirm_leads_s: tuple[float, ...] = (1.5, 2.5)
+    """window_confirm: seconds before touchdown from which the confirmation is asked."""
     thresholds: tuple[float, ...] = (0.25, 0.5, 0.75)
-    """Commit thresholds to try (lpd: the index; window: the probability)."""
+    """Commit thresholds to try (lpd: the index; the window rules: the probability)."""
     episodes: int = 40
     """Episodes per setting."""
     seed: int = VALIDATION_SEED
@@ -68,7 +72,8 @@ class Args:
 
 def _setting(rule: str) -> str:
     """The record's name for the grid's first setting: the lpd period or the margin."""
-    return "timing_margin_s" if rule == "window_margin" else "period_s"
+    names = {"window_margin": "timing_margin_s", "window_confirm": "confirm_lead_s"}
+    return names.get(rule, "period_s")
 
 
 def _job(job: tuple[str, str, float, float, float, int, int, str]) -> dict[str, Any]:
@@ -91,6 +96,10 @@ def _job(job: tuple[str, str, float, float, float, int, int, str]) -> dict[str, 
         pol = ScriptedPolicy("lpd", facts, lpd=params)
     elif rule == "window":
         pol = ScriptedPolicy("window", facts, window_threshold=threshold)
+    elif rule == "window_confirm":  # the grid's "period" is the confirmation's lead
+        pol = ScriptedPolicy(
+            "window_confirm", facts, commit_threshold=threshold, confirm_lead_s=period
+        )
     else:  # the grid's "period" is the timing margin
         pol = ScriptedPolicy(
             "window_margin", facts, window_threshold=threshold, timing_margin_s=period
@@ -103,9 +112,11 @@ def _job(job: tuple[str, str, float, float, float, int, int, str]) -> dict[str, 
 def main(args: Args) -> dict[str, Any]:
     if args.seed in REPORTING_SEEDS:
         raise ValueError(
-            f"--seed: {args.seed} is a reporting seed (4099, 6151); choose on the validation seed"
+            f"--seed: {args.seed} is a reporting seed {REPORTING_SEEDS}; "
+            "choose on the validation seed"
         )
-    periods = {"lpd": args.periods_s, "window_margin": args.margins_s}.get(args.rule, (0.0,))
+    grids = {"lpd": args.periods_s, "window_margin": args.margins_s}
+    periods = {**grids, "window_confirm": args.confirm_leads_s}.get(args.rule, (0.0,))
     jobs = [
         (args.rule, args.env, p, args.roll_period_s, t, args.seed, i, args.env_kwargs)
         for p in periods
@@ -120,6 +131,7 @@ def main(args: Args) -> dict[str, Any]:
             label = {
                 "lpd": f"period {p:g} s / threshold {t:g}",
                 "window_margin": f"margin {p:g} s / threshold {t:g}",
+                "window_confirm": f"confirm from {p:g} s / commit at {t:g}",
             }.get(args.rule, f"{t:g}")
             row = summary[label] = outcome_row(
                 [r for r in records if r.get(setting) == p and r["threshold"] == t]

@@ -362,7 +362,10 @@ def test_demo_prints_one_table_per_env_newest_ids_first(demo_run: tuple[Path, st
     _, out, _ = demo_run
     tables = _tables(out)
     assert [{row[1] for row in t} for t in tables] == [{e} for e in DEMO_ORDER]
-    scripted = ["naive", "reactive", "forecast", "oracle", "lpd", "window", "window_margin"]
+    scripted = [
+        *("naive", "reactive", "forecast", "oracle", "lpd"),
+        *("window", "window_margin", "window_confirm"),
+    ]
     assert [[row[0] for row in t] for t in tables[:2]] == [scripted, scripted]
     # the shipped agents trained for a v0 id fly in its table, and only there
     assert [row[0] for row in tables[2]] == [*scripted, "ppo_timing"]

@@ -163,7 +163,7 @@ def test_a_misspelt_or_misplaced_registered_policy_is_an_error(
     argv = ["--episodes", "1", "--workers", "1", "--quiet"]
     err = _error(["evaluate", "--policy", "hold_tset", *argv], capsys)
     assert f"--policy: unknown name 'hold_tset'; did you mean '{POLICY}'?" in err
-    scripted = "naive, reactive, forecast, oracle, lpd, window, window_margin"
+    scripted = "naive, reactive, forecast, oracle, lpd, window, window_margin, window_confirm"
     assert f"allowed: {scripted}, {POLICY}, " in err
     err = _error(["evaluate", "--policy", POLICY, "--env", "ShipLanding/Landing-v0", *argv], capsys)
     assert f"--policy {POLICY}: flies only on {POLICY_ENV}, not in --env" in err

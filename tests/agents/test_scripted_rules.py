@@ -95,8 +95,9 @@ def obs(
 
 
 def test_an_unknown_rule_is_refused_with_the_allowed_ones(landing: EnvFacts) -> None:
-    assert RULES == ("naive", "reactive", "forecast", "oracle", "lpd", "window", "window_margin")
-    allowed = "naive, reactive, forecast, oracle, lpd, window, window_margin"
+    window_rules = ("window", "window_margin", "window_confirm")
+    assert RULES == ("naive", "reactive", "forecast", "oracle", "lpd", *window_rules)
+    allowed = "naive, reactive, forecast, oracle, lpd, window, window_margin, window_confirm"
     with pytest.raises(
         ValueError, match=rf"^rule: unknown scripted policy 'pilot'; allowed: {allowed}$"
     ):
@@ -131,7 +132,7 @@ def test_given_margins_are_kept_and_the_defaults_are_the_rule_s(landing: EnvFact
     m = RestMargins(scale=0.5)
     assert ScriptedPolicy("forecast", landing, margins=m).margins is m
     for rule in RULES:
-        if rule in ("window", "window_margin"):  # need the ar_long spread: tests below
+        if rule.startswith("window"):  # need the ar_long spread: tests below
             continue
         assert ScriptedPolicy(rule, landing).margins == margins_for(rule, landing)
     assert ScriptedPolicy("forecast", landing).margins != RestMargins()

@@ -71,9 +71,12 @@ def test_its_settings_are_its_own_and_checked(facts: EnvFacts) -> None:
     for bad in bads:
         with pytest.raises(ValueError, match=r"^commit_threshold: a probability in \(0, 1\)"):
             ScriptedPolicy("window_confirm", facts, commit_threshold=bad)
-    for lead in (-0.1, 20.5, math.inf, math.nan):
+    for lead in (-0.1, 20.000001, math.inf, math.nan):
         with pytest.raises(ValueError, match=r"^confirm_lead_s: seconds in \[0, 20\]"):
             ScriptedPolicy("window_confirm", facts, confirm_lead_s=lead)
+    for lead in (0, 0.5, 20):  # the range's ends are allowed
+        got = ScriptedPolicy("window_confirm", facts, confirm_lead_s=lead).confirm_lead_s
+        assert got == lead and type(got) is float
 
 
 def test_it_commits_where_window_waits(facts: EnvFacts) -> None:
@@ -124,3 +127,6 @@ def test_on_a_landing_id_the_thresholds_go_by_the_time_to_touchdown() -> None:
     near = landing.touchdown_height_m + 1.5  # 2.1 s away: the confirmation's
     std, p = _middling_spread(confirm, descent_touchdown_in_s(_obs(near, 0.0, None, None), landing))
     assert confirm._decision(_obs(near, std, None, None)) == 0, p
+    at = descent_touchdown_in_s(_obs(near, 0.0, None, None), landing)
+    edge = ScriptedPolicy("window_confirm", landing, confirm_lead_s=at)  # the touchdown at it
+    assert edge._decision(_obs(near, std, None, None)) == 0  # is late: the confirmation's

@@ -32,11 +32,9 @@ from typing import Any, Literal
 
 import tyro
 
-from scripts.studies.v2_validation import fly, outcome_row, write_records
+from scripts.studies.v2_validation import REPORTING_SEEDS, fly, outcome_row, write_records
 
 VALIDATION_SEED = 313
-REPORTING_SEEDS = (4099, 6151, 8513)
-"""The v2 reporting seed and the held-out families' (README): never a choice's."""
 WINDOW_ENV = {"forecaster": "ar_long", "forecast_spread": True}
 
 

@@ -97,6 +97,10 @@ def _job(job: tuple[str, str, str, int, int, str]) -> dict[str, Any]:
     return {"variant": variant, "policy": policy, **res.record()}
 
 
+REPORTING_SEEDS = (4099, 6151, 8513, 9371)
+"""The v2 reporting seed and the held-out families' (README): never a choice's."""
+
+
 def fly(
     job: Callable[[Any], dict[str, Any]], jobs: list[Any], workers: int
 ) -> list[dict[str, Any]]:
@@ -113,8 +117,11 @@ def fly(
 
 
 def main(args: Args) -> dict[str, Any]:
-    if args.seed == 4099:
-        raise ValueError("--seed: 4099 is the v2 reporting seed; choose on the validation seed")
+    if args.seed in REPORTING_SEEDS:
+        raise ValueError(
+            f"--seed: {args.seed} is a reporting seed {REPORTING_SEEDS}; "
+            "choose on the validation seed"
+        )
     for v in args.variant:
         if v not in VARIANTS:
             raise ValueError(f"--variant: unknown {v!r}; allowed: {', '.join(VARIANTS)}")

@@ -11,9 +11,14 @@ from scripts.studies import rule_validation as rv
 
 
 def test_the_reporting_seeds_are_refused() -> None:
+    from scripts.studies import v2_validation as v2v
+
+    assert rv.REPORTING_SEEDS == (4099, 6151, 8513, 9371)  # every one the README names
     for seed in rv.REPORTING_SEEDS:
         with pytest.raises(ValueError, match="--seed: .* reporting seed"):
             rv.main(rv.Args(rule="window_margin", seed=seed))
+        with pytest.raises(ValueError, match="--seed: .* reporting seed"):
+            v2v.main(v2v.Args(seed=seed))
 
 
 def test_a_window_margin_sweep_records_each_margin(tmp_path: Path) -> None:

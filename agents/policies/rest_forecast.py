@@ -23,6 +23,7 @@ from functools import lru_cache
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from predictors.window import spline_operators
 from ship_landing_env.deck.rest import (
     RestCriteria,
     pad_height_from_motion,
@@ -82,35 +83,10 @@ def _batched(forecast: ArrayLike) -> tuple[NDArray[np.float64], bool]:
 def _spline_operators(
     n: int, dt: float, step: float
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
-    """Natural cubic spline through ``n`` rows ``dt`` apart, as linear maps:
-    ``(tau (F,), P (F, n), D (F, n))`` with values ``P @ y`` and slopes ``D @ y``
-    at ``tau`` (seconds after the first row, every ``step``)."""
-    # second derivatives M solve A M = R y (natural ends: M_0 = M_{n-1} = 0)
-    a = np.zeros((n, n))
-    r = np.zeros((n, n))
-    a[0, 0] = a[-1, -1] = 1.0
-    for i in range(1, n - 1):
-        a[i, i - 1 : i + 2] = (dt / 6, 2 * dt / 3, dt / 6)
-        r[i, i - 1 : i + 2] = (1 / dt, -2 / dt, 1 / dt)
-    m_of_y = np.linalg.solve(a, r)
-    tau = np.arange(int(round((n - 1) * dt / step)) + 1) * step
-    seg = np.minimum((tau / dt).astype(int), n - 2)
-    u = tau - seg * dt
-    p = np.zeros((tau.size, n))
-    d = np.zeros((tau.size, n))
-    rows = np.arange(tau.size)
-    b, c = (dt - u) / dt, u / dt  # linear weights of y_i and y_{i+1}
-    p[rows, seg] += b
-    p[rows, seg + 1] += c
-    d[rows, seg] -= 1 / dt
-    d[rows, seg + 1] += 1 / dt
-    wi = ((dt - u) ** 3 / dt - dt * (dt - u)) / 6  # weight of M_i in the value
-    wj = (u**3 / dt - dt * u) / 6
-    dwi = (-3 * (dt - u) ** 2 / dt + dt) / 6
-    dwj = (3 * u**2 / dt - dt) / 6
-    p += wi[:, None] * m_of_y[seg] + wj[:, None] * m_of_y[seg + 1]
-    d += dwi[:, None] * m_of_y[seg] + dwj[:, None] * m_of_y[seg + 1]
-    return np.asarray(tau, dtype=np.float64), p, d
+    """The natural cubic spline through ``n`` rows ``dt`` apart as linear maps, ``(tau,
+    values, slopes)`` at ``tau`` (every ``step`` s from the first row): the landing-window
+    probability's own (:func:`predictors.window.spline_operators`), cached per shape."""
+    return spline_operators(n, dt, step)
 
 
 def rest_channel_profiles(

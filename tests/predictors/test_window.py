@@ -26,20 +26,28 @@ def _identity(horizon: int = 20) -> np.ndarray:
     return np.eye(3 * horizon)
 
 
-def test_spline_is_the_rules_spline() -> None:
-    """The natural cubic spline equals the one the scripted forecast rule reads a
-    forecast with (values and slopes), and interpolates its knots."""
+def test_spline_interpolates_its_knots_and_is_exact_on_lines() -> None:
+    """The natural cubic spline (the one the scripted forecast rule reads a forecast
+    with too) interpolates its knots, reproduces a straight line with its slope, and
+    follows a smooth curve and its derivative between the knots."""
     from agents.policies.rest_forecast import _spline_operators
 
     for n, dt in ((20, 0.5), (7, 0.3)):
         tau, val, slope = spline_operators(n, dt, 0.05)
-        ref_tau, ref_val, ref_slope = _spline_operators(n, dt, 0.05)
-        np.testing.assert_allclose(tau, ref_tau, atol=1e-12)
-        np.testing.assert_allclose(val, ref_val, atol=1e-12)
-        np.testing.assert_allclose(slope, ref_slope, atol=1e-12)
+        assert _spline_operators(n, dt, 0.05)[1] is _spline_operators(n, dt, 0.05)[1]  # cached
+        np.testing.assert_array_equal(_spline_operators(n, dt, 0.05)[1], val)
+        np.testing.assert_allclose(tau, 0.05 * np.arange(len(tau)), atol=1e-12)
+        assert tau[-1] == pytest.approx((n - 1) * dt)
         y = np.random.default_rng(n).normal(size=n)
         knots = np.round(np.arange(n) * dt / 0.05).astype(int)
         np.testing.assert_allclose(val[knots] @ y, y, atol=1e-12)
+        line = 0.7 - 1.3 * dt * np.arange(n)
+        np.testing.assert_allclose(val @ line, 0.7 - 1.3 * tau, atol=1e-12)
+        np.testing.assert_allclose(slope @ line, -1.3, atol=1e-12)
+        wave = np.sin(0.4 * dt * np.arange(n))  # slow against the knots: close inside
+        inner = (tau > 2.0) & (tau < (n - 1) * dt - 2.0)
+        np.testing.assert_allclose((val @ wave)[inner], np.sin(0.4 * tau[inner]), atol=1e-3)
+        np.testing.assert_allclose((slope @ wave)[inner], 0.4 * np.cos(0.4 * tau[inner]), atol=2e-3)
     with pytest.raises(ValueError, match="at least 3 values"):
         spline_operators(2, 0.5, 0.05)
 

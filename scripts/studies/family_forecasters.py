@@ -14,7 +14,11 @@ noise-free truth. Per family and forecaster, at the leads ``--leads-s``:
 The training families' validation seas (``--split val``, the default) are for choices;
 the held-out families (``--families opv peaked --split report``) are flown once, at the
 end. A forecaster is a registered name or ``name:path`` (``load_forecaster(name,
-path=path)``, for an export not shipped yet).
+path=path)``, for an export not shipped yet), or ``per_sea_limit``: the per-sea linear
+limit of :class:`~scripts.studies.irregular_benchmark.PerSeaLimit`, a linear direct
+predictor on 96 s of history fitted on two hours of the very sea it is scored on, a
+reference no forecaster can reach (it says how much a forecast could still gain, and
+makes no choice).
 
     python -m scripts.studies.family_forecasters --forecasters ar_long lstm_sea_long
 """
@@ -40,6 +44,10 @@ from scripts._records import write_text  # noqa: E402
 from scripts.studies.irregular_data import measure  # noqa: E402
 from scripts.studies.window_calibration import FAMILIES, ORIGIN_SPACING_S, TRAINING, sea  # noqa: E402
 
+LIMIT = "per_sea_limit"
+"""The reference name: :class:`~scripts.studies.irregular_benchmark.PerSeaLimit`, 96 s."""
+LIMIT_WINDOW = 192
+"""The limit's history: 192 rows of 0.5 s (96 s, twice ar_long's AR(96) memory of 48 s)."""
 Z90 = 1.6448536269514722
 """Half-width of the central 90 % interval of a unit Gaussian."""
 HORIZON = 20
@@ -91,6 +99,10 @@ def load(spec: str) -> Any:
     """A forecaster from ``name`` or ``name:path``."""
     from predictors import load_forecaster
 
+    if spec == LIMIT:
+        from scripts.studies.irregular_benchmark import PerSeaLimit
+
+        return PerSeaLimit(LIMIT_WINDOW, HORIZON, DT)
     name, _, path = spec.partition(":")
     return load_forecaster(name, path=path) if path else load_forecaster(name)
 
@@ -127,8 +139,10 @@ def score(args: Args) -> dict[str, Any]:
         hist, fut, truth = sea_record(fam, args.split, s, i, window, args.origins)
         motion[fam].append(truth)
         for spec, m in models.items():
+            if spec == LIMIT:  # fitted on this very sea
+                m = m.for_sea(sea(fam, args.split, s, i)[0])
             h = hist[:, window - int(m.window) :]
-            if hasattr(m, "predict_distribution"):
+            if hasattr(m, "predict_distribution") and spec != LIMIT:
                 mean, std = m.predict_distribution(h)
             else:  # a point forecaster: no interval to score
                 mean, std = m.predict(h), np.full(fut.shape, np.nan)
@@ -185,7 +199,7 @@ def main(args: Args) -> dict[str, Any]:
         "exports": {
             spec: file_sha256(Path(spec.partition(":")[2]))
             for spec in args.forecasters
-            if spec.partition(":")[2]
+            if spec.partition(":")[2] and spec != LIMIT
         },
         "settings": {
             "families": list(args.families),

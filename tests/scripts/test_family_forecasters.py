@@ -47,3 +47,17 @@ def test_scores_persistence_and_ar_long(tmp_path: Path) -> None:
     assert fam["persistence"]["5s"]["coverage90"] is None  # a point forecast: no interval
     # a fitted AR beats holding the last sample at 2 s on heave
     assert fam["ar_long"]["2s"]["nrmse"][0] < fam["persistence"]["2s"]["nrmse"][0]
+
+
+def test_the_per_sea_limit_is_fitted_on_each_sea(tmp_path: Path) -> None:
+    """``per_sea_limit`` is a reference fitted on the very sea it is scored on: a point
+    forecast (no interval), no export hash, and on one validation sea it forecasts
+    heave and pitch at 5 s better than ar_long, which has only the 300-s history."""
+    out = tmp_path / "limit.json"
+    doc = main(Args(forecasters=("ar_long", "per_sea_limit"), families=("frigate",),
+                    sea_states=(5,), seas=1, origins=6, out_json=out))  # fmt: skip
+    fam = doc["families"]["frigate"]
+    assert doc["exports"] == {}
+    assert fam["per_sea_limit"]["5s"]["coverage90"] is None
+    limit, ar = fam["per_sea_limit"]["5s"]["nrmse"], fam["ar_long"]["5s"]["nrmse"]
+    assert all(np.isfinite(limit)) and limit[0] < ar[0] and limit[1] < ar[1], (limit, ar)

@@ -14,11 +14,12 @@ noise-free truth. Per family and forecaster, at the leads ``--leads-s``:
 The training families' validation seas (``--split val``, the default) are for choices;
 the held-out families (``--families opv peaked --split report``) are flown once, at the
 end. A forecaster is a registered name or ``name:path`` (``load_forecaster(name,
-path=path)``, for an export not shipped yet), or ``per_sea_limit``: the per-sea linear
-limit of :class:`~scripts.studies.irregular_benchmark.PerSeaLimit`, a linear direct
-predictor on 96 s of history fitted on two hours of the very sea it is scored on, a
-reference no forecaster can reach (it says how much a forecast could still gain, and
-makes no choice).
+path=path)``, for an export not shipped yet), ``name@window=N`` (the registered one
+on an ``N``-row history, ``load_forecaster(name, window=N)``), or ``per_sea_limit``:
+the per-sea linear limit of :class:`~scripts.studies.irregular_benchmark.PerSeaLimit`,
+a linear direct predictor on 96 s of history fitted on two hours of the very sea it
+is scored on, a reference no forecaster can reach (it says how much a forecast could
+still gain, and makes no choice).
 
     python -m scripts.studies.family_forecasters --forecasters ar_long lstm_sea_long
 """
@@ -103,6 +104,12 @@ def load(spec: str) -> Any:
         from scripts.studies.irregular_benchmark import PerSeaLimit
 
         return PerSeaLimit(LIMIT_WINDOW, HORIZON, DT)
+    if "@" in spec:
+        name, _, setting = spec.partition("@")
+        key, _, value = setting.partition("=")
+        if key != "window" or not value.isdigit():
+            raise ValueError(f"--forecasters: NAME@window=N takes a row count, got {spec!r}")
+        return load_forecaster(name, window=int(value))
     name, _, path = spec.partition(":")
     return load_forecaster(name, path=path) if path else load_forecaster(name)
 

@@ -61,3 +61,12 @@ def test_the_per_sea_limit_is_fitted_on_each_sea(tmp_path: Path) -> None:
     assert fam["per_sea_limit"]["5s"]["coverage90"] is None
     limit, ar = fam["per_sea_limit"]["5s"]["nrmse"], fam["ar_long"]["5s"]["nrmse"]
     assert all(np.isfinite(limit)) and limit[0] < ar[0] and limit[1] < ar[1], (limit, ar)
+
+
+def test_a_forecaster_on_another_history_length_is_named_by_its_rows() -> None:
+    from scripts.studies.family_forecasters import load
+
+    assert load("ar_long@window=1200").window == 1200
+    for bad in ("ar_long@window=", "ar_long@order=8", "ar_long@window=1.5"):
+        with pytest.raises(ValueError, match="^--forecasters: NAME@window=N takes a row count"):
+            load(bad)

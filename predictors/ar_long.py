@@ -53,7 +53,13 @@ from predictors.base import check_history
 from predictors.baselines import AutoRegressive
 from predictors.limits import check_file_fields, check_file_weights
 
-__all__ = ["LongAutoRegressive", "check_std_scale", "load_ar_long", "load_choice"]
+__all__ = [
+    "LongAutoRegressive",
+    "check_std_scale",
+    "load_ar_long",
+    "load_ar_long_20min",
+    "load_choice",
+]
 
 
 def check_std_scale(value: ArrayLike | float, horizon: int) -> NDArray[np.float64]:
@@ -378,4 +384,17 @@ def load_ar_long(
     kwargs = load_choice(
         "ar_long", "ar_long.json", path, over | {"std_scale": std_scale}, _STRUCTURE
     )
+    return LongAutoRegressive(**kwargs)
+
+
+def load_ar_long_20min(
+    path: Any = None, std_scale: ArrayLike | float | None = None, refit_every: int | None = None
+) -> LongAutoRegressive:
+    """``ar_long`` on 20 minutes of history (``assets/forecaster/ar_long_20min.json``: the
+    same AR(96) fitted on 2,400 rows, its spread calibrated on the frigate's fitting seas
+    by ``python -m scripts.studies.long_history_forecaster``); ``path`` reads another such
+    file. Only ``std_scale`` and ``refit_every`` may be overridden (another window is
+    another forecaster: ``load_ar_long(window=...)``)."""
+    over = {"refit_every": refit_every, "std_scale": std_scale}
+    kwargs = load_choice("ar_long", "ar_long_20min.json", path, over, _STRUCTURE)
     return LongAutoRegressive(**kwargs)

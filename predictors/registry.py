@@ -288,6 +288,14 @@ register_forecaster(
     long_history=True,
 )
 register_forecaster(
+    "ar_long_20min",
+    "predictors.ar_long:load_ar_long_20min",
+    description="ar_long fitted on 20 minutes of history instead of 5 "
+    "(assets/forecaster/ar_long_20min.json)",
+    distribution=True,
+    long_history=True,
+)
+register_forecaster(
     "kalman",
     "predictors.kalman:load_kalman",
     description="a Kalman filter on damped resonant modes per channel "

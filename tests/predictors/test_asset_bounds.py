@@ -78,7 +78,10 @@ def test_a_kalman_file_with_a_huge_periodogram_is_refused(tmp_path: Path) -> Non
 
 
 def test_the_shipped_files_are_inside_the_bounds() -> None:
+    from predictors.ar_long import load_ar_long_20min
+
     load_ar_long()
+    load_ar_long_20min()
     load_kalman()
     for name in ("linear_ss5.npz", "linear_irregular.npz"):
         load_linear_direct(asset_path("forecaster", name))

@@ -202,9 +202,12 @@ def report(args: Args) -> dict[str, Any]:
     start = time.perf_counter()
     for fam in args.families:
         arm = ship_class(FAMILIES[fam]["ship"]).flight_deck_lever_arm_m
-        wp = load_window_predictor(lever_arm=arm)
+        wp = load_window_predictor(args.forecaster, lever_arm=arm)
         scales = [wp.spread_scale, *[k for k in args.spread_scales if k != wp.spread_scale]]
-        others = {k: load_window_predictor(lever_arm=arm, spread_scale=k) for k in scales[1:]}
+        others = {
+            k: load_window_predictor(args.forecaster, lever_arm=arm, spread_scale=k)
+            for k in scales[1:]
+        }
         extra: dict[float, list[NDArray[np.float64]]] = {k: [] for k in scales[1:]}
         probs, labels, records = [], [], []
         for s in args.sea_states:

@@ -65,3 +65,17 @@ def test_an_env_flies_with_it() -> None:
         assert np.isfinite(obs).all()
     finally:
         env.close()
+
+
+def test_its_window_probability_is_fitted_and_reads_its_long_history() -> None:
+    from predictors import load_window_predictor, window_predictor_names
+
+    assert {"ar_long", "ar_long_20min"} <= set(window_predictor_names())
+    wp = load_window_predictor("ar_long_20min")
+    assert wp.spread_scale == 0.9 and wp.window == 2400 and wp.dt == 0.5
+    calm = np.zeros((2400, 3))
+    calm[:, 0] = 0.3 * np.sin(0.5 * 0.5 * np.arange(2400))  # heave only: never rolls
+    assert wp.probability(calm, 3.0) > 0.9
+    rolling = calm.copy()
+    rolling[:, 2] = 0.3 * np.sin(0.6 * 0.5 * np.arange(2400))  # ±17° of roll
+    assert wp.probability(rolling, 3.0) < 0.1

@@ -498,3 +498,8 @@ for _rule, _text in (
         _rule, _scripted(_rule), family="scripted", description=_text,
         env_kwargs={"forecaster": "ar_long", "forecast_spread": True},
     )  # fmt: skip
+register_policy(
+    "window_20min", _scripted("window"), family="scripted",
+    description="the window rule on ar_long_20min's forecast (20 minutes of history)",
+    env_kwargs={"forecaster": "ar_long_20min", "forecast_spread": True},
+)  # fmt: skip

@@ -21,20 +21,23 @@ def check_window_threshold(value: Any, name: str = "window_threshold") -> float:
 
 
 def window_predictor_for(facts: EnvFacts, who: str = "window", extra_s: float = 0.0) -> Any:
-    """The landing-window probability for an env: the shipped ``ar_long`` paths at the
-    env's pad and rest criteria (the window ``extra_s`` longer than the securing time);
-    ``ValueError`` (naming ``who``) when the observation lacks what it reads (the
-    ``ar_long`` forecast and its spread)."""
-    from predictors import load_window_predictor
+    """The landing-window probability for an env: the shipped paths of the env's
+    forecaster (``ar_long``, or another of :func:`predictors.window_predictor_names`) at
+    the env's pad and rest criteria (the window ``extra_s`` longer than the securing
+    time); ``ValueError`` (naming ``who``) when the observation lacks what it reads (such
+    a forecast and its spread)."""
+    from predictors import load_window_predictor, window_predictor_names
 
-    if not facts.layout.spread or facts.forecaster != "ar_long":
+    names = window_predictor_names()
+    if not facts.layout.spread or facts.forecaster not in names:
         raise ValueError(
-            f"{who}: {facts.env_id} must be built with forecaster='ar_long' and "
-            f"forecast_spread=True (got forecaster {facts.forecaster!r}, "
-            f"forecast_spread={facts.layout.spread})"
+            f"{who}: {facts.env_id} must be built with forecaster='ar_long' (or another "
+            f"with a window predictor: {', '.join(names)}) and forecast_spread=True (got "
+            f"forecaster {facts.forecaster!r}, forecast_spread={facts.layout.spread})"
         )
     c = facts.criteria
     wp = load_window_predictor(
+        facts.forecaster,
         lever_arm=facts.lever_arm,
         max_roll_rad=c.max_roll_rad,
         max_pitch_rad=c.max_pitch_rad,

@@ -549,7 +549,8 @@ def test_lpd_commits_on_a_quiet_deck_only(timing2: EnvFacts) -> None:
 
 
 def test_window_rule_needs_the_ar_long_spread(timing2: EnvFacts) -> None:
-    with pytest.raises(ValueError, match=r"window: .* forecaster='ar_long' and forecast_spread"):
+    named = r"window: .* forecaster='ar_long' \(or another with a window predictor: ar_long, "
+    with pytest.raises(ValueError, match=named + r"ar_long_20min\) and forecast_spread"):
         ScriptedPolicy("window", timing2)
     with pytest.raises(ValueError, match=r"window_threshold: a probability in \(0, 1\), got 1"):
         ScriptedPolicy("naive", timing2, window_threshold=1)

@@ -460,11 +460,9 @@ register_policy(
     "as a plain autoland does)",
 )
 register_policy(
-    "reactive",
-    _scripted("reactive"),
-    family="scripted",
+    "reactive", _scripted("reactive"), family="scripted",
     description="descend when the measured deck is at rest now",
-)
+)  # fmt: skip
 register_policy(
     "forecast",
     _scripted("forecast"),
@@ -486,20 +484,17 @@ register_policy(
     description="the classical quiescent-period baseline: descend when the Energy Index of "
     "the measured deck motion is low (no forecast)",
 )
-for _rule, _text in (
-    ("window", "descend when the landing-window probability of ar_long's forecast "
-     "distribution clears its threshold (no margin table)"),
-    ("window_margin", "the window rule with the touchdown's window widened for error in the "
-     "predicted touchdown time"),
-    ("window_confirm", "the window rule committing at a lower probability and confirming "
-     "at its own threshold in the descent's last seconds (waving off otherwise)"),
+for _name, _rule, _forecaster, _text in (
+    ("window", "window", "ar_long", "descend when the landing-window probability of "
+     "ar_long's forecast distribution clears its threshold (no margin table)"),
+    ("window_margin", "window_margin", "ar_long", "the window rule with the touchdown's "
+     "window widened for error in the predicted touchdown time"),
+    ("window_confirm", "window_confirm", "ar_long", "the window rule committing at a lower "
+     "probability and confirming at its own threshold in the descent's last seconds"),
+    ("window_20min", "window", "ar_long_20min", "the window rule on ar_long_20min's "
+     "forecast (20 minutes of history)"),
 ):  # fmt: skip
     register_policy(
-        _rule, _scripted(_rule), family="scripted", description=_text,
-        env_kwargs={"forecaster": "ar_long", "forecast_spread": True},
+        _name, _scripted(_rule), family="scripted", description=_text,
+        env_kwargs={"forecaster": _forecaster, "forecast_spread": True},
     )  # fmt: skip
-register_policy(
-    "window_20min", _scripted("window"), family="scripted",
-    description="the window rule on ar_long_20min's forecast (20 minutes of history)",
-    env_kwargs={"forecaster": "ar_long_20min", "forecast_spread": True},
-)  # fmt: skip

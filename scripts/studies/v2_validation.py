@@ -97,7 +97,7 @@ def _job(job: tuple[str, str, str, int, int, str]) -> dict[str, Any]:
     return {"variant": variant, "policy": policy, **res.record()}
 
 
-REPORTING_SEEDS = (4099, 6151, 8513, 9371)
+REPORTING_SEEDS = (4099, 6151, 8513, 9371, 2719)
 """The v2 reporting seed and the held-out families' (README): never a choice's."""
 
 

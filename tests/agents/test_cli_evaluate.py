@@ -364,7 +364,7 @@ def test_demo_prints_one_table_per_env_newest_ids_first(demo_run: tuple[Path, st
     assert [{row[1] for row in t} for t in tables] == [{e} for e in DEMO_ORDER]
     scripted = [
         *("naive", "reactive", "forecast", "oracle", "lpd"),
-        *("window", "window_margin", "window_confirm"),
+        *("window", "window_margin", "window_confirm", "window_20min"),
     ]
     assert [[row[0] for row in t] for t in tables[:2]] == [scripted, scripted]
     # the shipped agents trained for a v0 id fly in its table, and only there

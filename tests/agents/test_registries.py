@@ -163,7 +163,10 @@ def test_a_misspelt_or_misplaced_registered_policy_is_an_error(
     argv = ["--episodes", "1", "--workers", "1", "--quiet"]
     err = _error(["evaluate", "--policy", "hold_tset", *argv], capsys)
     assert f"--policy: unknown name 'hold_tset'; did you mean '{POLICY}'?" in err
-    scripted = "naive, reactive, forecast, oracle, lpd, window, window_margin, window_confirm"
+    scripted = (
+        "naive, reactive, forecast, oracle, lpd, window, window_margin, window_confirm, "
+        "window_20min"
+    )
     assert f"allowed: {scripted}, {POLICY}, " in err
     err = _error(["evaluate", "--policy", POLICY, "--env", "ShipLanding/Landing-v0", *argv], capsys)
     assert f"--policy {POLICY}: flies only on {POLICY_ENV}, not in --env" in err
@@ -209,7 +212,8 @@ def test_the_scripted_rules_are_the_scripted_family() -> None:
     from agents.policies.scripted import RULES
 
     scripted = [e for e in policy_entries() if e.family == "scripted"]
-    assert tuple(e.name for e in scripted) == RULES
+    # every rule, in its order, then the rules on another forecaster (window_20min)
+    assert tuple(e.name for e in scripted) == (*RULES, "window_20min")
     assert all(not e.suits and e.path is None for e in scripted)
     assert [e.name for e in scripted if needs_oracle_forecast(e.name)] == ["oracle"]
 

@@ -79,3 +79,23 @@ def test_its_window_probability_is_fitted_and_reads_its_long_history() -> None:
     rolling = calm.copy()
     rolling[:, 2] = 0.3 * np.sin(0.6 * 0.5 * np.arange(2400))  # ±17° of roll
     assert wp.probability(rolling, 3.0) < 0.1
+
+
+def test_window_20min_is_the_window_rule_on_its_env() -> None:
+    from agents.policies.registry import make_policy, policy_env_kwargs
+
+    kwargs = policy_env_kwargs("window_20min")
+    assert kwargs == {"forecaster": "ar_long_20min", "forecast_spread": True}
+    env: Any = gym.make("ShipLanding/Timing-v2", wind=None, sea="ship_sea", **kwargs)
+    try:
+        policy: Any = make_policy("window_20min", env)
+        assert policy.rule == "window" and policy._window.forecaster.window == 2400
+        obs, _ = env.reset(seed=5)
+        assert int(policy.predict(obs)[0]) in (0, 1)
+    finally:
+        env.close()
+    plain: Any = gym.make("ShipLanding/Timing-v2", forecaster="ar_long", forecast_spread=True)
+    try:
+        assert make_policy("window", plain)._window.forecaster.window == 600  # type: ignore[attr-defined]
+    finally:
+        plain.close()

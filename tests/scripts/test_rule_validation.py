@@ -13,7 +13,7 @@ from scripts.studies import rule_validation as rv
 def test_the_reporting_seeds_are_refused() -> None:
     from scripts.studies import v2_validation as v2v
 
-    assert rv.REPORTING_SEEDS == (4099, 6151, 8513, 9371)  # every one the README names
+    assert rv.REPORTING_SEEDS == (4099, 6151, 8513, 9371, 2719)  # every one the README names
     for seed in rv.REPORTING_SEEDS:
         with pytest.raises(ValueError, match="--seed: .* reporting seed"):
             rv.main(rv.Args(rule="window_margin", seed=seed))

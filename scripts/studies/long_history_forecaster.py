@@ -27,14 +27,10 @@ from typing import Any
 import numpy as np
 import tyro
 
-ROOT = Path(__file__).resolve().parents[2]
-if str(ROOT) not in sys.path:
-    sys.path.insert(0, str(ROOT))
-
-from agents.evaluation.provenance import provenance  # noqa: E402
-from scripts._records import write_text  # noqa: E402
-from scripts.studies.family_forecasters import sea_record  # noqa: E402
-from scripts.studies.window_calibration import SEED0  # noqa: E402
+from agents.evaluation.provenance import provenance
+from scripts._records import write_text
+from scripts.studies.family_forecasters import ROOT, sea_record
+from scripts.studies.window_calibration import SEED0
 
 
 @dataclass

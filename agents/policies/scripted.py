@@ -329,8 +329,7 @@ class ScriptedPolicy:
         if not landing_centred(o, self.flight):
             return 0
         touchdown_in = descent_touchdown_in_s(o, self.facts, self.flight)
-        late = touchdown_in <= self.confirm_lead_s  # window_confirm: the confirmation
-        return int(self.allows_landing(o, touchdown_in, None if late else self.commit_threshold))
+        return int(self.allows_landing(o, touchdown_in, self._threshold_at(touchdown_in)))
 
     def _on_station(self, o: Any) -> bool:
         """Timing-v2: commit only from a steady hover on station (height within
@@ -357,8 +356,13 @@ class ScriptedPolicy:
         if float(o.pos_rel_pad_m[2]) - f.touchdown_height_m <= f.wave_off_height_m:
             return False
         remaining = max(f.descent_duration_s - float(o.descent_elapsed_s), 0.0)
-        late = remaining <= self.confirm_lead_s
-        return not self.allows_landing(o, remaining, None if late else self.commit_threshold)
+        return not self.allows_landing(o, remaining, self._threshold_at(remaining))
+
+    def _threshold_at(self, touchdown_in_s: float) -> float | None:
+        """The window probability a descent needs with the touchdown ``touchdown_in_s``
+        away: :attr:`commit_threshold` until ``confirm_lead_s`` before it, then the
+        confirmation's (``None``: :attr:`window_threshold`); one threshold for ``window``."""
+        return None if touchdown_in_s <= self.confirm_lead_s else self.commit_threshold
 
     def allows_landing(self, o: Any, touchdown_in_s: float, threshold: float | None = None) -> bool:
         """Whether the rule lets a touchdown happen ``touchdown_in_s`` from now (the

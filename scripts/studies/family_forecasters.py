@@ -42,8 +42,7 @@ if str(ROOT) not in sys.path:
 from agents.evaluation.provenance import provenance  # noqa: E402
 from agents.jsontext import json_text  # noqa: E402
 from scripts._records import write_text  # noqa: E402
-from scripts.studies.irregular_data import measure  # noqa: E402
-from scripts.studies.window_calibration import FAMILIES, ORIGIN_SPACING_S, TRAINING, sea  # noqa: E402
+from scripts.studies.window_calibration import FAMILIES, TRAINING, sea, sea_records  # noqa: E402
 
 LIMIT = "per_sea_limit"
 """The reference name: :class:`~scripts.studies.irregular_benchmark.PerSeaLimit`, 96 s."""
@@ -120,13 +119,7 @@ def sea_record(
     """Histories ``(origins, window, 3)``, true futures ``(origins, HORIZON, 3)`` and
     the sea's sampled true motion, as ``window_calibration.forecasts`` builds them."""
     model, seed = sea(family, split, sea_state, i)
-    spacing = int(round(ORIGIN_SPACING_S / DT))
-    n = window + spacing * (origins - 1) + HORIZON
-    truth = model.motion(100.0 + DT * np.arange(n))
-    measured = measure(truth, seed)
-    ends = [window + spacing * k for k in range(origins)]
-    hist = np.stack([measured[e - window : e] for e in ends])
-    fut = np.stack([truth[e : e + HORIZON] for e in ends])
+    hist, fut, truth, _ = sea_records(model, seed, DT, window, HORIZON, origins)
     return hist, fut, truth
 
 

@@ -107,22 +107,31 @@ def sea(family: str, split: str, sea_state: int, i: int) -> tuple[Any, int]:
     return deck_model("ship_sea", rng=rng, sea_state=sea_state, wind_from_deg=wind, **opts), seed
 
 
-def forecasts(
-    model: Any, seed: int, forecaster: Any, origins: int
+def sea_records(
+    model: Any, seed: int, dt: float, window: int, horizon: int, origins: int
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
-    """Means, spreads, truths (origins, horizon, 3) and the last samples' times."""
-    dt, window, horizon = forecaster.dt, forecaster.window, forecaster.horizon
+    """One sea's noisy histories ``(origins, window, 3)``, true futures ``(origins,
+    horizon, 3)``, sampled true motion and the last history samples' times: ``origins``
+    forecast origins 15 s apart after the first full history, from 100 s on."""
     spacing = int(round(ORIGIN_SPACING_S / dt))
     n = window + spacing * (origins - 1) + horizon
-    t0 = 100.0
-    times = t0 + dt * np.arange(n)
+    times = 100.0 + dt * np.arange(n)
     truth = model.motion(times)
     measured = measure(truth, seed)
     ends = [window + spacing * k for k in range(origins)]  # history rows [end − window, end)
     hist = np.stack([measured[e - window : e] for e in ends])
-    mean, std = forecaster.predict_distribution(hist)
     fut = np.stack([truth[e : e + horizon] for e in ends])
     last = np.array([times[e - 1] for e in ends])
+    return hist, fut, truth, last
+
+
+def forecasts(
+    model: Any, seed: int, forecaster: Any, origins: int
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Means, spreads, truths (origins, horizon, 3) and the last samples' times."""
+    f = forecaster
+    hist, fut, _, last = sea_records(model, seed, f.dt, f.window, f.horizon, origins)
+    mean, std = forecaster.predict_distribution(hist)
     return np.asarray(mean), np.asarray(std), fut, last
 
 

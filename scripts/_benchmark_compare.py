@@ -22,6 +22,8 @@ __all__ = [
     "BLAS_ENV",
     "PEER_NAMES",
     "TARGET_ID",
+    "TARGET_BATCH_RATIO",
+    "TARGET_ENGINE_SHARE",
     "TARGET_RATIOS",
     "TARGET_RESET_MS",
     "Worker",
@@ -48,8 +50,13 @@ BLAS_ENV: dict[str, str] = {
 
 TARGET_ID = "ShipLanding/LandingIrregular-v2"
 """The id the speed targets are set for (every part on)."""
-TARGET_RATIOS: dict[str, float] = {"pyflyt": 5.0, "gpd": 1.5}
-"""Step rate targets of ``TARGET_ID`` over each peer's (medians)."""
+TARGET_RATIOS: dict[str, float] = {"pyflyt": 10.0, "gpd": 3.0}
+"""Step rate targets of ``TARGET_ID`` over each peer's (medians): the speed issue's
+10× and 3× (an earlier round asked 5× and 1.5×)."""
+TARGET_ENGINE_SHARE = 0.30
+"""The physics engine's target share of ``TARGET_ID``'s step (the per-part table)."""
+TARGET_BATCH_RATIO = 2.0
+"""A vectorised batch of 32 envs against 32 separate envs in one process."""
 TARGET_RESET_MS = 5.0
 """Reset time target of our ids."""
 PEER_NAMES: dict[str, str] = {"pyflyt": "PyFlyt", "gpd": "gym-pybullet-drones"}

@@ -1,7 +1,9 @@
 """Where one step of a ShipLanding env goes (``scripts/benchmark.py
---profile-parts``): the exclusive wall time of each part of ``step`` (physics,
-controller, sensing, forecaster, ...), timed by wrapping the unwrapped env's bound
-methods on the instance, so the env code is unchanged.
+--profile-parts``): the exclusive wall time of each part of ``step`` (the physics
+engine, the substep loop, controller, sensors, estimation, forecaster, wind,
+aerodynamics, deck, observation, ...), timed by wrapping the unwrapped env's bound
+methods on the instance and PyBullet's functions on its module for the duration, so
+the env code is unchanged.
 """
 
 from __future__ import annotations
@@ -15,16 +17,37 @@ import gymnasium as gym
 
 from predictors._validation import check_integer
 from scripts.reference_benchmark import timed_steps, zero_action
+from ship_landing_env.sim.quiet import silenced_fds
 
-__all__ = ["PARTS", "PART_LABELS", "PartTimer", "profile_all", "profile_parts"]
+with silenced_fds():  # importing pybullet prints its build-time banner (fd 2)
+    import pybullet as pb
+
+__all__ = [
+    "ENGINE_CALLS",
+    "PARTS",
+    "PART_LABELS",
+    "PartTimer",
+    "owner_of",
+    "profile_all",
+    "profile_parts",
+]
 
 
 PARTS: tuple[tuple[str, str, str], ...] = (
     ("physics", "world", "step"),
     ("controller", "", "_controller_command"),
     ("sensing", "", "_sense"),
+    ("estimation", "sensing.nav_filter", "propagate"),
+    ("estimation", "sensing.nav_filter", "update"),
+    ("estimation", "sensing.nav_filter", "estimate"),
+    ("estimation", "sensing.rel_filter", "update"),
+    ("estimation", "sensing.rel_filter", "estimate"),
+    ("estimation", "sensing.pad_filter", "update"),
+    ("estimation", "sensing.pad_filter", "estimate"),
     ("forecaster", "observer", "_forecast"),
     ("air force", "", "_air_force"),
+    ("wind", "wind", "velocity_at"),
+    ("wind", "wind", "anemometer"),
     ("deck", "", "_move_deck"),
     ("deck", "", "_deck_poses"),
     ("observation", "", "_observe"),
@@ -35,15 +58,34 @@ PARTS: tuple[tuple[str, str, str], ...] = (
     ("reward", "", "_terminal_reward"),
 )
 """``(part, owner, method)``: the bound methods timed by ``profile_parts``; owner ""
-is the unwrapped env, else the env's attribute of that name (``world.step`` is
-``World.step``, ``observer._forecast`` the forecaster's call inside ``_sense``)."""
+is the unwrapped env, else the env's attribute of that dotted name (``world.step``
+is ``World.step``, ``observer._forecast`` the forecaster's call inside ``_sense``,
+``sensing.nav_filter`` the v2 navigation filter); an id without the attribute has
+no such part."""
+
+ENGINE_CALLS: tuple[str, ...] = (
+    "stepSimulation",
+    "applyExternalForce",
+    "applyExternalTorque",
+    "resetBasePositionAndOrientation",
+    "resetBaseVelocity",
+    "getBasePositionAndOrientation",
+    "getBaseVelocity",
+    "getContactPoints",
+)
+"""The PyBullet functions a step calls, timed together as the "engine" part: the
+physics engine's own time, wherever in the step the call is made (``World.step``'s
+substeps, the deck's pose, the truth's read of the UAV state)."""
 
 PART_LABELS: dict[str, str] = {
-    "physics": "physics (`World.step`)",
+    "engine": "physics engine (the step's PyBullet calls, wherever made)",
+    "physics": "physics substep loop (`World.step`, less its PyBullet calls)",
     "controller": "controller (`_controller_command`)",
-    "sensing": "sensing (`_sense`, less the forecaster)",
+    "sensing": "sensors (`_sense`, less the estimation and the forecaster)",
+    "estimation": "estimation (the navigation and pad filters, called by `_sense`)",
     "forecaster": "forecaster (`DeckObserver._forecast`, called by `_sense`)",
-    "air force": "air force (`_air_force`)",
+    "air force": "aerodynamics (`_air_force`, less the wind)",
+    "wind": "wind (`wind.velocity_at`, `wind.anemometer`)",
     "deck": "deck (`_move_deck`, `_deck_poses`)",
     "observation": "observation (`_observe`)",
     "command": "command (`_command`: the action checked and scaled)",
@@ -106,18 +148,27 @@ def profile_parts(env_id: str, steps: int, seed: int) -> dict[str, Any]:
     plain = timed_steps(env, action, steps)[0]
     timer = PartTimer()
     for part, owner, name in PARTS:
-        timer.wrap(getattr(u, owner) if owner else u, name, part)
+        target = owner_of(u, owner)
+        if target is not None:
+            timer.wrap(target, name, part)
+    engine = {name: getattr(pb, name) for name in ENGINE_CALLS}
+    for name in ENGINE_CALLS:  # the module's functions: World reads them at every call
+        timer.wrap(pb, name, "engine")
     reset: Callable[..., Any] = env.reset
     total, t_step = 0.0, time.perf_counter
-    for _ in range(steps):
-        t = t_step()
-        _, _, term, trunc, _ = env.step(action[0])
-        total += t_step() - t
-        if term or trunc:
-            timer.on = False
-            reset()
-            timer.on = True
-    env.close()
+    try:
+        for _ in range(steps):
+            t = t_step()
+            _, _, term, trunc, _ = env.step(action[0])
+            total += t_step() - t
+            if term or trunc:
+                timer.on = False
+                reset()
+                timer.on = True
+    finally:
+        for name, fn in engine.items():
+            setattr(pb, name, fn)
+        env.close()
     per_step = {k: v / steps * 1e6 for k, v in timer.seconds.items()}
     step_us = total / steps * 1e6
     per_step["rest"] = step_us - sum(per_step.values())
@@ -128,6 +179,15 @@ def profile_parts(env_id: str, steps: int, seed: int) -> dict[str, Any]:
         "parts_us": per_step,
         "calls_per_step": {k: v / steps for k, v in timer.calls.items()},
     }
+
+
+def owner_of(obj: Any, dotted: str) -> Any:
+    """``obj.a.b`` for ``dotted`` ``"a.b"`` (``obj`` for ""), or None where one is missing."""
+    for name in dotted.split(".") if dotted else ():
+        obj = getattr(obj, name, None)
+        if obj is None:
+            return None
+    return obj
 
 
 def profile_all(env_ids: tuple[str, ...], steps: int, seed: int) -> dict[str, Any]:

@@ -7,13 +7,21 @@ from __future__ import annotations
 
 from typing import Any
 
-from scripts._benchmark_compare import PEER_NAMES, TARGET_ID, TARGET_RATIOS, TARGET_RESET_MS
+from scripts._benchmark_compare import (
+    PEER_NAMES,
+    TARGET_BATCH_RATIO,
+    TARGET_ENGINE_SHARE,
+    TARGET_ID,
+    TARGET_RATIOS,
+    TARGET_RESET_MS,
+)
 from scripts._benchmark_profile import PART_LABELS
 
 __all__ = [
     "HEADLINE_COMMAND",
     "comparison_notes",
     "comparison_rows",
+    "in_process_rows",
     "markdown",
     "parts_table",
 ]
@@ -61,6 +69,7 @@ def markdown(res: dict[str, Any]) -> str:
         )
     )
     rows += comparison_rows(res)
+    rows += in_process_rows(res.get("in_process"))
     lines = [
         f"`{res['env_id']}`, forecaster `{res['forecaster']}`"
         f"{' with forecast_spread=True' if res.get('forecast_spread') else ''}, "
@@ -84,6 +93,27 @@ def markdown(res: dict[str, Any]) -> str:
         _command_line(res.get("command")),
     ]
     return "\n".join(lines) + "\n"
+
+
+def in_process_rows(inproc: dict[str, Any] | None) -> list[tuple[str, str, str]]:
+    """The yardstick of a vectorised batch: N separate envs of the target id in one
+    process, as Gymnasium's SyncVectorEnv and as a plain loop (env steps per second)."""
+    if not inproc:
+        return []
+    rows = []
+    for n, sync in inproc["sync"].items():
+        loop = inproc["loop"][n]
+        target = f"a batch of 32: ≥ {TARGET_BATCH_RATIO:g}× this" if n == "32" else ""
+        rows.append(
+            (
+                f"`{inproc['env_id']}`, {n} separate env{'s' if n != '1' else ''} in one "
+                "process, zero actions: SyncVectorEnv / a plain loop",
+                f"{sync:,.0f} / {loop:,.0f} env steps/s "
+                f"({1e6 / sync:.0f} / {1e6 / loop:.0f} µs per env step)",
+                target,
+            )
+        )
+    return rows
 
 
 def _rate(f: dict[str, Any], reset_digits: int) -> str:
@@ -170,9 +200,10 @@ def parts_table(profiles: dict[str, Any]) -> list[str]:
     steps = ", ".join(f"{profiles[i]['steps']:,}" for i in ids)
     head = (
         f"Where one zero-action step goes (`--profile-parts`, {steps} steps): the exclusive "
-        "time of each method, wrapped with a timer on the unwrapped env's instance (a "
-        "method's time less that of the wrapped methods it calls); the last row is the "
-        "whole `env.step` with the timers, and in brackets without them (measured first)."
+        "time of each method, wrapped with a timer on the unwrapped env's instance, and of "
+        "PyBullet's functions, wrapped on its module (a call's time less that of the "
+        "wrapped calls it makes); the last row is the whole `env.step` with the timers, and "
+        "in brackets without them (measured first)."
     )
     lines = [
         head,
@@ -191,6 +222,14 @@ def parts_table(profiles: dict[str, Any]) -> list[str]:
         f"{profiles[i]['step_us']:.1f} ({profiles[i]['step_us_unwrapped']:.1f})" for i in ids
     )
     lines += [f"| whole step (without the timers) | {total} |", ""]
+    target = profiles.get(TARGET_ID)
+    if target is not None and "engine" in target["parts_us"]:
+        share = target["parts_us"]["engine"] / target["step_us"]
+        lines += [
+            f"The physics engine's share of a `{TARGET_ID}` step: {share:.0%} "
+            f"(target ≥ {TARGET_ENGINE_SHARE:.0%}).",
+            "",
+        ]
     return lines
 
 

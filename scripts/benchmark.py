@@ -53,7 +53,7 @@ from scripts._benchmark_report import (
     markdown,
     parts_table,
 )
-from scripts.reference_benchmark import step_rate
+from scripts.reference_benchmark import step_rate, zero_action
 from ship_landing_env import ENV_IDS
 from ship_landing_env.envs.base import ShipLandingBase
 
@@ -75,6 +75,7 @@ __all__ = [
     "comparison_notes",
     "comparison_rows",
     "forecaster_cost_us",
+    "in_process_rates",
     "invoked_command",
     "main",
     "make",
@@ -132,6 +133,10 @@ class Args:
     """Resets timed per env and round."""
     peer_control_hz: int = 30
     """Peers' control Hz at 240 Hz physics (PyFlyt agent_hz, HoverAviary ctrl_freq; 0: default)."""
+    batch_envs: tuple[int, ...] = (1, 8, 32)
+    """Sizes N of the in-process yardstick: N separate envs of the target id in one process."""
+    batch_steps: int = 100
+    """Vector steps timed per size (after 20 untimed ones)."""
     profile_parts: tuple[str, ...] = ENV_IDS
     """Ids whose zero-action step is split into its parts (default every id)."""
     profile_steps: int = 3_000
@@ -212,6 +217,48 @@ def vec_throughput(
         venv.close()
 
 
+def in_process_rates(env_id: str, sizes: tuple[int, ...], steps: int, seed: int) -> dict[str, Any]:
+    """Env steps per second of N separate envs of ``env_id`` in one process, for each N
+    of ``sizes``: Gymnasium's ``SyncVectorEnv`` (``gym.make_vec`` with
+    ``vectorization_mode="sync"``, its autoreset) and a plain loop over N ``gym.make``
+    envs (reset on episode end), zero actions. The yardstick of a vectorised batch."""
+    steps = check_integer("batch_steps", steps, 1)
+    out: dict[str, Any] = {"env_id": env_id, "steps": steps, "sync": {}, "loop": {}}
+    for n in sizes:
+        n = check_integer("batch_envs", n, 1, 256)
+        venv = gym.make_vec(env_id, num_envs=n, vectorization_mode="sync")
+        try:
+            venv.reset(seed=seed)
+            zero = zero_action(venv.action_space)
+            for _ in range(20):
+                venv.step(zero)
+            t = time.perf_counter()
+            for _ in range(steps):
+                venv.step(zero)
+            out["sync"][str(n)] = n * steps / (time.perf_counter() - t)
+        finally:
+            venv.close()
+        envs = [gym.make(env_id) for _ in range(n)]
+        try:
+            one = zero_action(envs[0].action_space)
+            for k, e in enumerate(envs):
+                e.reset(seed=seed + k)
+            elapsed = 0.0
+            for i in range(20 + steps):
+                t = time.perf_counter()
+                for e in envs:
+                    _, _, term, trunc, _ = e.step(one)
+                    if term or trunc:
+                        e.reset()
+                if i >= 20:
+                    elapsed += time.perf_counter() - t
+            out["loop"][str(n)] = n * steps / elapsed
+        finally:
+            for e in envs:
+                e.close()
+    return out
+
+
 def compare(args: Args) -> tuple[dict[str, Any] | None, dict[str, dict[str, Any]]]:
     """Our ``compare_ids`` and the peers, each in its own worker, timed with zero
     actions in ``rounds`` interleaved rounds (the order rotated by one per round).
@@ -278,6 +325,11 @@ def main(args: Args) -> dict[str, Any]:
     res["comparison"], peers = compare(args)
     res["reference"] = peers.get("pyflyt")
     res["reference_gpd"] = peers.get("gpd")
+    res["in_process"] = (
+        in_process_rates(TARGET_ID, args.batch_envs, args.batch_steps, args.seed)
+        if args.batch_envs
+        else None
+    )
     res["profile_parts"] = profile_all(args.profile_parts, args.profile_steps, args.seed)
     res["provenance"] = provenance()
     res["machine"] = {

@@ -276,10 +276,14 @@ def make_env(args: Args, rank: int, seed: int, full_episodes: bool = False) -> C
 def _vec_env(args: Args, n: int, seed: int) -> Any:
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
+    from agents.training.vec_rewards import Float32Rewards
+
     thunks = [make_env(args, i, seed) for i in range(n)]
+    # float32 rewards from either backend (SubprocVecEnv's are float64); every vec env
+    # gets the same wrapper so that the training and eval envs' stacks match
     if n > 1 and args.vec_env == "subproc":
-        return SubprocVecEnv(thunks, start_method="spawn")
-    return DummyVecEnv(thunks)
+        return Float32Rewards(SubprocVecEnv(thunks, start_method="spawn"))
+    return Float32Rewards(DummyVecEnv(thunks))
 
 
 def main(args: Args) -> Path:

@@ -10,7 +10,13 @@ this process, with one BLAS and one torch thread, and reports:
 - ``policy_sha256``: a SHA-256 of the trained policy's parameters (every tensor of
   the saved ``policy.pth``, in name order). Two commits that give the same digest
   trained the same agent bit for bit, so a speed change that keeps it keeps the
-  learning curve exactly.
+  learning curve exactly;
+- ``split_s``: where the wall time went: the env's own steps (``ShipLandingBase.step``),
+  the wrapper around them (the vector env's ``step_wait`` less those steps), the
+  policy's forward passes in the rollouts, PPO's updates, and the rest (building the
+  envs and the model, the rollout buffer, saving). With ``--vec-env subproc`` the env
+  steps run in the workers and are not split out. How much faster the recipe can get
+  when only the env gets faster is ``wall / (wall - env)``.
 
 Run: ``python -m scripts.studies.train_speed`` (about a minute on 2 cores; run it at two
 commits to compare, on a quiet machine).
@@ -29,6 +35,8 @@ import json  # noqa: E402
 import tempfile  # noqa: E402
 import time  # noqa: E402
 import zipfile  # noqa: E402
+from collections.abc import Iterator  # noqa: E402
+from contextlib import contextmanager  # noqa: E402
 from dataclasses import dataclass  # noqa: E402
 from pathlib import Path  # noqa: E402
 from typing import Any  # noqa: E402
@@ -79,6 +87,58 @@ def policy_digest(model_zip: Path) -> str:
     return h.hexdigest()
 
 
+@contextmanager
+def _split_timers() -> Iterator[dict[str, float]]:
+    """Sums of the wall time of a few methods (on their classes, for the duration of
+    the block): the env's steps, the vector env's steps, the policy's forward, PPO's
+    updates. Timing changes nothing they compute."""
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.policies import ActorCriticPolicy
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    from ship_landing_env.envs.base import ShipLandingBase
+
+    seconds: dict[str, float] = {}
+    timed = (
+        (ShipLandingBase, "step", "env"),
+        (DummyVecEnv, "step_wait", "vec_env"),
+        (ActorCriticPolicy, "forward", "policy"),
+        (PPO, "train", "update"),
+    )
+    saved = [(cls, name, cls.__dict__[name]) for cls, name, _ in timed]
+
+    def wrap(fn: Any, key: str) -> Any:
+        def timer(*a: Any, **kw: Any) -> Any:
+            t = time.perf_counter()
+            try:
+                return fn(*a, **kw)
+            finally:
+                seconds[key] = seconds.get(key, 0.0) + time.perf_counter() - t
+
+        return timer
+
+    for cls, name, key in timed:
+        setattr(cls, name, wrap(cls.__dict__[name], key))
+    try:
+        yield seconds
+    finally:
+        for cls, name, fn in saved:
+            setattr(cls, name, fn)
+
+
+def _split(seconds: dict[str, float], wall: float) -> dict[str, float]:
+    """The wall time in parts (s): env steps, the wrapper, policy, update, rest."""
+    env, vec = seconds.get("env", 0.0), seconds.get("vec_env", 0.0)
+    parts = {
+        "env_steps": env,
+        "wrapper": max(vec - env, 0.0),
+        "policy_forward": seconds.get("policy", 0.0),
+        "ppo_update": seconds.get("update", 0.0),
+    }
+    parts["rest"] = wall - sum(parts.values())
+    return {k: round(v, 2) for k, v in parts.items()}
+
+
 def main(args: Args) -> dict[str, Any]:
     check_integer("timesteps", args.timesteps, 1, 10**8)
     check_integer("n_steps", args.n_steps, 2, 10**6)
@@ -92,9 +152,10 @@ def main(args: Args) -> dict[str, Any]:
             "--n-envs", str(args.n_envs), "--vec-env", args.vec_env,
         ]  # fmt: skip
         targs = tyro.cli(train_agent.Args, args=[*argv, "--out", tmp])
-        t = time.perf_counter()
-        out = train_agent.main(targs)
-        wall = time.perf_counter() - t
+        with _split_timers() as seconds:
+            t = time.perf_counter()
+            out = train_agent.main(targs)
+            wall = time.perf_counter() - t
         digest = policy_digest(out / "model.zip")
     res = {
         "recipe": " ".join(argv),
@@ -103,11 +164,14 @@ def main(args: Args) -> dict[str, Any]:
         "wall_s": round(wall, 2),
         "decisions_per_s": round(args.timesteps / wall, 1),
         "policy_sha256": digest,
+        "split_s": _split(seconds, wall),
     }
     print(
         f"{args.timesteps} decisions in {wall:.1f} s: {res['decisions_per_s']} decisions/s; "
         f"policy {digest[:16]}"
     )
+    split = _split(seconds, wall)
+    print("  where the time went (s): " + ", ".join(f"{k} {v}" for k, v in split.items()))
     if args.json_out is not None:
         args.json_out.parent.mkdir(parents=True, exist_ok=True)
         args.json_out.write_text(json.dumps(res, indent=2) + "\n")

@@ -14,9 +14,15 @@ import pytest
 
 from scripts import benchmark as bench
 from scripts import reference_benchmark as ref
+from scripts._benchmark_profile import ENGINE_CALLS, owner_of
 from scripts.studies import landing_gif as gif
+from ship_landing_env.sim.quiet import silenced_fds
+
+with silenced_fds():
+    import pybullet as pb
 
 ROOT = Path(__file__).resolve().parents[2]
+STEP_SIMULATION = pb.stepSimulation
 
 
 @pytest.mark.slow
@@ -32,6 +38,8 @@ def test_benchmark_writes_json_and_markdown(tmp_path: Path) -> None:
         compare_resets=1,
         profile_parts=("ShipLanding/Landing-v0",),
         profile_steps=30,
+        batch_envs=(1, 2),
+        batch_steps=2,
         out_json=tmp_path / "b.json",
         out_md=tmp_path / "b.md",
     )
@@ -49,7 +57,13 @@ def test_benchmark_writes_json_and_markdown(tmp_path: Path) -> None:
     md = (tmp_path / "b.md").read_text()
     assert "| Reset |" in md
     assert "Not timed: `ShipLanding/NoSuchId-v9` (not registered)" in md
-    assert "| physics (`World.step`) |" in md and "zero actions, 2 interleaved rounds" in md
+    assert "| physics substep loop (`World.step`, less its PyBullet calls) |" in md
+    assert "| physics engine (the step's PyBullet calls, wherever made) |" in md
+    assert "zero actions, 2 interleaved rounds" in md
+    inproc = saved["in_process"]
+    assert inproc["env_id"] == bench.TARGET_ID and set(inproc["sync"]) == {"1", "2"}
+    assert all(v > 0 for v in [*inproc["sync"].values(), *inproc["loop"].values()])
+    assert f"| `{bench.TARGET_ID}`, 2 separate envs in one process" in md
     assert f"Command: `{bench.HEADLINE_COMMAND}`" in md  # not run from the command line
     other = bench.markdown({**res, "command": "python -m scripts.benchmark --steps 500"})
     assert other.rstrip().endswith("Command: `python -m scripts.benchmark --steps 500`.")
@@ -68,10 +82,11 @@ def test_benchmark_times_the_spread_path(tmp_path: Path) -> None:
     args = bench.Args(
         env_id="ShipLanding/Timing-v1", forecaster="lstm_sea", forecast_spread=True, steps=200,
         resets=2, vec_steps=10, vec_envs=(1,), extra_env_ids=(), compare_ids=(), profile_parts=(),
-        out_json=tmp_path / "s.json", out_md=tmp_path / "s.md",
+        batch_envs=(), out_json=tmp_path / "s.json", out_md=tmp_path / "s.md",
     )  # fmt: skip
     res = bench.main(args)
     assert res["forecast_spread"] is True and res["comparison"] is None
+    assert res["in_process"] is None
     assert "forecaster `lstm_sea` with forecast_spread=True" in (tmp_path / "s.md").read_text()
 
 
@@ -192,29 +207,53 @@ def test_part_timer_counts_nested_time_once() -> None:
 def test_profile_parts_of_a_step() -> None:
     prof = bench.profile_parts("ShipLanding/Landing-v0", 60, 0)
     parts = prof["parts_us"]
-    assert set(parts) == {*bench.PART_LABELS}
-    assert all(v > 0 for v in parts.values())
+    assert set(parts) <= {*bench.PART_LABELS} and "estimation" not in parts  # v0: no filters
+    assert all(v > 0 for k, v in parts.items() if k != "wind")  # v0 flies in still air
     assert sum(parts.values()) == pytest.approx(prof["step_us"])
     calls = prof["calls_per_step"]
     assert calls["physics"] == calls["controller"] == calls["observation"] == 1.0
+    assert calls["wind"] == 0.0
+    # 8 substeps of force, torque and stepSimulation, plus the UAV's pose and velocity
+    assert calls["engine"] >= 26.0
     # v0: a forecast per 0.5 s sample at 30 Hz control, one in 15 steps
     assert calls["forecaster"] == pytest.approx(1 / 15, abs=0.02)
     assert prof["step_us_unwrapped"] > 0
+    assert pb.stepSimulation is STEP_SIMULATION  # PyBullet's own functions are back
+
+
+def test_profile_parts_of_a_v2_step() -> None:
+    """The v2 parts: the navigation and pad filters, and the wind with its anemometer."""
+    prof = bench.profile_parts("ShipLanding/LandingIrregular-v2", 40, 0)
+    parts, calls = prof["parts_us"], prof["calls_per_step"]
+    assert set(parts) == {*bench.PART_LABELS}
+    assert all(v > 0 for v in parts.values())
+    assert calls["wind"] == 3.0  # the air at the UAV, the anemometer for control and obs
+    assert calls["estimation"] >= 4.0  # propagate, update, estimate; the pad filter's
 
 
 def test_wrapped_env_steps_as_before() -> None:
     """Wrapping the parts changes no number the env computes."""
-    envs = [gym.make("ShipLanding/Landing-v0") for _ in range(2)]
+    envs = [gym.make("ShipLanding/LandingIrregular-v2") for _ in range(2)]
     timer = bench.PartTimer()
     u = envs[1].unwrapped
     for _, owner, name in bench.PARTS:
-        assert timer.wrap(getattr(u, owner) if owner else u, name, name)
-    obs = [e.reset(seed=5)[0] for e in envs]
-    action = np.array([0.3, -0.2, -0.5, 0.1], dtype=np.float32)
-    for _ in range(40):
-        obs = [e.step(action)[0] for e in envs]
+        target = owner_of(u, owner)
+        if target is not None:
+            assert timer.wrap(target, name, name)
+    engine = {name: getattr(pb, name) for name in ENGINE_CALLS}
+    try:
+        for name in ENGINE_CALLS:
+            assert timer.wrap(pb, name, "engine")
+        obs = [e.reset(seed=5)[0] for e in envs]
+        action = np.array([0.3, -0.2, -0.5, 0.1], dtype=np.float32)
+        for _ in range(40):
+            obs = [e.step(action)[0] for e in envs]
+    finally:
+        for name, fn in engine.items():
+            setattr(pb, name, fn)
     np.testing.assert_array_equal(obs[0], obs[1])
-    assert timer.calls["step"] == 40
+    assert timer.calls["step"] == timer.calls["propagate"] == 40
+    assert timer.calls["engine"] >= 2 * 40 * 26  # both envs' PyBullet calls
 
 
 def test_reference_benchmark_times_one_env_once(

@@ -224,3 +224,40 @@ def test_init_from_a_damaged_statistics_file_is_one_line_naming_it(
     (tmp_path / "m_vecnormalize.pkl").write_bytes(b"not a pickle")
     with pytest.raises(ValueError, match=r"m_vecnormalize.pkl is not readable VecNormalize"):
         init_files(Args(init_from=str(tmp_path / "m.zip")), object(), tmp_path, lambda: None)
+
+
+@pytest.mark.slow
+def test_subprocess_envs_train_the_same_agent(tmp_path: Path) -> None:
+    """``--vec-env subproc`` trains the agent ``dummy`` trains from the same seed, bit for
+    bit: SB3's SubprocVecEnv hands float64 rewards to VecNormalize where DummyVecEnv hands
+    float32 ones, so ``_vec_env`` casts them (before, the two digests differed)."""
+    from scripts.studies.train_speed import policy_digest
+
+    digests = {}
+    for backend in ("dummy", "subproc"):
+        args = Args(
+            env_id="ShipLanding/Landing-v2", wrapper="vertical", timesteps=128, n_envs=2,
+            n_steps=64, batch_size=32, n_epochs=1, eval_freq=0, curve_episodes=0,
+            checkpoint_freq=0, env_kwargs=TINY, out=str(tmp_path / backend), progress=False,
+            tensorboard=False, seed=4, vec_env=backend,
+        )  # fmt: skip
+        digests[backend] = policy_digest(main(args) / "model.zip")
+    assert digests["dummy"] == digests["subproc"]
+
+
+def test_float32_rewards_casts_only_the_rewards() -> None:
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    from agents.training.vec_rewards import Float32Rewards
+
+    class Float64Rewards(DummyVecEnv):  # what SubprocVecEnv's step_wait returns
+        def step_wait(self):  # type: ignore[no-untyped-def]
+            obs, rew, done, info = super().step_wait()
+            return obs, rew.astype(np.float64) + 0.1, done, info
+
+    venv = Float32Rewards(Float64Rewards([lambda: gym.make("CartPole-v1")]))
+    venv.seed(0)
+    obs = venv.reset()
+    obs2, rew, done, _ = venv.step(np.array([1]))
+    assert rew.dtype == np.float32 and rew[0] == np.float32(1.1)
+    assert obs.shape == obs2.shape == (1, 4) and done.dtype == bool

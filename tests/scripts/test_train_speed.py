@@ -45,3 +45,16 @@ def test_two_runs_of_the_recipe_learn_the_same_agent(tmp_path: Path) -> None:
     assert runs[0]["policy_sha256"] == runs[1]["policy_sha256"]
     assert runs[0]["decisions_per_s"] > 0 and (tmp_path / "0.json").exists()
     assert "--wrapper vertical" in runs[0]["recipe"]
+    split = runs[0]["split_s"]
+    assert set(split) == {"env_steps", "wrapper", "policy_forward", "ppo_update", "rest"}
+    assert split["env_steps"] > 0 and split["policy_forward"] > 0 and split["ppo_update"] > 0
+    assert sum(split.values()) == pytest.approx(runs[0]["wall_s"], abs=0.05)
+
+
+def test_the_timers_are_taken_off_again() -> None:
+    from ship_landing_env.envs.base import ShipLandingBase
+
+    before = ShipLandingBase.__dict__["step"]
+    with train_speed._split_timers() as seconds:
+        assert ShipLandingBase.__dict__["step"] is not before
+    assert ShipLandingBase.__dict__["step"] is before and seconds == {}

@@ -224,10 +224,12 @@ def parts_table(profiles: dict[str, Any]) -> list[str]:
     lines += [f"| whole step (without the timers) | {total} |", ""]
     target = profiles.get(TARGET_ID)
     if target is not None and "engine" in target["parts_us"]:
-        share = target["parts_us"]["engine"] / target["step_us"]
+        engine, plain = target["parts_us"]["engine"], target["step_us_unwrapped"]
         lines += [
-            f"The physics engine's share of a `{TARGET_ID}` step: {share:.0%} "
-            f"(target ≥ {TARGET_ENGINE_SHARE:.0%}).",
+            f"The physics engine's share of a `{TARGET_ID}` step: {engine / plain:.0%} of the "
+            f"step without the timers ({engine:.1f} of {plain:.1f} µs; target ≥ "
+            f"{TARGET_ENGINE_SHARE:.0%}). Each timed call's own overhead lands in its caller, "
+            "so the substep loop's row is high by about a microsecond per PyBullet call.",
             "",
         ]
     return lines

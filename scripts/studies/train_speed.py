@@ -43,6 +43,7 @@ from typing import Any  # noqa: E402
 
 import tyro  # noqa: E402
 
+from agents.evaluation.provenance import provenance  # noqa: E402
 from predictors._validation import check_integer  # noqa: E402
 
 RECIPE: tuple[str, ...] = (
@@ -165,6 +166,7 @@ def main(args: Args) -> dict[str, Any]:
         "decisions_per_s": round(args.timesteps / wall, 1),
         "policy_sha256": digest,
         "split_s": _split(seconds, wall),
+        "provenance": provenance(),
     }
     print(
         f"{args.timesteps} decisions in {wall:.1f} s: {res['decisions_per_s']} decisions/s; "

@@ -28,8 +28,6 @@ from ship_landing_env.sim.vehicle import (
     VehicleParams,
     motor_speeds_after,
     rotor_sums_held,
-    tilt_servo,
-    wrench_from_sums,
 )
 
 with silenced_fds():  # importing pybullet prints its build-time banner (fd 2)
@@ -179,15 +177,13 @@ class World:
         """Pose the ship body and set its velocity (kinematic drive)."""
         self._check_open("set_deck")
         cid = self.cid
-        pb.resetBasePositionAndOrientation(
-            self.ship, pose.position, pose.quaternion, physicsClientId=cid
-        )
-        pb.resetBaseVelocity(self.ship, pose.velocity, pose.angular_velocity, physicsClientId=cid)
+        pb.resetBasePositionAndOrientation(self.ship, pose.position, pose.quaternion, cid)
+        pb.resetBaseVelocity(self.ship, pose.velocity, pose.angular_velocity, cid)
 
     def uav_state(self) -> UavState:
         self._check_open("uav_state")
-        pos, quat = pb.getBasePositionAndOrientation(self.uav, physicsClientId=self.cid)
-        vel, ang = pb.getBaseVelocity(self.uav, physicsClientId=self.cid)
+        pos, quat = pb.getBasePositionAndOrientation(self.uav, self.cid)
+        vel, ang = pb.getBaseVelocity(self.uav, self.cid)
         return UavState(pos, quat, vel, ang, quaternion_to_matrix(quat))
 
     # --- stepping -------------------------------------------------------------
@@ -212,29 +208,38 @@ class World:
         self._check_open("step")
         p, cid, uav, dt = self.params, self.cid, self.uav, self.dt
         lo, hi = p.tilt_range_rad
-        tau_s, rate = p.tilt_time_constant_s, p.tilt_rate_limit_radps
+        tau_s, rate_limit = p.tilt_time_constant_s, p.tilt_rate_limit_radps
         alpha = self._motor_alpha
         speeds, tilt = self.rotor_speeds, self.tilt
         dfx, dfy, dfz = drag_body
+        # PyBullet's functions with the client id passed by position (its keyword costs
+        # a dict per call), and per substep tilt_servo and wrench_from_sums inlined: the
+        # same operations in the same order, so the same floats (the frozen digests)
         apply_force, apply_torque, step = (
             pb.applyExternalForce,
             pb.applyExternalTorque,
             pb.stepSimulation,
         )
         link, origin = pb.LINK_FRAME, (0.0, 0.0, 0.0)
+        target = lo if tilt_command < lo else hi if tilt_command > hi else tilt_command
+        fy = 0.0 + dfy  # wrench_from_sums' Fy is 0
         event, done = None, n_substeps
         sums = rotor_sums_held(speeds, rotor_commands, alpha, n_substeps, p)
         for k in range(n_substeps):
-            tilt = tilt_servo(tilt, tilt_command, dt, tau_s, rate, lo, hi)
-            fx, fy, fz, tx, ty, tz = wrench_from_sums(sums[k], tilt)
-            apply_force(uav, -1, (fx + dfx, fy + dfy, fz + dfz), origin, link, physicsClientId=cid)
-            apply_torque(uav, -1, (tx, ty, tz), link, physicsClientId=cid)
+            rate = (target - tilt) / tau_s  # tilt_servo
+            rate = -rate_limit if rate < -rate_limit else rate_limit if rate > rate_limit else rate
+            tilt += rate * dt
+            tilt = lo if tilt < lo else hi if tilt > hi else tilt
+            a, b, c, e, d = sums[k]  # wrench_from_sums
+            sd, cd = math.sin(tilt), math.cos(tilt)
+            apply_force(uav, -1, (a * sd + dfx, fy, a * cd + dfz), origin, link, cid)
+            apply_torque(uav, -1, (b * cd + d * sd, e * sd - c * cd, d * cd - b * sd), link, cid)
             if deck_poses is None:
-                step(physicsClientId=cid)
+                step(cid)
                 continue
             self.set_deck(deck_poses[k])
-            vel_before = pb.getBaseVelocity(uav, physicsClientId=cid)[0]
-            step(physicsClientId=cid)
+            vel_before = pb.getBaseVelocity(uav, cid)[0]
+            step(cid)
             event = self._contact(k, vel_before)
             if not stop_on_contact:
                 self.contact_log.append(0 if event is None else 1 if event.gear_only else 2)

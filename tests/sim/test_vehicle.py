@@ -105,3 +105,36 @@ def test_closed_form_held_command_matches_stepwise(params) -> None:
         w = motor_lag(w, cmd, alpha)
         assert wrench_from_sums(sums[k], tilt) == pytest.approx(rotor_wrench(w, tilt, params))
     assert motor_speeds_after(w0, cmd, alpha, 8) == pytest.approx(w)
+
+
+@pytest.mark.parametrize("tilt_command", [0.05, 1.0, -3.0, 9.0])  # in range, slewing, at a stop
+def test_world_step_applies_the_servo_and_wrench_of_the_vehicle_functions(
+    params, monkeypatch: pytest.MonkeyPatch, tilt_command: float
+) -> None:
+    """``World.step`` inlines :func:`tilt_servo` and :func:`wrench_from_sums` per substep:
+    every force and torque it hands PyBullet are the functions' floats, bit for bit."""
+    from ship_landing_env.sim.vehicle import rotor_sums_held, wrench_from_sums
+
+    world = World(params)
+    world.reset_uav((0.0, 0.0, 30.0), 0.0)
+    world.tilt, world.rotor_speeds = 0.1, [400.0, 420.0, 380.0, 450.0]
+    cmd, drag = [430.0, 410.0, 440.0, 390.0], (0.3, -0.0, -0.7)
+    sums = rotor_sums_held(world.rotor_speeds, cmd, world._motor_alpha, 8, params)
+    forces: list[tuple[float, ...]] = []
+    torques: list[tuple[float, ...]] = []
+    force, torque = pb.applyExternalForce, pb.applyExternalTorque
+    monkeypatch.setattr(pb, "applyExternalForce", lambda *a: (forces.append(a[2]), force(*a)))
+    monkeypatch.setattr(pb, "applyExternalTorque", lambda *a: (torques.append(a[2]), torque(*a)))
+    world.step(cmd, tilt_command, drag, 8, None)
+    tilt, lo, hi = 0.1, *params.tilt_range_rad
+    for k in range(8):
+        tilt = tilt_servo(
+            tilt, tilt_command, world.dt, params.tilt_time_constant_s,
+            params.tilt_rate_limit_radps, lo, hi,
+        )  # fmt: skip
+        fx, fy, fz, tx, ty, tz = wrench_from_sums(sums[k], tilt)
+        assert forces[k] == (fx + drag[0], fy + drag[1], fz + drag[2])
+        assert math.copysign(1.0, forces[k][1]) == 1.0  # 0.0 + -0.0 is +0.0, as before
+        assert torques[k] == (tx, ty, tz)
+    assert world.tilt == tilt
+    world.close()

@@ -29,7 +29,6 @@ import os
 for _k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_k, "1")
 
-import json  # noqa: E402
 import time  # noqa: E402
 from collections.abc import Callable  # noqa: E402
 from dataclasses import dataclass  # noqa: E402
@@ -41,6 +40,7 @@ import tyro  # noqa: E402
 
 import ship_landing_env  # noqa: E402, F401
 from agents.evaluation.provenance import provenance  # noqa: E402
+from agents.jsontext import json_text, write_text_replacing  # noqa: E402
 from predictors._validation import check_integer, check_number  # noqa: E402
 from scripts._benchmark_compare import TARGET_ID  # noqa: E402
 from scripts._benchmark_profile import ENGINE_CALLS  # noqa: E402
@@ -174,8 +174,7 @@ def main(args: Args) -> dict[str, Any]:
         + (f", {floor_rate / peer:.1f}× the peer's {peer:,.0f}" if peer else "")
     )
     if args.json_out is not None:
-        args.json_out.parent.mkdir(parents=True, exist_ok=True)
-        args.json_out.write_text(json.dumps(res, indent=2) + "\n")
+        write_text_replacing(args.json_out, json_text(res))
     return res
 
 

@@ -44,6 +44,7 @@ from typing import Any  # noqa: E402
 import tyro  # noqa: E402
 
 from agents.evaluation.provenance import provenance  # noqa: E402
+from agents.jsontext import json_text, write_text_replacing  # noqa: E402
 from predictors._validation import check_integer  # noqa: E402
 
 RECIPE: tuple[str, ...] = (
@@ -175,8 +176,7 @@ def main(args: Args) -> dict[str, Any]:
     split = _split(seconds, wall)
     print("  where the time went (s): " + ", ".join(f"{k} {v}" for k, v in split.items()))
     if args.json_out is not None:
-        args.json_out.parent.mkdir(parents=True, exist_ok=True)
-        args.json_out.write_text(json.dumps(res, indent=2) + "\n")
+        write_text_replacing(args.json_out, json_text(res))
     return res
 
 

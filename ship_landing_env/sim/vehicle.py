@@ -151,7 +151,9 @@ def tilt_servo(
     """Tilt servo: first-order lag with a slew-rate limit and hard end stops
     (the standard rate-limited first-order actuator, e.g. Stevens & Lewis,
     *Aircraft Control and Simulation*, actuator models). The four nacelles are
-    ganged on one collective tilt command, so one servo state drives them all."""
+    ganged on one collective tilt command, so one servo state drives them all.
+    ``World.step`` inlines it per substep (``tests/sim/test_vehicle.py`` holds the two
+    equal, bit for bit)."""
     target = lo if command < lo else hi if command > hi else command
     rate = (target - angle) / tau
     rate = -rate_limit if rate < -rate_limit else rate_limit if rate > rate_limit else rate
@@ -164,7 +166,8 @@ Sums = tuple[float, float, float, float, float]
 
 def wrench_from_sums(sums: Sums, tilt: float) -> tuple[float, float, float, float, float, float]:
     """Body-frame ``(Fx, Fy, Fz, τx, τy, τz)`` from the rotor sums at a common tilt ``δ``:
-    ``F = A a`` with axis ``a = (sin δ, 0, cos δ)``, ``τ = Σ r × T a − Σ s κ T a``."""
+    ``F = A a`` with axis ``a = (sin δ, 0, cos δ)``, ``τ = Σ r × T a − Σ s κ T a``.
+    ``World.step`` inlines it per substep, as :func:`tilt_servo`."""
     a, b, c, e, d = sums
     sd, cd = math.sin(tilt), math.cos(tilt)
     return a * sd, 0.0, a * cd, b * cd + d * sd, e * sd - c * cd, d * cd - b * sd

@@ -96,6 +96,9 @@ PART_LABELS: dict[str, str] = {
 }
 
 
+_MISSING = object()
+
+
 class PartTimer:
     """Exclusive wall time of wrapped bound methods: a call's time less that of the
     wrapped calls it makes (so nested parts are not counted twice)."""
@@ -105,13 +108,15 @@ class PartTimer:
         self.calls: dict[str, int] = {}
         self.on = True
         self._inner: list[float] = []
+        self._replaced: list[tuple[Any, str, Any]] = []
 
     def wrap(self, owner: Any, name: str, part: str) -> bool:
-        """Replace ``owner.name`` by a timed call to it (on the instance); False
-        when ``owner`` has no such method."""
+        """Replace ``owner.name`` by a timed call to it (on ``owner``: an instance, a
+        class or a module); False when ``owner`` has no such method."""
         method = getattr(owner, name, None)
         if not callable(method):
             return False
+        self._replaced.append((owner, name, getattr(owner, "__dict__", {}).get(name, _MISSING)))
         self.seconds.setdefault(part, 0.0)
         self.calls.setdefault(part, 0)
         inner, clock = self._inner, time.perf_counter
@@ -133,6 +138,16 @@ class PartTimer:
         setattr(owner, name, timed)
         return True
 
+    def restore(self) -> None:
+        """Undo every :meth:`wrap`, the last first: each owner gets back what it held
+        (an instance its class's method again)."""
+        while self._replaced:
+            owner, name, prior = self._replaced.pop()
+            if prior is _MISSING:
+                delattr(owner, name)
+            else:
+                setattr(owner, name, prior)
+
 
 def profile_parts(env_id: str, steps: int, seed: int) -> dict[str, Any]:
     """Where one zero-action step of ``env_id`` goes: the exclusive time of each
@@ -151,7 +166,6 @@ def profile_parts(env_id: str, steps: int, seed: int) -> dict[str, Any]:
         target = owner_of(u, owner)
         if target is not None:
             timer.wrap(target, name, part)
-    engine = {name: getattr(pb, name) for name in ENGINE_CALLS}
     for name in ENGINE_CALLS:  # the module's functions: World reads them at every call
         timer.wrap(pb, name, "engine")
     reset: Callable[..., Any] = env.reset
@@ -166,8 +180,7 @@ def profile_parts(env_id: str, steps: int, seed: int) -> dict[str, Any]:
                 reset()
                 timer.on = True
     finally:
-        for name, fn in engine.items():
-            setattr(pb, name, fn)
+        timer.restore()
         env.close()
     per_step = {k: v / steps * 1e6 for k, v in timer.seconds.items()}
     step_us = total / steps * 1e6

@@ -113,8 +113,12 @@ def main(args: Args) -> dict[str, Any]:
             f"--seed: {args.seed} is a reporting seed {REPORTING_SEEDS}; "
             "choose on the validation seed"
         )
-    grids = {"lpd": args.periods_s, "window_margin": args.margins_s}
-    periods = {**grids, "window_confirm": args.confirm_leads_s}.get(args.rule, (0.0,))
+    grids = {
+        "lpd": args.periods_s,
+        "window_margin": args.margins_s,
+        "window_confirm": args.confirm_leads_s,
+    }
+    periods = grids.get(args.rule, (0.0,))
     jobs = [
         (args.rule, args.env, p, args.roll_period_s, t, args.seed, i, args.env_kwargs)
         for p in periods

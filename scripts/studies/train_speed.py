@@ -91,49 +91,37 @@ def policy_digest(model_zip: Path) -> str:
 
 @contextmanager
 def _split_timers() -> Iterator[dict[str, float]]:
-    """Sums of the wall time of a few methods (on their classes, for the duration of
-    the block): the env's steps, the vector env's steps, the policy's forward, PPO's
-    updates. Timing changes nothing they compute."""
+    """The exclusive wall time of a few methods (wrapped on their classes for the
+    duration of the block): the env's steps, the vector env's steps less those, the
+    policy's forward, PPO's updates. Timing changes nothing they compute."""
     from stable_baselines3 import PPO
     from stable_baselines3.common.policies import ActorCriticPolicy
     from stable_baselines3.common.vec_env import DummyVecEnv
 
+    from scripts._benchmark_profile import PartTimer
     from ship_landing_env.envs.base import ShipLandingBase
 
-    seconds: dict[str, float] = {}
-    timed = (
+    timer = PartTimer()
+    for cls, name, key in (
         (ShipLandingBase, "step", "env"),
         (DummyVecEnv, "step_wait", "vec_env"),
         (ActorCriticPolicy, "forward", "policy"),
         (PPO, "train", "update"),
-    )
-    saved = [(cls, name, cls.__dict__[name]) for cls, name, _ in timed]
-
-    def wrap(fn: Any, key: str) -> Any:
-        def timer(*a: Any, **kw: Any) -> Any:
-            t = time.perf_counter()
-            try:
-                return fn(*a, **kw)
-            finally:
-                seconds[key] = seconds.get(key, 0.0) + time.perf_counter() - t
-
-        return timer
-
-    for cls, name, key in timed:
-        setattr(cls, name, wrap(cls.__dict__[name], key))
+    ):
+        timer.wrap(cls, name, key)
+    seconds: dict[str, float] = {}
     try:
         yield seconds
     finally:
-        for cls, name, fn in saved:
-            setattr(cls, name, fn)
+        timer.restore()
+        seconds.update({k: v for k, v in timer.seconds.items() if timer.calls[k]})
 
 
 def _split(seconds: dict[str, float], wall: float) -> dict[str, float]:
     """The wall time in parts (s): env steps, the wrapper, policy, update, rest."""
-    env, vec = seconds.get("env", 0.0), seconds.get("vec_env", 0.0)
     parts = {
-        "env_steps": env,
-        "wrapper": max(vec - env, 0.0),
+        "env_steps": seconds.get("env", 0.0),
+        "wrapper": seconds.get("vec_env", 0.0),  # its own time: the env's steps are not in it
         "policy_forward": seconds.get("policy", 0.0),
         "ppo_update": seconds.get("update", 0.0),
     }
@@ -159,6 +147,7 @@ def main(args: Args) -> dict[str, Any]:
             out = train_agent.main(targs)
             wall = time.perf_counter() - t
         digest = policy_digest(out / "model.zip")
+    split = _split(seconds, wall)
     res = {
         "recipe": " ".join(argv),
         "timesteps": args.timesteps,
@@ -166,14 +155,13 @@ def main(args: Args) -> dict[str, Any]:
         "wall_s": round(wall, 2),
         "decisions_per_s": round(args.timesteps / wall, 1),
         "policy_sha256": digest,
-        "split_s": _split(seconds, wall),
+        "split_s": split,
         "provenance": provenance(),
     }
     print(
         f"{args.timesteps} decisions in {wall:.1f} s: {res['decisions_per_s']} decisions/s; "
         f"policy {digest[:16]}"
     )
-    split = _split(seconds, wall)
     print("  where the time went (s): " + ", ".join(f"{k} {v}" for k, v in split.items()))
     if args.json_out is not None:
         write_text_replacing(args.json_out, json_text(res))

@@ -240,7 +240,6 @@ def test_wrapped_env_steps_as_before() -> None:
         target = owner_of(u, owner)
         if target is not None:
             assert timer.wrap(target, name, name)
-    engine = {name: getattr(pb, name) for name in ENGINE_CALLS}
     try:
         for name in ENGINE_CALLS:
             assert timer.wrap(pb, name, "engine")
@@ -249,8 +248,7 @@ def test_wrapped_env_steps_as_before() -> None:
         for _ in range(40):
             obs = [e.step(action)[0] for e in envs]
     finally:
-        for name, fn in engine.items():
-            setattr(pb, name, fn)
+        timer.restore()
     np.testing.assert_array_equal(obs[0], obs[1])
     assert timer.calls["step"] == timer.calls["propagate"] == 40
     assert timer.calls["engine"] >= 2 * 40 * 26  # both envs' PyBullet calls
